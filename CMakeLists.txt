@@ -1,0 +1,69 @@
+cmake_minimum_required(VERSION 3.25)
+project(banet_cl VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BUILD_SHARED_LIBS "Build libbanet as a shared library" OFF)
+option(BANET_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(BANET_BUILD_BENCH "Build the benchmarks" ON)
+
+# Every executable lands in build/bin, libraries in build/lib.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+set(CL_TARGET_OPENCL_VERSION 120)
+find_package(OpenCL REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+set(BANET_WARNINGS -Wall -Wextra -Werror)
+
+# --- OpenCL kernels, embedded into the library at build time -------------------
+file(GLOB BANET_KERNEL_FILES CONFIGURE_DEPENDS
+     ${CMAKE_SOURCE_DIR}/cl_kernels/*.cl ${CMAKE_SOURCE_DIR}/cl_kernels/*.clh)
+set(BANET_EMBEDDED_KERNELS ${CMAKE_BINARY_DIR}/generated/embedded_kernels.cpp)
+add_custom_command(
+  OUTPUT ${BANET_EMBEDDED_KERNELS}
+  COMMAND ${CMAKE_COMMAND} -DKERNEL_DIR=${CMAKE_SOURCE_DIR}/cl_kernels
+          -DOUTPUT=${BANET_EMBEDDED_KERNELS} -P ${CMAKE_SOURCE_DIR}/cmake/embed_kernels.cmake
+  DEPENDS ${BANET_KERNEL_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_kernels.cmake
+  COMMENT "Embedding OpenCL kernels"
+  VERBATIM)
+
+# --- the library ----------------------------------------------------------------
+file(GLOB_RECURSE BANET_HOST_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_SOURCE_DIR}/host/runtime/*.cpp ${CMAKE_SOURCE_DIR}/host/tensor/*.cpp
+     ${CMAKE_SOURCE_DIR}/host/ops/*.cpp ${CMAKE_SOURCE_DIR}/host/model/*.cpp
+     ${CMAKE_SOURCE_DIR}/host/api/*.cpp)
+add_library(banet ${BANET_HOST_SOURCES} ${BANET_EMBEDDED_KERNELS})
+target_include_directories(banet
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${CMAKE_SOURCE_DIR})
+target_compile_definitions(banet PUBLIC CL_TARGET_OPENCL_VERSION=120
+                                        BANET_VERSION_STRING="${PROJECT_VERSION}")
+target_link_libraries(banet PUBLIC OpenCL::OpenCL)
+target_compile_options(banet PRIVATE ${BANET_WARNINGS})
+
+# Internal (C++) interface for tools, tests and benches inside this tree.
+add_library(banet_internal INTERFACE)
+target_include_directories(banet_internal INTERFACE ${CMAKE_SOURCE_DIR})
+target_link_libraries(banet_internal INTERFACE banet)
+
+add_executable(banet_devices host/tools/banet_devices.cpp)
+target_link_libraries(banet_devices PRIVATE banet_internal)
+target_compile_options(banet_devices PRIVATE ${BANET_WARNINGS})
+
+if(BANET_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(BANET_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,7 @@
+file(GLOB BANET_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src IN LISTS BANET_BENCH_SOURCES)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE banet_internal)
+  target_compile_options(${name} PRIVATE ${BANET_WARNINGS})
+endforeach()

@@ -1,0 +1,10 @@
+// Activations fused into op epilogues; values match ACT_* in cl_kernels/common.clh.
+#pragma once
+
+namespace banet::ops {
+
+enum class Activation : int { kNone = 0, kRelu = 1, kRelu6 = 2, kSigmoid = 3 };
+
+const char* activationName(Activation act);
+
+}  // namespace banet::ops

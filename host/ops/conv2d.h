@@ -1,0 +1,44 @@
+// Dense k×k convolution (k = 1, 3, 5; stride 1 or 2; zero padding k/2) with a fused
+// bias / residual / activation epilogue. Kernel: cl_kernels/conv2d.cl.
+#pragma once
+
+#include <vector>
+
+#include "host/ops/activation.h"
+#include "host/ops/op_common.h"
+
+namespace banet::ops {
+
+struct Conv2dDesc {
+  int cin = 0;
+  int cout = 0;
+  int ksize = 3;
+  int stride = 1;
+  Activation act = Activation::kNone;
+};
+
+class Conv2d {
+ public:
+  // weight: PyTorch layout [cout][cin][k][k]; bias: [cout] or empty for none.
+  Conv2d(runtime::Runtime& rt, const Conv2dDesc& desc, const std::vector<float>& weight,
+         const std::vector<float>& bias, const KernelConfig& config);
+
+  const Conv2dDesc& desc() const { return desc_; }
+  Shape outputShape(const Shape& in) const;
+  // Enqueues out[offset..] = act(conv(in) + bias + residual); does not wait.
+  void enqueue(const DeviceTensor& in, DeviceTensor& out, const Epilogue& epi = {},
+               const std::string& label = "conv2d") const;
+
+ private:
+  runtime::Runtime& rt_;
+  Conv2dDesc desc_;
+  KernelConfig config_;
+  runtime::Kernel kernel_;
+  runtime::Buffer weight_;
+  runtime::Buffer bias_;
+};
+
+// [cout][cin][k][k] -> [cout/cb][k][k][cin_pad][cb], zero padded (exposed for tests).
+std::vector<float> packConvWeight(const std::vector<float>& w, int cout, int cin, int k, int cb);
+
+}  // namespace banet::ops

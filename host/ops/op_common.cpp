@@ -1,0 +1,70 @@
+#include "host/ops/op_common.h"
+
+#include <algorithm>
+
+#include "host/ops/activation.h"
+#include "host/runtime/cl_error.h"
+
+namespace banet::ops {
+
+const char* activationName(Activation act) {
+  switch (act) {
+    case Activation::kNone:
+      return "none";
+    case Activation::kRelu:
+      return "relu";
+    case Activation::kRelu6:
+      return "relu6";
+    case Activation::kSigmoid:
+      return "sigmoid";
+  }
+  return "unknown";
+}
+
+void require(bool ok, const std::string& op, const std::string& what) {
+  if (!ok) throw InvalidArgument(op + ": " + what);
+}
+
+void requireTensor(const DeviceTensor& t, const std::string& op, const std::string& role,
+                   const Shape& expected, const KernelConfig& config) {
+  require(static_cast<bool>(t), op, role + " tensor is not allocated");
+  require(t.shape() == expected, op,
+          role + " has shape " + t.shape().str() + ", expected " + expected.str());
+  require(t.config() == config, op,
+          role + " is in layout " + t.config().name() + ", the op was built for " + config.name());
+}
+
+void requireOutput(const DeviceTensor& out, const Epilogue& epi, const Shape& own,
+                   const std::string& op, const KernelConfig& config,
+                   std::initializer_list<const DeviceTensor*> inputs) {
+  require(static_cast<bool>(out), op, "output tensor is not allocated");
+  require(out.config() == config, op,
+          "output is in layout " + out.config().name() + ", the op was built for " + config.name());
+  require(out.shape().h == own.h && out.shape().w == own.w, op,
+          "output is " + out.shape().str() + ", expected " + std::to_string(own.h) + "x" +
+              std::to_string(own.w) + " pixels");
+  require(epi.channel_offset >= 0 && epi.channel_offset + own.c <= out.shape().c, op,
+          std::to_string(own.c) + " channels at offset " + std::to_string(epi.channel_offset) +
+              " do not fit an output of " + std::to_string(out.shape().c) + " channels");
+  if (epi.residual != nullptr) requireTensor(*epi.residual, op, "residual", own, config);
+  for (const DeviceTensor* in : inputs)
+    require(in == nullptr || !*in || in->buffer().get() != out.buffer().get(), op,
+            "output must not alias an input");
+}
+
+int convOutSize(int in, int k, int stride) {
+  return (in + 2 * (k / 2) - k) / stride + 1;
+}
+
+std::vector<float> padChannels(const std::vector<float>& v, int channels, int cb) {
+  if (v.empty()) return v;
+  std::vector<float> out(static_cast<std::size_t>(ceilDiv(channels, cb)) * cb, 0.0f);
+  std::copy(v.begin(), v.end(), out.begin());
+  return out;
+}
+
+runtime::Range localSize3d(std::size_t x, std::size_t y) {
+  return runtime::Range(std::min<std::size_t>(x, 4), std::min<std::size_t>(y, 4), 1);
+}
+
+}  // namespace banet::ops

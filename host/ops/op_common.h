@@ -1,0 +1,42 @@
+// What the operator classes share: output placement, argument checks, weight packing.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "host/runtime/runtime.h"
+#include "host/tensor/tensor.h"
+
+namespace banet::ops {
+
+// Where a conv-like op writes and what it adds before its activation:
+// out[channel_offset + c] = act(conv(in)[c] + bias[c] + residual[c]).
+struct Epilogue {
+  const DeviceTensor* residual = nullptr;  // same shape as the op's own output, or null
+  int channel_offset = 0;                  // first channel of the op's output in `out`
+};
+
+// Throws InvalidArgument("<op>: <what>") unless `ok`.
+void require(bool ok, const std::string& op, const std::string& what);
+
+// Checks a tensor argument is allocated, in the op's layout/precision and of `expected` shape.
+void requireTensor(const DeviceTensor& t, const std::string& op, const std::string& role,
+                   const Shape& expected, const KernelConfig& config);
+
+// Checks `out` can hold `own` channels at `epi.channel_offset` with own's H×W, that the
+// residual (if any) has shape `own`, and that `out` aliases none of `inputs`.
+void requireOutput(const DeviceTensor& out, const Epilogue& epi, const Shape& own,
+                   const std::string& op, const KernelConfig& config,
+                   std::initializer_list<const DeviceTensor*> inputs);
+
+// Output size of a k×k window with stride s and zero padding k/2 (PyTorch's formula).
+int convOutSize(int in, int k, int stride);
+
+// Pads a per-channel vector to whole blocks with zeros (empty stays empty).
+std::vector<float> padChannels(const std::vector<float>& v, int channels, int cb);
+
+// Work-group size for a 3-D launch whose dims are (x tiles, rows, blocks): small groups,
+// because each work-item already runs a long reduction.
+runtime::Range localSize3d(std::size_t x, std::size_t y);
+
+}  // namespace banet::ops

@@ -1,0 +1,92 @@
+// One OpenCL device in use: context, in-order queue, program cache, buffers and launches.
+// A Runtime is not thread-safe; use one per thread (they share nothing).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "host/runtime/buffer.h"
+#include "host/runtime/cl_handle.h"
+#include "host/runtime/device.h"
+#include "host/runtime/kernel.h"
+#include "host/runtime/kernel_config.h"
+
+namespace banet::runtime {
+
+struct RuntimeOptions {
+  std::string device;      // selectDevice() spec; empty = env BANET_DEVICE, then auto
+  bool profiling = false;  // CL_QUEUE_PROFILING_ENABLE and a record of every launch
+  std::string kernel_dir;  // development override of the embedded kernels; empty = env
+                           // BANET_KERNEL_DIR, then the embedded copies
+};
+
+// Work sizes of up to three dimensions.
+struct Range {
+  std::size_t dims = 1;
+  std::size_t size[3] = {1, 1, 1};
+  Range(std::size_t x) : dims(1), size{x, 1, 1} {}
+  Range(std::size_t x, std::size_t y) : dims(2), size{x, y, 1} {}
+  Range(std::size_t x, std::size_t y, std::size_t z) : dims(3), size{x, y, z} {}
+};
+
+// One kernel launch as measured by profiling events.
+struct LaunchRecord {
+  std::string kernel;
+  std::string label;  // the caller's name for it (e.g. the layer)
+  Range global{1};
+  Range local{1};
+  double milliseconds = 0;
+};
+
+class Runtime {
+ public:
+  explicit Runtime(const RuntimeOptions& options = {});
+  Runtime(const Runtime&) = delete;
+  Runtime& operator=(const Runtime&) = delete;
+
+  const DeviceInfo& device() const { return device_; }
+  cl_context context() const { return context_.get(); }
+  cl_command_queue queue() const { return queue_.get(); }
+  // The layout and precision a model on this device should use by default.
+  KernelConfig defaultConfig() const;
+
+  // Built program for (family, options), from the in-process cache when possible.
+  // Build failures throw ClError carrying the build log.
+  cl_program program(const std::string& family, const std::string& options);
+  Kernel kernel(const std::string& family, const std::string& name, const KernelConfig& config,
+                const std::string& extra_options = {});
+  std::size_t programBuilds() const { return program_builds_; }
+
+  Buffer allocate(std::size_t bytes);  // zero-filled
+  void write(const Buffer& dst, const void* src, std::size_t bytes, std::size_t offset = 0);
+  void read(const Buffer& src, void* dst, std::size_t bytes, std::size_t offset = 0);
+  void fillZero(const Buffer& buffer);
+
+  // Enqueues without waiting. The global size is rounded up to a multiple of local,
+  // so kernels must guard their ids.
+  void launch(const Kernel& kernel, Range global, Range local, const std::string& label = {});
+  void finish();
+
+  // Launch records since the last call (profiling only); waits for the queue first.
+  std::vector<LaunchRecord> takeLaunchRecords();
+  std::uint64_t allocatedBytes() const { return allocated_bytes_; }
+
+ private:
+  struct PendingLaunch {
+    LaunchRecord record;
+    EventHandle event;
+  };
+  RuntimeOptions options_;
+  DeviceInfo device_;
+  ContextHandle context_;
+  QueueHandle queue_;
+  std::map<std::pair<std::uint64_t, std::string>, ProgramHandle> programs_;
+  std::size_t program_builds_ = 0;
+  std::vector<PendingLaunch> pending_;
+  std::uint64_t allocated_bytes_ = 0;
+};
+
+}  // namespace banet::runtime

@@ -1,0 +1,107 @@
+#include "host/tensor/tensor.h"
+
+#include <cstring>
+
+#include "host/runtime/cl_error.h"
+#include "host/tensor/half.h"
+
+namespace banet {
+
+std::string Shape::str() const {
+  return std::to_string(c) + "x" + std::to_string(h) + "x" + std::to_string(w);
+}
+
+DeviceTensor::DeviceTensor(runtime::Runtime& rt, Shape shape, const KernelConfig& config)
+    : shape_(shape), config_(config) {
+  if (shape.c <= 0 || shape.h <= 0 || shape.w <= 0)
+    throw InvalidArgument("tensor shape " + shape.str() + " has a non-positive dimension");
+  (void)config.buildOptions();  // validates cb
+  buffer_ = rt.allocate(paddedElements() * config.storageBytes());
+}
+
+std::size_t DeviceTensor::paddedElements() const {
+  return static_cast<std::size_t>(blocks()) * config_.cb * shape_.h * shape_.w;
+}
+
+std::vector<float> packBlocked(const std::vector<float>& nchw, const Shape& s, int cb) {
+  if (nchw.size() != s.elements())
+    throw InvalidArgument("packBlocked: " + std::to_string(nchw.size()) + " values for shape " +
+                          s.str());
+  const int blocks = ceilDiv(s.c, cb);
+  std::vector<float> out(static_cast<std::size_t>(blocks) * cb * s.h * s.w, 0.0f);
+  for (int c = 0; c < s.c; ++c)
+    for (int y = 0; y < s.h; ++y)
+      for (int x = 0; x < s.w; ++x)
+        out[((static_cast<std::size_t>(c / cb) * s.h + y) * s.w + x) * cb + c % cb] =
+            nchw[(static_cast<std::size_t>(c) * s.h + y) * s.w + x];
+  return out;
+}
+
+std::vector<float> unpackBlocked(const std::vector<float>& blocked, const Shape& s, int cb) {
+  const int blocks = ceilDiv(s.c, cb);
+  if (blocked.size() != static_cast<std::size_t>(blocks) * cb * s.h * s.w)
+    throw InvalidArgument("unpackBlocked: size does not match shape " + s.str());
+  std::vector<float> out(s.elements());
+  for (int c = 0; c < s.c; ++c)
+    for (int y = 0; y < s.h; ++y)
+      for (int x = 0; x < s.w; ++x)
+        out[(static_cast<std::size_t>(c) * s.h + y) * s.w + x] =
+            blocked[((static_cast<std::size_t>(c / cb) * s.h + y) * s.w + x) * cb + c % cb];
+  return out;
+}
+
+std::vector<unsigned char> toStorage(const std::vector<float>& values, Precision storage) {
+  std::vector<unsigned char> bytes;
+  if (storage == Precision::kF32) {
+    bytes.resize(values.size() * sizeof(float));
+    if (!values.empty()) std::memcpy(bytes.data(), values.data(), bytes.size());
+  } else {
+    bytes.resize(values.size() * 2);
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      const std::uint16_t h = floatToHalf(values[i]);
+      std::memcpy(bytes.data() + 2 * i, &h, 2);
+    }
+  }
+  return bytes;
+}
+
+std::vector<float> fromStorage(const std::vector<unsigned char>& bytes, Precision storage) {
+  std::vector<float> values;
+  if (storage == Precision::kF32) {
+    values.resize(bytes.size() / sizeof(float));
+    if (!values.empty()) std::memcpy(values.data(), bytes.data(), values.size() * sizeof(float));
+  } else {
+    values.resize(bytes.size() / 2);
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      std::uint16_t h;
+      std::memcpy(&h, bytes.data() + 2 * i, 2);
+      values[i] = halfToFloat(h);
+    }
+  }
+  return values;
+}
+
+void upload(runtime::Runtime& rt, const std::vector<float>& nchw, DeviceTensor& tensor) {
+  if (!tensor) throw InvalidArgument("upload into an unallocated tensor");
+  const auto bytes =
+      toStorage(packBlocked(nchw, tensor.shape(), tensor.config().cb), tensor.config().storage);
+  rt.write(tensor.buffer(), bytes.data(), bytes.size());
+}
+
+std::vector<float> download(runtime::Runtime& rt, const DeviceTensor& tensor) {
+  if (!tensor) throw InvalidArgument("download from an unallocated tensor");
+  std::vector<unsigned char> bytes(tensor.buffer().bytes());
+  rt.read(tensor.buffer(), bytes.data(), bytes.size());
+  return unpackBlocked(fromStorage(bytes, tensor.config().storage), tensor.shape(),
+                       tensor.config().cb);
+}
+
+runtime::Buffer uploadValues(runtime::Runtime& rt, const std::vector<float>& values,
+                             const KernelConfig& config) {
+  const auto bytes = toStorage(values, config.storage);
+  runtime::Buffer buffer = rt.allocate(bytes.size());
+  rt.write(buffer, bytes.data(), bytes.size());
+  return buffer;
+}
+
+}  // namespace banet

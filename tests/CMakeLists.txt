@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Naive CPU references (plain loops / Eigen), independent of the OpenCL code paths.
+file(GLOB BANET_REFERENCE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(banet_test_support STATIC ${BANET_REFERENCE_SOURCES})
+target_link_libraries(banet_test_support PUBLIC banet_internal Eigen3::Eigen GTest::gtest)
+target_compile_options(banet_test_support PRIVATE ${BANET_WARNINGS})
+
+# One executable for all the unit tests; every TEST is its own CTest case.
+file(GLOB BANET_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/test_*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/ops/test_*.cpp)
+add_executable(banet_tests ${BANET_TEST_SOURCES})
+target_link_libraries(banet_tests PRIVATE banet_test_support GTest::gtest_main)
+target_compile_options(banet_tests PRIVATE ${BANET_WARNINGS})
+
+# PoCL's kernel cache lives in the build tree, so tests never write to $HOME.
+set(BANET_TEST_ENV "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
+gtest_discover_tests(banet_tests
+  PROPERTIES ENVIRONMENT "${BANET_TEST_ENV}" LABELS unit
+  DISCOVERY_TIMEOUT 60)
+
+add_test(NAME banet_devices.lists_a_device COMMAND banet_devices)
+set_tests_properties(banet_devices.lists_a_device PROPERTIES
+  ENVIRONMENT "${BANET_TEST_ENV}" PASS_REGULAR_EXPRESSION "compute units" LABELS tools)

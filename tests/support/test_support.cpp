@@ -1,0 +1,78 @@
+#include "tests/support/test_support.h"
+
+#include <cmath>
+#include <memory>
+#include <random>
+#include <sstream>
+
+namespace banet::test {
+
+runtime::Runtime& testRuntime() {
+  static runtime::Runtime rt{runtime::RuntimeOptions{}};
+  return rt;
+}
+
+std::vector<KernelConfig> allConfigs() {
+  return {{Precision::kF32, 8},
+          {Precision::kF32, 4},
+          {Precision::kF32, 16},
+          {Precision::kF16Storage, 8}};
+}
+
+std::string configName(const ::testing::TestParamInfo<KernelConfig>& info) {
+  return info.param.name();
+}
+
+std::vector<float> randomValues(std::size_t n, std::uint32_t seed, float lo, float hi) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<float> dist(lo, hi);
+  std::vector<float> v(n);
+  for (auto& x : v) x = dist(gen);
+  return v;
+}
+
+std::vector<float> roundToStorage(std::vector<float> v, Precision storage) {
+  return fromStorage(toStorage(v, storage), storage);
+}
+
+DeviceTensor makeTensor(runtime::Runtime& rt, const Shape& shape, const KernelConfig& config,
+                        const std::vector<float>& nchw) {
+  DeviceTensor t(rt, shape, config);
+  upload(rt, nchw, t);
+  return t;
+}
+
+::testing::AssertionResult allClose(const std::vector<float>& actual,
+                                    const std::vector<float>& expected, const Shape& shape,
+                                    Tolerance tol) {
+  if (actual.size() != expected.size())
+    return ::testing::AssertionFailure()
+           << "size " << actual.size() << " vs expected " << expected.size();
+  std::size_t bad = 0, worst = 0;
+  double worst_excess = -1, max_err = 0;
+  for (std::size_t i = 0; i < actual.size(); ++i) {
+    const double err = std::fabs(static_cast<double>(actual[i]) - expected[i]);
+    const double limit = tol.abs + tol.rel * std::fabs(static_cast<double>(expected[i]));
+    max_err = std::max(max_err, std::isnan(err) ? INFINITY : err);
+    if (!(err <= limit)) {  // NaN fails too
+      ++bad;
+      const double excess = std::isnan(err) ? INFINITY : err - limit;
+      if (excess > worst_excess) worst_excess = excess, worst = i;
+    }
+  }
+  if (bad == 0) return ::testing::AssertionSuccess() << "max abs error " << max_err;
+  const std::size_t hw = static_cast<std::size_t>(shape.h) * shape.w;
+  std::ostringstream os;
+  os << bad << " of " << actual.size() << " values out of tolerance (abs " << tol.abs << ", rel "
+     << tol.rel << "); worst at (c,y,x)=(" << worst / hw << "," << (worst % hw) / shape.w << ","
+     << worst % shape.w << "): got " << actual[worst] << ", expected " << expected[worst]
+     << "; max abs error " << max_err;
+  return ::testing::AssertionFailure() << os.str();
+}
+
+Tolerance storageTolerance(const KernelConfig& config, Tolerance fp32) {
+  if (config.storage == Precision::kF32) return fp32;
+  return {fp32.abs + 1e-4, fp32.rel + 1.0 / 2048.0};
+}
+
+}  // namespace banet::test

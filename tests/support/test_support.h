@@ -1,0 +1,54 @@
+// Shared test helpers: the test runtime, the kernel configurations every op test runs
+// under, seeded random data and a tolerance check that reports where it failed.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "host/runtime/runtime.h"
+#include "host/tensor/tensor.h"
+
+namespace banet {
+// gtest prints parameters with this instead of raw bytes.
+inline void PrintTo(const KernelConfig& config, std::ostream* os) {
+  *os << config.name();
+}
+}  // namespace banet
+
+namespace banet::test {
+
+// One Runtime for the whole test binary (device: env BANET_DEVICE, else auto).
+runtime::Runtime& testRuntime();
+
+// Every precision × layout the kernels must serve: fp32 with CB 4 (GPU texel), 8 and 16
+// (CPU vectors), and fp16 storage with CB 8.
+std::vector<KernelConfig> allConfigs();
+std::string configName(const ::testing::TestParamInfo<KernelConfig>& info);
+
+std::vector<float> randomValues(std::size_t n, std::uint32_t seed, float lo = -1.0f,
+                                float hi = 1.0f);
+// The values as the device stores them (fp16 storage rounds), so a reference fed with
+// these sees the same inputs as the kernel and only arithmetic differences remain.
+std::vector<float> roundToStorage(std::vector<float> v, Precision storage);
+
+DeviceTensor makeTensor(runtime::Runtime& rt, const Shape& shape, const KernelConfig& config,
+                        const std::vector<float>& nchw);
+
+// |actual - expected| <= abs + rel * |expected| everywhere. Each caller writes why.
+struct Tolerance {
+  double abs;
+  double rel;
+};
+::testing::AssertionResult allClose(const std::vector<float>& actual,
+                                    const std::vector<float>& expected, const Shape& shape,
+                                    Tolerance tol);
+
+// The arithmetic part of a kernel's error does not depend on storage; fp16 storage adds
+// rounding of the stored result: half has an 11-bit significand, so 2^-11 relative.
+Tolerance storageTolerance(const KernelConfig& config, Tolerance fp32);
+
+}  // namespace banet::test
