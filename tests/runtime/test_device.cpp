@@ -1,0 +1,96 @@
+// Tests of device discovery and selection (host/runtime/device.cpp).
+#include "host/runtime/device.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <string>
+
+#include "host/runtime/cl_error.h"
+
+namespace banet::runtime {
+namespace {
+
+// Sets an environment variable for one scope and restores it after.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) {
+    const char* old = std::getenv(name);
+    had_ = old != nullptr;
+    if (had_) old_ = old;
+    ::setenv(name, value, 1);
+  }
+  ~ScopedEnv() {
+    if (had_)
+      ::setenv(name_, old_.c_str(), 1);
+    else
+      ::unsetenv(name_);
+  }
+
+ private:
+  const char* name_;
+  bool had_ = false;
+  std::string old_;
+};
+
+TEST(Device, DiscoversAtLeastOneDeviceWithCapabilities) {
+  const auto devices = discoverDevices();
+  ASSERT_FALSE(devices.empty()) << "no OpenCL device: install pocl-opencl-icd";
+  for (const auto& d : devices) {
+    EXPECT_FALSE(d.name.empty());
+    EXPECT_GT(d.compute_units, 0u);
+    EXPECT_GT(d.max_alloc_bytes, 0u);
+    EXPECT_GT(d.global_mem_bytes, 0u);
+    EXPECT_NE(describeDevice(d).find("compute units"), std::string::npos);
+  }
+}
+
+TEST(Device, SelectsBySpec) {
+  const auto devices = discoverDevices();
+  ASSERT_FALSE(devices.empty());
+  const DeviceInfo chosen = selectDevice("auto");
+  const auto& first = devices.front();
+  EXPECT_EQ(selectDevice(first.id()).name, first.name);
+  if (first.isCpu()) {
+    EXPECT_TRUE(selectDevice("cpu").isCpu());
+  }
+  bool any_gpu = false;
+  for (const auto& d : devices) any_gpu = any_gpu || d.isGpu();
+  EXPECT_EQ(chosen.isGpu(), any_gpu) << "auto prefers a GPU when there is one";
+}
+
+TEST(Device, RejectsBadAndUnmatchedSpecs) {
+  EXPECT_THROW(selectDevice("fastest"), InvalidArgument);
+  EXPECT_THROW(selectDevice("1:"), InvalidArgument);
+  EXPECT_THROW(selectDevice("0:0x"), InvalidArgument);
+  try {
+    selectDevice("99:0");
+    FAIL() << "99:0 should not exist";
+  } catch (const DeviceNotFound& e) {
+    EXPECT_NE(std::string(e.what()).find("available"), std::string::npos)
+        << "the error lists what exists: " << e.what();
+  }
+}
+
+TEST(Device, EnvironmentIsTheDefaultAndAnExplicitSpecWins) {
+  const auto devices = discoverDevices();
+  ASSERT_FALSE(devices.empty());
+  {
+    ScopedEnv env("BANET_DEVICE", "99:0");
+    EXPECT_THROW(selectDevice(), DeviceNotFound);
+    EXPECT_EQ(selectDevice(devices.front().id()).name, devices.front().name);
+  }
+  EXPECT_NO_THROW(selectDevice());
+}
+
+TEST(ClErrorNames, NamesKnownAndUnknownCodes) {
+  EXPECT_EQ(clErrorName(CL_OUT_OF_RESOURCES), "CL_OUT_OF_RESOURCES");
+  EXPECT_EQ(clErrorName(CL_INVALID_KERNEL_ARGS), "CL_INVALID_KERNEL_ARGS");
+  EXPECT_EQ(clErrorName(-9999), "CL_UNKNOWN_ERROR(-9999)");
+  const ClError e(CL_INVALID_VALUE, "clFoo(x)");
+  EXPECT_EQ(std::string(e.what()), "clFoo(x) failed: CL_INVALID_VALUE");
+  EXPECT_EQ(e.code(), CL_INVALID_VALUE);
+}
+
+}  // namespace
+}  // namespace banet::runtime
