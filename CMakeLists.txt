@@ -1,5 +1,14 @@
 cmake_minimum_required(VERSION 3.25)
-project(banet_cl VERSION 0.1.0 LANGUAGES C CXX)
+
+# The version lives in include/banet/version.h only.
+file(STRINGS include/banet/version.h _banet_version_lines REGEX "#define BANET_VERSION_(MAJOR|MINOR|PATCH) ")
+foreach(_line IN LISTS _banet_version_lines)
+  string(REGEX MATCH "BANET_VERSION_([A-Z]+) ([0-9]+)" _ "${_line}")
+  set(_banet_version_${CMAKE_MATCH_1} ${CMAKE_MATCH_2})
+endforeach()
+project(banet_cl
+  VERSION ${_banet_version_MAJOR}.${_banet_version_MINOR}.${_banet_version_PATCH}
+  LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
