@@ -21,6 +21,12 @@ endif()
 option(BUILD_SHARED_LIBS "Build libbanet as a shared library" OFF)
 option(BANET_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BANET_BUILD_BENCH "Build the benchmarks" ON)
+option(BANET_SANITIZE "Build everything with -fsanitize=address,undefined" OFF)
+
+if(BANET_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Every executable lands in build/bin, libraries in build/lib.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -17,6 +17,12 @@ target_compile_options(banet_tests PRIVATE ${BANET_WARNINGS})
 
 # PoCL's kernel cache lives in the build tree, so tests never write to $HOME.
 set(BANET_TEST_ENV "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
+if(BANET_SANITIZE)
+  # PoCL/LLVM keep process-lifetime allocations; see sanitizer/lsan.supp.
+  list(APPEND BANET_TEST_ENV
+    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/sanitizer/lsan.supp:print_suppressions=0"
+    "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+endif()
 gtest_discover_tests(banet_tests
   PROPERTIES ENVIRONMENT "${BANET_TEST_ENV}" LABELS unit
   DISCOVERY_TIMEOUT 60)

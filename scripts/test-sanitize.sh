@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Builds the library and tests with -fsanitize=address,undefined into build-sanitize/
+# and runs the suite there: any memory error, undefined behaviour or leak of our own
+# fails the run (PoCL's own process-lifetime allocations are suppressed, see
+# tests/sanitizer/lsan.supp).
+# Usage: scripts/test-sanitize.sh [extra ctest arguments]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+jobs=$(nproc 2>/dev/null || echo 2)
+cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBANET_SANITIZE=ON \
+  -DBANET_BUILD_BENCH=OFF
+cmake --build build-sanitize -j"$jobs"
+export POCL_CACHE_DIR="$PWD/build-sanitize/pocl-cache"
+ctest --test-dir build-sanitize --output-on-failure -j"$jobs" "$@"
