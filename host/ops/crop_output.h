@@ -1,0 +1,40 @@
+// Network output back to the caller's image size: one channel of a tensor padded by
+// ImageInput (host/ops/image_input.h) is cropped to width × height on the device, then
+// read into caller memory with any row stride. Kernel: cl_kernels/crop_output.cl.
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include "host/ops/image_input.h"
+#include "host/ops/op_common.h"
+
+namespace banet::ops {
+
+class CropOutput {
+ public:
+  CropOutput(runtime::Runtime& rt, const KernelConfig& config);
+
+  // Enqueues the crop of `channel` of `padded` (H×W = the padded size of width × height,
+  // see imagePadding) into this op's dense fp32 plane, a device buffer reused while it is
+  // big enough; does not wait.
+  void enqueue(const DeviceTensor& padded, int width, int height, int channel = 0,
+               const std::string& label = "crop_output");
+  // Waits for the last crop and copies it to `dst`: height rows of width floats whose
+  // starts are `stride` bytes apart (stride >= width · 4; bytes between rows untouched).
+  void read(float* dst, std::ptrdiff_t stride) const;
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  // The dense plane on the device (width · height floats) for a consumer that stays there.
+  const runtime::Buffer& plane() const { return plane_; }
+
+ private:
+  runtime::Runtime& rt_;
+  KernelConfig config_;
+  runtime::Kernel kernel_;
+  runtime::Buffer plane_;
+  int width_ = 0, height_ = 0;  // of the last crop; 0 before the first
+};
+
+}  // namespace banet::ops

@@ -1,0 +1,121 @@
+#include "host/ops/image_input.h"
+
+#include <algorithm>
+
+#include "host/runtime/cl_error.h"
+
+namespace banet::ops {
+namespace {
+constexpr int kTileWidth = 8;  // TW in cl_kernels/image_input.cl
+const std::string kOp = "image_input";
+
+// Where R, G and B sit within one pixel's bytes.
+struct ChannelOffsets {
+  int r, g, b;
+};
+
+ChannelOffsets channelOffsets(PixelFormat format) {
+  switch (format) {
+    case PixelFormat::kRGB8:
+    case PixelFormat::kRGBA8:
+      return {0, 1, 2};
+    case PixelFormat::kBGR8:
+    case PixelFormat::kBGRA8:
+      return {2, 1, 0};
+    case PixelFormat::kGray8:
+      return {0, 0, 0};  // replicated to three channels
+  }
+  throw InvalidArgument(kOp + ": unknown pixel format " + std::to_string(static_cast<int>(format)));
+}
+
+int padFor(int size) {
+  return (kSizeMultiple - size % kSizeMultiple) % kSizeMultiple;
+}
+}  // namespace
+
+const char* pixelFormatName(PixelFormat format) {
+  switch (format) {
+    case PixelFormat::kRGB8:
+      return "rgb8";
+    case PixelFormat::kBGR8:
+      return "bgr8";
+    case PixelFormat::kRGBA8:
+      return "rgba8";
+    case PixelFormat::kBGRA8:
+      return "bgra8";
+    case PixelFormat::kGray8:
+      return "gray8";
+  }
+  return "unknown";
+}
+
+int bytesPerPixel(PixelFormat format) {
+  switch (format) {
+    case PixelFormat::kRGB8:
+    case PixelFormat::kBGR8:
+      return 3;
+    case PixelFormat::kRGBA8:
+    case PixelFormat::kBGRA8:
+      return 4;
+    case PixelFormat::kGray8:
+      return 1;
+  }
+  throw InvalidArgument(kOp + ": unknown pixel format " + std::to_string(static_cast<int>(format)));
+}
+
+ImagePadding imagePadding(int width, int height) {
+  require(
+      width > 0 && height > 0, kOp,
+      "image size " + std::to_string(width) + "x" + std::to_string(height) + " must be positive");
+  const int pw = padFor(width), ph = padFor(height);
+  return {pw / 2, pw - pw / 2, ph / 2, ph - ph / 2};
+}
+
+ImageInput::ImageInput(runtime::Runtime& rt, const KernelConfig& config)
+    : rt_(rt), config_(config) {
+  kernel_ =
+      rt.kernel("image_input", "image_to_tensor", config, "-DTW=" + std::to_string(kTileWidth));
+}
+
+Shape ImageInput::outputShape(int width, int height) const {
+  const ImagePadding pad = imagePadding(width, height);
+  return {3, pad.paddedHeight(height), pad.paddedWidth(width)};
+}
+
+void ImageInput::enqueue(const HostImage& image, DeviceTensor& out, const std::string& label) {
+  require(image.data != nullptr, kOp, "image data is null");
+  const ImagePadding pad = imagePadding(image.width, image.height);
+  const int bpp = bytesPerPixel(image.format);
+  const ChannelOffsets offsets = channelOffsets(image.format);
+  const std::size_t row_bytes = static_cast<std::size_t>(image.width) * bpp;
+  require(image.stride >= static_cast<std::ptrdiff_t>(row_bytes), kOp,
+          "stride of " + std::to_string(image.stride) + " bytes is less than a row of " +
+              std::to_string(row_bytes) + " bytes (" + std::to_string(image.width) + " " +
+              pixelFormatName(image.format) + " pixels)");
+  const Shape own = outputShape(image.width, image.height);
+  requireTensor(out, kOp, "output", own, config_);
+
+  // Blocking copies: the caller's pixels are on the device before we return, and an
+  // in-order queue runs them after any earlier kernel still reading the staging buffer.
+  const std::size_t bytes = row_bytes * static_cast<std::size_t>(image.height);
+  if (!staging_ || staging_.bytes() < bytes) staging_ = rt_.allocate(bytes);
+  if (image.stride == static_cast<std::ptrdiff_t>(row_bytes)) {
+    rt_.write(staging_, image.data, bytes);
+  } else {  // pack the rows tightly on the way
+    const std::size_t origin[3] = {0, 0, 0};
+    const std::size_t region[3] = {row_bytes, static_cast<std::size_t>(image.height), 1};
+    BANET_CL_CHECK(clEnqueueWriteBufferRect(
+        rt_.queue(), staging_.get(), CL_TRUE, origin, origin, region, row_bytes, 0,
+        static_cast<std::size_t>(image.stride), 0, image.data, 0, nullptr, nullptr));
+  }
+
+  kernel_.setArgs(staging_, image.width, image.height, bpp, offsets.r, offsets.g, offsets.b,
+                  out.buffer(), own.h, own.w, pad.left, pad.top);
+  const std::size_t tiles = static_cast<std::size_t>(ceilDiv(own.w, kTileWidth));
+  const std::size_t rows = static_cast<std::size_t>(own.h);
+  rt_.launch(kernel_, runtime::Range(tiles, rows),
+             runtime::Range(std::min<std::size_t>(tiles, 16), std::min<std::size_t>(rows, 4)),
+             label);
+}
+
+}  // namespace banet::ops

@@ -1,0 +1,64 @@
+// Network input: a host image (8-bit RGB / BGR / RGBA / BGRA / gray) becomes a 3-channel
+// float tensor in R, G, B order with values 0..255 (BANet does no normalisation), padded
+// by edge replication to a multiple of 32 and centred as the BANet authors pad.
+// Kernel: cl_kernels/image_input.cl.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "host/ops/op_common.h"
+
+namespace banet::ops {
+
+// Byte layouts of one pixel; the C API maps its format codes to these.
+enum class PixelFormat : int { kRGB8 = 0, kBGR8 = 1, kRGBA8 = 2, kBGRA8 = 3, kGray8 = 4 };
+
+const char* pixelFormatName(PixelFormat format);
+// 3, 3, 4, 4, 1; throws InvalidArgument for a value outside the enum.
+int bytesPerPixel(PixelFormat format);
+
+// A caller's image, not owned: `height` rows of `width` pixels, rows `stride` bytes apart
+// (stride >= width · bytesPerPixel; the last row need only hold its pixels).
+struct HostImage {
+  int width = 0;
+  int height = 0;
+  std::ptrdiff_t stride = 0;
+  PixelFormat format = PixelFormat::kRGB8;
+  const std::uint8_t* data = nullptr;
+};
+
+// The network needs sizes divisible by 32 (five stride-2 levels).
+constexpr int kSizeMultiple = 32;
+
+// Replicated border added around a width × height image, as the official evaluation
+// pads: pw = (32 − W % 32) % 32, left = pw / 2, right = pw − left; likewise top/bottom.
+// The crop back (host/ops/crop_output.h) uses the same numbers.
+struct ImagePadding {
+  int left = 0, right = 0, top = 0, bottom = 0;
+  int paddedWidth(int width) const { return width + left + right; }
+  int paddedHeight(int height) const { return height + top + bottom; }
+};
+// Throws InvalidArgument for a non-positive size.
+ImagePadding imagePadding(int width, int height);
+
+class ImageInput {
+ public:
+  ImageInput(runtime::Runtime& rt, const KernelConfig& config);
+
+  // {3, padded height, padded width}.
+  Shape outputShape(int width, int height) const;
+  // Uploads the image's rows (tightly packed, into a device buffer reused while it is big
+  // enough) and enqueues the conversion + padding into `out`. The upload is a blocking
+  // copy, so the caller may free `image.data` on return; the kernel is not waited for.
+  void enqueue(const HostImage& image, DeviceTensor& out, const std::string& label = "image_input");
+
+ private:
+  runtime::Runtime& rt_;
+  KernelConfig config_;
+  runtime::Kernel kernel_;
+  runtime::Buffer staging_;  // raw pixel bytes, width · bpp per row
+};
+
+}  // namespace banet::ops
