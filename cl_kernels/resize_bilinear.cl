@@ -1,0 +1,45 @@
+// Bilinear resize with PyTorch F.interpolate(mode='bilinear', align_corners=False)
+// semantics, any output size (up or down), + optional residual, output at a channel offset
+// of a larger tensor.
+// Host: host/ops/resize_bilinear.cpp. Test: tests/ops/test_resize_bilinear.cpp.
+//
+// Per axis: src = (dst + 0.5)·scale − 0.5 clamped below at 0, scale = in / out (float, as
+// PyTorch computes it); i0 = floor(src), i1 = min(i0 + 1, in − 1), λ = src − i0.
+// Work-item: one channel block × TW consecutive output pixels of a row; the row's
+// coordinates are computed once, each pixel blends four CB-lane input blocks.
+// NDRange: (ceil(out_w / TW), out_h, ceil(channels / CB)).
+#ifndef TW
+#define TW 4
+#endif
+
+// residual: tensor of channels×out_h×out_w or NULL.
+__kernel void resize_bilinear(__global const FLT* in, int in_h, int in_w,
+                              __global const FLT* residual, __global FLT* out, int out_c_offset,
+                              int out_h, int out_w, int channels, float scale_y, float scale_x) {
+  const int x0 = (int)get_global_id(0) * TW;
+  const int oy = (int)get_global_id(1);
+  const int b = (int)get_global_id(2);
+  if (x0 >= out_w || oy >= out_h || b * CB >= channels) return;
+
+  const float sy = fmax(((float)oy + 0.5f) * scale_y - 0.5f, 0.0f);
+  // src < in − 0.5 always; the min only guards float rounding from reading past the edge.
+  const int y0 = min((int)sy, in_h - 1);
+  const int y1 = min(y0 + 1, in_h - 1);
+  const ACC ly = sy - (float)y0;
+  const size_t row0 = blockIndex(b, y0, 0, in_h, in_w);
+  const size_t row1 = blockIndex(b, y1, 0, in_h, in_w);
+
+  for (int p = 0; p < TW; ++p) {
+    const int ox = x0 + p;
+    if (ox >= out_w) break;
+    const float sx = fmax(((float)ox + 0.5f) * scale_x - 0.5f, 0.0f);
+    const int xa = min((int)sx, in_w - 1);
+    const int xb = min(xa + 1, in_w - 1);
+    const ACC lx = sx - (float)xa;
+    const ACCV top = (1 - lx) * LOADV(in, row0 + xa) + lx * LOADV(in, row0 + xb);
+    const ACCV bottom = (1 - lx) * LOADV(in, row1 + xa) + lx * LOADV(in, row1 + xb);
+    ACCV v = (1 - ly) * top + ly * bottom;
+    if (residual) v += LOADV(residual, blockIndex(b, oy, ox, out_h, out_w));
+    storeBlock(v, out, b, channels, out_c_offset, oy, ox, out_h, out_w);
+  }
+}

@@ -1,0 +1,74 @@
+#include "host/ops/conv_transpose2d.h"
+
+namespace banet::ops {
+namespace {
+constexpr int kTileWidth = 4;  // TW in cl_kernels/conv_transpose2d.cl
+constexpr int kStride = 2;     // STRIDE there
+}  // namespace
+
+std::vector<float> packConvTransposeWeight(const std::vector<float>& w, int cin, int cout, int k,
+                                           int cb) {
+  const int cin_pad = ceilDiv(cin, cb) * cb;
+  const int oblocks = ceilDiv(cout, cb);
+  std::vector<float> out(static_cast<std::size_t>(oblocks) * k * k * cin_pad * cb, 0.0f);
+  for (int ic = 0; ic < cin; ++ic)
+    for (int oc = 0; oc < cout; ++oc)
+      for (int ky = 0; ky < k; ++ky)
+        for (int kx = 0; kx < k; ++kx) {
+          const std::size_t dst =
+              ((((static_cast<std::size_t>(oc / cb) * k + ky) * k + kx) * cin_pad + ic) * cb) +
+              oc % cb;
+          out[dst] = w[((static_cast<std::size_t>(ic) * cout + oc) * k + ky) * k + kx];
+        }
+  return out;
+}
+
+ConvTranspose2d::ConvTranspose2d(runtime::Runtime& rt, const ConvTranspose2dDesc& desc,
+                                 const std::vector<float>& weight, const std::vector<float>& bias,
+                                 const KernelConfig& config)
+    : rt_(rt), desc_(desc), config_(config) {
+  const std::string op = "conv_transpose2d";
+  require(desc.cin > 0 && desc.cout > 0, op, "channel counts must be positive");
+  require(desc.ksize == 3 || desc.ksize == 4, op,
+          "kernel size must be 3 or 4, got " + std::to_string(desc.ksize));
+  const std::size_t expected =
+      static_cast<std::size_t>(desc.cin) * desc.cout * desc.ksize * desc.ksize;
+  require(weight.size() == expected, op,
+          "weight has " + std::to_string(weight.size()) + " values, expected " +
+              std::to_string(expected) + " (cin x cout x k x k)");
+  require(
+      bias.empty() || bias.size() == static_cast<std::size_t>(desc.cout), op,
+      "bias has " + std::to_string(bias.size()) + " values, expected " + std::to_string(desc.cout));
+  kernel_ = rt.kernel("conv_transpose2d", "conv_transpose2d", config,
+                      "-DTW=" + std::to_string(kTileWidth));
+  weight_ = uploadValues(
+      rt, packConvTransposeWeight(weight, desc.cin, desc.cout, desc.ksize, config.cb), config);
+  if (!bias.empty()) bias_ = uploadValues(rt, padChannels(bias, desc.cout, config.cb), config);
+}
+
+Shape ConvTranspose2d::outputShape(const Shape& in) const {
+  // (in − 1)·2 − 2·1 + k + output_padding with output_padding = 4 − k.
+  return {desc_.cout, in.h * kStride, in.w * kStride};
+}
+
+void ConvTranspose2d::enqueue(const DeviceTensor& in, DeviceTensor& out, const Epilogue& epi,
+                              const std::string& label) const {
+  const std::string op = "conv_transpose2d";
+  require(static_cast<bool>(in), op, "input tensor is not allocated");
+  requireTensor(in, op, "input", {desc_.cin, in.shape().h, in.shape().w}, config_);
+  const Shape own = outputShape(in.shape());
+  requireOutput(out, epi, own, op, config_, {&in, epi.residual});
+  static const runtime::Buffer kNone;
+  const runtime::Buffer& residual = epi.residual ? epi.residual->buffer() : kNone;
+  kernel_.setArgs(in.buffer(), in.shape().c, in.shape().h, in.shape().w, weight_, bias_, residual,
+                  out.buffer(), epi.channel_offset, desc_.cout, desc_.ksize,
+                  static_cast<int>(desc_.act));
+  // Per parity class an output row has in_w pixels, tiled by TW.
+  const std::size_t items_x = static_cast<std::size_t>(kStride) * ceilDiv(in.shape().w, kTileWidth);
+  rt_.launch(kernel_,
+             runtime::Range(items_x, static_cast<std::size_t>(own.h),
+                            static_cast<std::size_t>(ceilDiv(own.c, config_.cb))),
+             localSize3d(items_x, static_cast<std::size_t>(own.h)), label);
+}
+
+}  // namespace banet::ops

@@ -1,0 +1,43 @@
+#include "host/ops/resize_bilinear.h"
+
+namespace banet::ops {
+namespace {
+constexpr int kTileWidth = 4;  // TW in cl_kernels/resize_bilinear.cl
+}
+
+ResizeBilinear::ResizeBilinear(runtime::Runtime& rt, const ResizeBilinearDesc& desc,
+                               const KernelConfig& config)
+    : rt_(rt), desc_(desc), config_(config) {
+  require(desc.out_h > 0 && desc.out_w > 0, "resize_bilinear",
+          "output size must be positive, got " + std::to_string(desc.out_h) + "x" +
+              std::to_string(desc.out_w));
+  kernel_ =
+      rt.kernel("resize_bilinear", "resize_bilinear", config, "-DTW=" + std::to_string(kTileWidth));
+}
+
+Shape ResizeBilinear::outputShape(const Shape& in) const {
+  return {in.c, desc_.out_h, desc_.out_w};
+}
+
+void ResizeBilinear::enqueue(const DeviceTensor& in, DeviceTensor& out, const Epilogue& epi,
+                             const std::string& label) const {
+  const std::string op = "resize_bilinear";
+  require(static_cast<bool>(in), op, "input tensor is not allocated");
+  requireTensor(in, op, "input", in.shape(), config_);
+  const Shape own = outputShape(in.shape());
+  requireOutput(out, epi, own, op, config_, {&in, epi.residual});
+  static const runtime::Buffer kNone;
+  const runtime::Buffer& residual = epi.residual ? epi.residual->buffer() : kNone;
+  // PyTorch's scale for a given output size (no scale_factor): in / out, in float.
+  const float scale_y = static_cast<float>(in.shape().h) / static_cast<float>(own.h);
+  const float scale_x = static_cast<float>(in.shape().w) / static_cast<float>(own.w);
+  kernel_.setArgs(in.buffer(), in.shape().h, in.shape().w, residual, out.buffer(),
+                  epi.channel_offset, own.h, own.w, own.c, scale_y, scale_x);
+  const std::size_t tiles = static_cast<std::size_t>(ceilDiv(own.w, kTileWidth));
+  rt_.launch(kernel_,
+             runtime::Range(tiles, static_cast<std::size_t>(own.h),
+                            static_cast<std::size_t>(ceilDiv(own.c, config_.cb))),
+             localSize3d(tiles, static_cast<std::size_t>(own.h)), label);
+}
+
+}  // namespace banet::ops

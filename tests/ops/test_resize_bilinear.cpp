@@ -1,0 +1,169 @@
+// Tests of ops::ResizeBilinear (cl_kernels/resize_bilinear.cl) against the tent-filter
+// reference in tests/reference/ref_resize_bilinear.cpp and against values PyTorch prints.
+#include "host/ops/resize_bilinear.h"
+
+#include <gtest/gtest.h>
+
+#include "host/runtime/cl_error.h"
+#include "tests/reference/ref_resize_bilinear.h"
+#include "tests/support/test_support.h"
+
+namespace banet::test {
+namespace {
+
+struct ResizeCase {
+  const char* name;
+  int c, h, w, out_h, out_w;
+  bool residual;
+  int channel_offset;  // where the op writes in a wider output
+  int out_channels;    // channels of that output (>= offset + c)
+};
+
+// ×2 and ×4 (the attention's F8, F16 → 1/4), non-integer factors, downscaling, mixed axes,
+// identity, a 1×1 input, channel counts off the block, odd output widths off the tile (TW 4),
+// and the attention's cat(conv0, up(conv1), up(conv2)) at an unaligned offset.
+const ResizeCase kCases[] = {
+    {"up2", 5, 3, 5, 6, 10, false, 0, 5},
+    {"up4", 16, 3, 4, 12, 16, false, 0, 16},
+    {"up_fractional", 3, 5, 7, 9, 11, false, 0, 3},
+    {"down", 9, 11, 13, 4, 5, false, 0, 9},
+    {"down_y_up_x", 1, 6, 3, 3, 8, false, 0, 1},
+    {"identity", 4, 4, 5, 4, 5, false, 0, 4},
+    {"one_pixel", 2, 1, 1, 3, 2, false, 0, 2},
+    {"up4_concat_offset", 6, 3, 3, 12, 12, false, 5, 20},
+    {"up2_residual", 8, 4, 4, 8, 8, true, 0, 8},
+};
+
+void PrintTo(const ResizeCase& c, std::ostream* os) {
+  *os << c.name;
+}
+
+// Padding lanes (channels >= C of the last block) must stay zero; download() drops them, so
+// read the raw storage.
+::testing::AssertionResult paddingLanesStayZero(runtime::Runtime& rt, const DeviceTensor& t) {
+  std::vector<unsigned char> bytes(t.buffer().bytes());
+  rt.read(t.buffer(), bytes.data(), bytes.size());
+  const auto raw = fromStorage(bytes, t.config().storage);
+  const int cb = t.config().cb;
+  const std::size_t pixels = static_cast<std::size_t>(t.shape().h) * t.shape().w;
+  const std::size_t last = static_cast<std::size_t>(t.blocks() - 1) * pixels * cb;
+  for (std::size_t p = 0; p < pixels; ++p)
+    for (int l = t.shape().c - (t.blocks() - 1) * cb; l < cb; ++l)
+      if (raw[last + p * cb + l] != 0.0f)
+        return ::testing::AssertionFailure()
+               << "padding lane " << l << " of pixel " << p << " holds " << raw[last + p * cb + l];
+  return ::testing::AssertionSuccess();
+}
+
+class ResizeBilinearTest : public ::testing::TestWithParam<std::tuple<KernelConfig, ResizeCase>> {};
+
+TEST_P(ResizeBilinearTest, MatchesTentReference) {
+  const auto& [config, c] = GetParam();
+  auto& rt = testRuntime();
+  const Shape in_shape{c.c, c.h, c.w};
+  const auto in = roundToStorage(randomValues(in_shape.elements(), 21), config.storage);
+  ops::ResizeBilinear resize(rt, {c.out_h, c.out_w}, config);
+  const Shape own = resize.outputShape(in_shape);
+  const auto res = c.residual ? roundToStorage(randomValues(own.elements(), 22), config.storage)
+                              : std::vector<float>{};
+
+  // Pre-fill the wide output so a write outside the op's channels would show.
+  const Shape out_shape{c.out_channels, own.h, own.w};
+  const auto prefill = roundToStorage(randomValues(out_shape.elements(), 23), config.storage);
+  DeviceTensor din = makeTensor(rt, in_shape, config, in);
+  DeviceTensor dout = makeTensor(rt, out_shape, config, prefill);
+  DeviceTensor dres;
+  if (c.residual) dres = makeTensor(rt, own, config, res);
+  resize.enqueue(din, dout, {c.residual ? &dres : nullptr, c.channel_offset});
+  const auto got = download(rt, dout);
+  EXPECT_TRUE(paddingLanesStayZero(rt, dout));
+
+  auto expected = prefill;
+  const auto ref = ref::resizeBilinear(in, in_shape, c.out_h, c.out_w, res);
+  std::copy(ref.begin(), ref.end(),
+            expected.begin() + static_cast<std::ptrdiff_t>(c.channel_offset) * own.h * own.w);
+  // A convex blend of 4 values in [-1, 1]: fp32 arithmetic errs by a few 2^-24. The kernel's
+  // float scale and src (|src| < 16 here) are off by ~ulp(16) = 2^-19 ≈ 2e-6, which moves λ
+  // by that much and the result by at most twice it; 2e-5 covers both with margin while a
+  // wrong neighbour or λ errs by ~0.1.
+  EXPECT_TRUE(allClose(got, expected, out_shape, storageTolerance(config, {2e-5, 1e-5})));
+}
+
+std::string caseName(const ::testing::TestParamInfo<ResizeBilinearTest::ParamType>& info) {
+  return std::string(std::get<1>(info.param).name) + "_" + std::get<0>(info.param).name();
+}
+
+INSTANTIATE_TEST_SUITE_P(Ops, ResizeBilinearTest,
+                         ::testing::Combine(::testing::ValuesIn(allConfigs()),
+                                            ::testing::ValuesIn(kCases)),
+                         caseName);
+
+// Values printed by PyTorch's F.interpolate(mode='bilinear', align_corners=False).
+class ResizeBilinearPyTorch : public ::testing::TestWithParam<KernelConfig> {};
+
+std::vector<float> resizeOnDevice(const KernelConfig& config, const std::vector<float>& in,
+                                  const Shape& in_shape, int out_h, int out_w) {
+  auto& rt = testRuntime();
+  ops::ResizeBilinear resize(rt, {out_h, out_w}, config);
+  DeviceTensor din = makeTensor(rt, in_shape, config, in);
+  DeviceTensor dout(rt, resize.outputShape(in_shape), config);
+  resize.enqueue(din, dout);
+  return download(rt, dout);
+}
+
+// Every value here and every λ involved is a multiple of 1/4, exact in fp32 and fp16, so
+// the kernel must reproduce them to rounding of the final blend only.
+constexpr Tolerance kExact{1e-6, 0};
+
+TEST_P(ResizeBilinearPyTorch, Upsamples2x2To4x4) {
+  // F.interpolate(torch.tensor([[[[1., 2.], [3., 4.]]]]), size=(4, 4), mode='bilinear')
+  const std::vector<float> expected = {1.0f, 1.25f, 1.75f, 2.0f,  //
+                                       1.5f, 1.75f, 2.25f, 2.5f,  //
+                                       2.5f, 2.75f, 3.25f, 3.5f,  //
+                                       3.0f, 3.25f, 3.75f, 4.0f};
+  const auto got = resizeOnDevice(GetParam(), {1, 2, 3, 4}, {1, 2, 2}, 4, 4);
+  EXPECT_TRUE(allClose(got, expected, {1, 4, 4}, kExact));
+}
+
+TEST_P(ResizeBilinearPyTorch, Downsamples4x4To2x2) {
+  // F.interpolate(torch.arange(16.).view(1, 1, 4, 4), size=(2, 2), mode='bilinear'): each
+  // output is the mean of a 2×2 quad (src = 0.5 and 2.5), no antialiasing.
+  std::vector<float> in(16);
+  for (int i = 0; i < 16; ++i) in[i] = static_cast<float>(i);
+  const auto got = resizeOnDevice(GetParam(), in, {1, 4, 4}, 2, 2);
+  EXPECT_TRUE(allClose(got, {2.5f, 4.5f, 10.5f, 12.5f}, {1, 2, 2}, kExact));
+}
+
+INSTANTIATE_TEST_SUITE_P(Ops, ResizeBilinearPyTorch, ::testing::ValuesIn(allConfigs()), configName);
+
+TEST(ResizeBilinearErrors, RejectsBadDescriptionsAndArguments) {
+  auto& rt = testRuntime();
+  const KernelConfig config = rt.defaultConfig();
+  EXPECT_THROW(ops::ResizeBilinear(rt, {0, 4}, config), InvalidArgument);
+  EXPECT_THROW(ops::ResizeBilinear(rt, {4, -1}, config), InvalidArgument);
+
+  ops::ResizeBilinear resize(rt, {6, 10}, config);
+  DeviceTensor in(rt, {5, 3, 5}, config);
+  DeviceTensor out(rt, {5, 6, 10}, config);
+  DeviceTensor wrong_size(rt, {5, 6, 9}, config);
+  DeviceTensor unallocated;
+  EXPECT_THROW(resize.enqueue(in, wrong_size), InvalidArgument);
+  EXPECT_THROW(resize.enqueue(in, out, {nullptr, 1}), InvalidArgument);  // 1 + 5 > 5 channels
+  EXPECT_THROW(resize.enqueue(unallocated, out), InvalidArgument);
+  EXPECT_THROW(resize.enqueue(in, unallocated), InvalidArgument);
+  DeviceTensor bad_res(rt, {4, 6, 10}, config);
+  EXPECT_THROW(resize.enqueue(in, out, {&bad_res, 0}), InvalidArgument);
+  ops::ResizeBilinear same_size(rt, {3, 5}, config);
+  EXPECT_THROW(same_size.enqueue(in, in), InvalidArgument);  // in-place would read its output
+  KernelConfig other = config;
+  other.cb = config.cb == 4 ? 8 : 4;
+  DeviceTensor other_layout(rt, {5, 3, 5}, other);
+  EXPECT_THROW(resize.enqueue(other_layout, out), InvalidArgument);
+  DeviceTensor other_out(rt, {5, 6, 10}, other);
+  EXPECT_THROW(resize.enqueue(in, other_out), InvalidArgument);
+  resize.enqueue(in, out);  // and the valid call still works
+  rt.finish();
+}
+
+}  // namespace
+}  // namespace banet::test
