@@ -63,8 +63,10 @@ std::vector<float> padChannels(const std::vector<float>& v, int channels, int cb
   return out;
 }
 
-runtime::Range localSize3d(std::size_t x, std::size_t y) {
-  return runtime::Range(std::min<std::size_t>(x, 4), std::min<std::size_t>(y, 4), 1);
+runtime::Range localSize3d(std::size_t /*x*/, std::size_t /*y*/) {
+  // Fixed, not fitted to the shape: PoCL compiles a kernel again for every new local
+  // size, and the idle work-items of a partial group return at once.
+  return runtime::Range(4, 4, 1);
 }
 
 }  // namespace banet::ops
