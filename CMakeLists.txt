@@ -37,6 +37,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CL_TARGET_OPENCL_VERSION 120)
 find_package(OpenCL REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.2 REQUIRED)
 
 set(BANET_WARNINGS -Wall -Wextra -Werror)
 
@@ -63,7 +64,7 @@ target_include_directories(banet
   PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_definitions(banet PUBLIC CL_TARGET_OPENCL_VERSION=120
                                         BANET_VERSION_STRING="${PROJECT_VERSION}")
-target_link_libraries(banet PUBLIC OpenCL::OpenCL)
+target_link_libraries(banet PUBLIC OpenCL::OpenCL PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(banet PRIVATE ${BANET_WARNINGS})
 
 # Internal (C++) interface for tools, tests and benches inside this tree.

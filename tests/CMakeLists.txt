@@ -10,9 +10,12 @@ target_compile_options(banet_test_support PRIVATE ${BANET_WARNINGS})
 
 # One executable for all the unit tests; every TEST is its own CTest case.
 file(GLOB BANET_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/test_*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/ops/test_*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/ops/test_*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/model/test_*.cpp)
 add_executable(banet_tests ${BANET_TEST_SOURCES})
-target_link_libraries(banet_tests PRIVATE banet_test_support GTest::gtest_main)
+target_link_libraries(banet_tests PRIVATE banet_test_support GTest::gtest_main
+                                          nlohmann_json::nlohmann_json)
+target_compile_definitions(banet_tests PRIVATE
+                           BANET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_compile_options(banet_tests PRIVATE ${BANET_WARNINGS})
 
 # PoCL's kernel cache lives in the build tree, so tests never write to $HOME.
