@@ -1,0 +1,79 @@
+#include "host/ops/pointwise_conv.h"
+
+namespace banet::ops {
+namespace {
+constexpr std::size_t kLocalTiles = 16;  // work-items per work-group along the pixels
+}
+
+PointwiseTile defaultPointwiseTile(int cb) {
+  // Measured with bench_pointwise on a 2-core AVX2 CPU (PoCL). cb 4/8: 4 pixels x 2 blocks,
+  // 8 accumulators + 2 weights + 1 broadcast of 16 ymm registers; 2x4 is as fast but wastes
+  // more blocks when cout/cb is not a multiple of 4. cb 16: a float16 takes two registers,
+  // so 4 x 1 (2x2 and 6x1 measure the same).
+  if (cb >= 16) return {4, 1};
+  return {4, 2};
+}
+
+std::vector<float> packPointwiseWeight(const std::vector<float>& w, int cout, int cin, int cb,
+                                       int ob) {
+  const int cin_pad = ceilDiv(cin, cb) * cb;
+  const int groups = ceilDiv(ceilDiv(cout, cb), ob);
+  std::vector<float> out(static_cast<std::size_t>(groups) * cin_pad * ob * cb, 0.0f);
+  for (int oc = 0; oc < cout; ++oc) {
+    const int block = oc / cb;
+    for (int ic = 0; ic < cin; ++ic) {
+      const std::size_t dst =
+          ((static_cast<std::size_t>(block / ob) * cin_pad + ic) * ob + block % ob) * cb + oc % cb;
+      out[dst] = w[static_cast<std::size_t>(oc) * cin + ic];
+    }
+  }
+  return out;
+}
+
+PointwiseConv::PointwiseConv(runtime::Runtime& rt, const PointwiseConvDesc& desc,
+                             const std::vector<float>& weight, const std::vector<float>& bias,
+                             const KernelConfig& config, PointwiseTile tile)
+    : rt_(rt), desc_(desc), config_(config), tile_(tile) {
+  const std::string op = "pointwise_conv";
+  require(desc.cin > 0 && desc.cout > 0, op, "channel counts must be positive");
+  if (tile_.width == 0 && tile_.out_blocks == 0) tile_ = defaultPointwiseTile(config.cb);
+  require(tile_.width >= 1 && tile_.width <= 16 && tile_.out_blocks >= 1 && tile_.out_blocks <= 4,
+          op,
+          "tile must be 1..16 pixels x 1..4 blocks, got " + std::to_string(tile_.width) + "x" +
+              std::to_string(tile_.out_blocks));
+  const std::size_t expected = static_cast<std::size_t>(desc.cout) * desc.cin;
+  require(weight.size() == expected, op,
+          "weight has " + std::to_string(weight.size()) + " values, expected " +
+              std::to_string(expected) + " (cout x cin x 1 x 1)");
+  require(
+      bias.empty() || bias.size() == static_cast<std::size_t>(desc.cout), op,
+      "bias has " + std::to_string(bias.size()) + " values, expected " + std::to_string(desc.cout));
+  kernel_ = rt.kernel(
+      "pointwise_conv", "pointwise_conv", config,
+      "-DTW=" + std::to_string(tile_.width) + " -DOB=" + std::to_string(tile_.out_blocks));
+  weight_ = uploadValues(
+      rt, packPointwiseWeight(weight, desc.cout, desc.cin, config.cb, tile_.out_blocks), config);
+  if (!bias.empty()) bias_ = uploadValues(rt, padChannels(bias, desc.cout, config.cb), config);
+}
+
+void PointwiseConv::enqueue(const DeviceTensor& in, DeviceTensor& out, const Epilogue& epi,
+                            const std::string& label) const {
+  const std::string op = "pointwise_conv";
+  require(static_cast<bool>(in), op, "input tensor is not allocated");
+  requireTensor(in, op, "input", {desc_.cin, in.shape().h, in.shape().w}, config_);
+  const Shape own = outputShape(in.shape());
+  requireOutput(out, epi, own, op, config_, {&in, epi.residual});
+  static const runtime::Buffer kNone;
+  const runtime::Buffer& residual = epi.residual ? epi.residual->buffer() : kNone;
+  const int hw = own.h * own.w;
+  kernel_.setArgs(in.buffer(), in.shape().c, hw, weight_, bias_, residual, out.buffer(),
+                  epi.channel_offset, desc_.cout, static_cast<int>(desc_.act));
+  const std::size_t tiles = static_cast<std::size_t>(ceilDiv(hw, tile_.width));
+  const std::size_t groups =
+      static_cast<std::size_t>(ceilDiv(ceilDiv(desc_.cout, config_.cb), tile_.out_blocks));
+  // Work-items of a work-group share their weights (kept in cache) and walk neighbouring
+  // pixels. A fixed local size: PoCL compiles once per (kernel, local size), not per shape.
+  rt_.launch(kernel_, runtime::Range(tiles, groups), runtime::Range(kLocalTiles, 1), label);
+}
+
+}  // namespace banet::ops
