@@ -1,0 +1,32 @@
+#include "host/ops/context_upsample.h"
+
+namespace banet::ops {
+
+ContextUpsample::ContextUpsample(runtime::Runtime& rt, const KernelConfig& config)
+    : rt_(rt), config_(config) {
+  kernel_ = rt.kernel("context_upsample", "context_upsample", config);
+}
+
+Shape ContextUpsample::outputShape(const Shape& disparity) const {
+  return {1, kFactor * disparity.h, kFactor * disparity.w};
+}
+
+void ContextUpsample::enqueue(const DeviceTensor& disparity, const DeviceTensor& logits,
+                              DeviceTensor& out, const std::string& label) const {
+  const std::string op = "context_upsample";
+  require(static_cast<bool>(disparity), op, "disparity tensor is not allocated");
+  const Shape coarse{1, disparity.shape().h, disparity.shape().w};
+  requireTensor(disparity, op, "disparity", coarse, config_);
+  const Shape own = outputShape(coarse);
+  requireTensor(logits, op, "weight logits", {kTaps, own.h, own.w}, config_);
+  requireOutput(out, {}, own, op, config_, {&disparity, &logits});
+  require(out.shape() == own, op,
+          "output has shape " + out.shape().str() + ", expected " + own.str());
+  kernel_.setArgs(disparity.buffer(), coarse.h, coarse.w, logits.buffer(), out.buffer());
+  // One work-item per coarse pixel (its 4×4 full-resolution pixels).
+  const auto columns = static_cast<std::size_t>(coarse.w);
+  const auto rows = static_cast<std::size_t>(coarse.h);
+  rt_.launch(kernel_, runtime::Range(columns, rows, 1), localSize3d(columns, rows), label);
+}
+
+}  // namespace banet::ops

@@ -1,0 +1,48 @@
+#include "host/ops/disparity_regression.h"
+
+namespace banet::ops {
+namespace {
+constexpr int kTileWidth = 4;  // TW in cl_kernels/disparity_regression.cl
+}
+
+DisparityRegression::DisparityRegression(runtime::Runtime& rt, const DisparityRegressionDesc& desc,
+                                         const KernelConfig& config)
+    : rt_(rt), desc_(desc), config_(config) {
+  require(desc.disparities > 0, "disparity_regression", "disparity count must be positive");
+  // D is a build option: the kernel keeps a pixel's D costs in registers.
+  kernel_ = rt.kernel(
+      "disparity_regression", "disparity_regression", config,
+      "-DTW=" + std::to_string(kTileWidth) + " -DDISPARITIES=" + std::to_string(desc.disparities));
+}
+
+Shape DisparityRegression::outputShape(const Shape& in) const {
+  return {1, in.h, in.w};
+}
+
+void DisparityRegression::enqueue(const DeviceTensor& agg0, const DeviceTensor& agg1,
+                                  const DeviceTensor& attention, DeviceTensor& disparity,
+                                  DeviceTensor* confidence, const std::string& label) const {
+  const std::string op = "disparity_regression";
+  require(static_cast<bool>(agg0), op, "agg0 tensor is not allocated");
+  const Shape in{desc_.disparities, agg0.shape().h, agg0.shape().w};
+  requireTensor(agg0, op, "agg0", in, config_);
+  requireTensor(agg1, op, "agg1", in, config_);
+  const Shape own = outputShape(in);
+  requireTensor(attention, op, "attention", own, config_);
+  requireOutput(disparity, {}, own, op, config_, {&agg0, &agg1, &attention});
+  require(disparity.shape() == own, op,
+          "disparity output has shape " + disparity.shape().str() + ", expected " + own.str());
+  static const runtime::Buffer kNone;
+  if (confidence != nullptr) {
+    requireOutput(*confidence, {}, own, op, config_, {&agg0, &agg1, &attention, &disparity});
+    require(confidence->shape() == own, op,
+            "confidence output has shape " + confidence->shape().str() + ", expected " + own.str());
+  }
+  kernel_.setArgs(agg0.buffer(), agg1.buffer(), attention.buffer(), own.h, own.w,
+                  disparity.buffer(), confidence != nullptr ? confidence->buffer() : kNone);
+  const std::size_t tiles = static_cast<std::size_t>(ceilDiv(own.w, kTileWidth));
+  rt_.launch(kernel_, runtime::Range(tiles, static_cast<std::size_t>(own.h), 1),
+             localSize3d(tiles, static_cast<std::size_t>(own.h)), label);
+}
+
+}  // namespace banet::ops
