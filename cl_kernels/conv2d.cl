@@ -24,30 +24,44 @@ __kernel void conv2d(__global const FLT* in, int in_c, int in_h, int in_w,
   const int pad = ksize / 2;
   const int in_blocks = (in_c + CB - 1) / CB;
   const int cin_pad = in_blocks * CB;
+  const size_t block_step = (size_t)in_h * in_w * CB;
+  // Unrolled loops over private arrays keep them in registers (PoCL leaves a rolled loop's
+  // array on the stack).
   ACCV acc[TW];
+#pragma unroll
   for (int p = 0; p < TW; ++p) acc[p] = (ACCV)(0);
 
   for (int ky = 0; ky < ksize; ++ky) {
     const int iy = oy * stride - pad + ky;
     if (iy < 0 || iy >= in_h) continue;
     for (int kx = 0; kx < ksize; ++kx) {
-      const size_t wbase = ((size_t)(ob * ksize + ky) * ksize + kx) * cin_pad;
-      for (int ib = 0; ib < in_blocks; ++ib) {
-        const size_t row = blockIndex(ib, iy, 0, in_h, in_w) * CB;
-        const int lanes = min(CB, in_c - ib * CB);
-        for (int l = 0; l < lanes; ++l) {
-          const ACCV wv = LOADV(weight, wbase + ib * CB + l);
-          for (int p = 0; p < TW; ++p) {
-            const int ix = (x0 + p) * stride - pad + kx;
-            const ACC v = (ix >= 0 && ix < in_w) ? LOAD(in, row + (size_t)ix * CB + l) : 0;
-            acc[p] = fma((ACCV)(v), wv, acc[p]);
-          }
+      // Per pixel: a clamped source pointer and a 0/1 factor for the zero padding, so the
+      // reduction below has no branch.
+      const __global FLT* src[TW];
+      ACC inside[TW];
+#pragma unroll
+      for (int p = 0; p < TW; ++p) {
+        const int ix = (x0 + p) * stride - pad + kx;
+        inside[p] = (ix >= 0 && ix < in_w) ? 1 : 0;
+        src[p] = in + blockIndex(0, iy, clamp(ix, 0, in_w - 1), in_h, in_w) * CB;
+      }
+      const __global FLT* w = weight + ((size_t)(ob * ksize + ky) * ksize + kx) * cin_pad * CB;
+      for (int ib = 0; ib < in_blocks; ++ib, w += CB * CB) {
+#pragma unroll
+        for (int l = 0; l < CB; ++l) {  // all lanes: padding lanes of input and weight are zero
+          const ACCV wv = LOADV(w, l);
+#pragma unroll
+          for (int p = 0; p < TW; ++p)
+            acc[p] = fma((ACCV)(LOAD(src[p], l) * inside[p]), wv, acc[p]);
         }
+#pragma unroll
+        for (int p = 0; p < TW; ++p) src[p] += block_step;
       }
     }
   }
 
   const ACCV b = bias ? LOADV(bias, ob) : (ACCV)(0);
+#pragma unroll
   for (int p = 0; p < TW; ++p) {
     const int ox = x0 + p;
     if (ox >= out_w) break;
