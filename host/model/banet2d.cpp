@@ -1,0 +1,190 @@
+#include "host/model/banet2d.h"
+
+#include <map>
+
+#include "host/model/layer_ops.h"
+#include "host/model/weight_store.h"
+#include "host/ops/crop_output.h"
+
+namespace banet::model {
+namespace {
+
+// D is baked into the weights: cost_stem reads D planes, each conv_final writes D.
+void requireDisparities(const WeightStore& store, const std::map<std::string, std::string>& meta) {
+  const int want = Banet2d::kDisparities;
+  const std::string need = "; this BANet-2D needs D = " + std::to_string(want) + " (max_disp " +
+                           std::to_string(Banet2d::kMaxDisparity) + ")";
+  const struct {
+    const char* key;
+    std::size_t dim;
+  } carriers[] = {{"cost_stem.conv.weight", 1},
+                  {"cost_agg0.conv_final.weight", 0},
+                  {"cost_agg1.conv_final.weight", 0}};
+  for (const auto& c : carriers) {
+    if (!store.contains(c.key)) continue;  // reported with the other missing keys
+    const TensorShape& s = store.shape(c.key);
+    if (s.size() == 4 && s[c.dim] != want)
+      throw ModelFormatError("checkpoint is for D = " + std::to_string(s[c.dim]) +
+                             " disparity planes (max_disp " + std::to_string(4 * s[c.dim]) +
+                             "): " + c.key + " has shape " + shapeString(s) + need);
+  }
+  const auto it = meta.find("max_disp");
+  if (it != meta.end() && it->second != std::to_string(Banet2d::kMaxDisparity))
+    throw ModelFormatError("checkpoint metadata says max_disp = " + it->second + need);
+}
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw InvalidArgument("Banet2d: " + what);
+}
+
+}  // namespace
+
+struct Banet2d::Impl {
+  struct Bound {
+    const LayerSpec* spec;
+    std::vector<int> inputs, outputs;
+    int residual = -1;
+    std::shared_ptr<LayerOp> op;
+  };
+
+  Impl(runtime::Runtime& runtime, const KernelConfig& cfg)
+      : rt(runtime),
+        config(cfg),
+        graph(buildBanet2dGraph(kDisparities)),
+        left_input(runtime, cfg),
+        right_input(runtime, cfg),
+        crop(runtime, cfg) {
+    for (std::size_t i = 0; i < graph.tensors.size(); ++i)
+      index[graph.tensors[i].name] = static_cast<int>(i);
+  }
+
+  int tensorIndex(const std::string& name) const {
+    const auto it = index.find(name);
+    require(it != index.end(), "no tensor named '" + name + "'");
+    return it->second;
+  }
+
+  void bind(const WeightStore& store) {
+    // Left and right feature nets read the same keys: they share one op.
+    std::map<std::string, std::shared_ptr<LayerOp>> by_weight;
+    for (const LayerSpec& l : graph.layers) {
+      Bound b{&l, {}, {}, -1, nullptr};
+      for (const auto& in : l.inputs) b.inputs.push_back(tensorIndex(in));
+      for (const auto& out : l.outputs) b.outputs.push_back(tensorIndex(out));
+      if (!l.residual.empty()) b.residual = tensorIndex(l.residual);
+      std::shared_ptr<LayerOp>& shared = by_weight[l.weight];
+      if (l.weight.empty() || !shared) {
+        b.op = makeLayerOp(rt, l, store, config);
+        if (!l.weight.empty()) shared = b.op;
+      } else {
+        b.op = shared;
+      }
+      layers.push_back(std::move(b));
+    }
+  }
+
+  void allocate(int padded_h, int padded_w) {
+    tensors.clear();
+    bytes = 0;
+    for (const TensorSpec& t : graph.tensors) {
+      tensors.emplace_back(rt, Shape{t.channels, padded_h / t.scale, padded_w / t.scale}, config);
+      bytes += tensors.back().paddedElements() * config.storageBytes();
+    }
+  }
+
+  void run() {
+    std::vector<const DeviceTensor*> in;
+    std::vector<DeviceTensor*> out;
+    for (const Bound& b : layers) {
+      in.clear();
+      out.clear();
+      for (int i : b.inputs) in.push_back(&tensors[i]);
+      for (int i : b.outputs) out.push_back(&tensors[i]);
+      b.op->enqueue(in, out, b.residual >= 0 ? &tensors[b.residual] : nullptr, b.spec->out_offset,
+                    b.spec->name);
+    }
+  }
+
+  runtime::Runtime& rt;
+  KernelConfig config;
+  Graph graph;
+  std::map<std::string, int> index;
+  std::vector<Bound> layers;
+  std::vector<DeviceTensor> tensors;
+  std::uint64_t bytes = 0;
+  int width = 0, height = 0;                // of the last input
+  ops::ImageInput left_input, right_input;  // one staging buffer each
+  ops::CropOutput crop;
+};
+
+Banet2d::Banet2d(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Banet2d::Banet2d(Banet2d&&) noexcept = default;
+Banet2d& Banet2d::operator=(Banet2d&&) noexcept = default;
+Banet2d::~Banet2d() = default;
+
+Banet2d Banet2d::load(runtime::Runtime& rt, const std::string& path, const KernelConfig& config) {
+  return load(rt, SafeTensors::fromFile(path), config);
+}
+
+Banet2d Banet2d::load(runtime::Runtime& rt, const SafeTensors& weights,
+                      const KernelConfig& config) {
+  const WeightStore store(weights);
+  requireDisparities(store, weights.metadata());
+  auto impl = std::make_unique<Impl>(rt, config);
+  std::map<std::string, TensorShape> expected;
+  for (const LayerSpec& l : impl->graph.layers) expectedWeights(l, expected);
+  store.requireExactly(expected);
+  impl->bind(store);
+  return Banet2d(std::move(impl));
+}
+
+void Banet2d::compute(const ops::HostImage& left, const ops::HostImage& right, float* disparity,
+                      std::ptrdiff_t stride_bytes) {
+  require(left.width > 0 && left.height > 0, "image size " + std::to_string(left.width) + "x" +
+                                                 std::to_string(left.height) + " is not positive");
+  require(left.width == right.width && left.height == right.height,
+          "left image is " + std::to_string(left.width) + "x" + std::to_string(left.height) +
+              ", right image is " + std::to_string(right.width) + "x" +
+              std::to_string(right.height) + "; they must match");
+  require(disparity != nullptr, "disparity output is null");
+  require(stride_bytes >= static_cast<std::ptrdiff_t>(left.width * sizeof(float)),
+          "disparity stride " + std::to_string(stride_bytes) + " is less than a row of " +
+              std::to_string(left.width) + " floats");
+  Impl& m = *impl_;
+  const ops::ImagePadding pad = ops::imagePadding(left.width, left.height);
+  const int ph = pad.paddedHeight(left.height), pw = pad.paddedWidth(left.width);
+  if (m.tensors.empty() || m.tensors.front().shape().h != ph || m.tensors.front().shape().w != pw)
+    m.allocate(ph, pw);
+  m.width = left.width;
+  m.height = left.height;
+  m.left_input.enqueue(left, m.tensors[m.tensorIndex(m.graph.left_input)], "left_input");
+  m.right_input.enqueue(right, m.tensors[m.tensorIndex(m.graph.right_input)], "right_input");
+  m.run();
+  m.crop.enqueue(m.tensors[m.tensorIndex(m.graph.output)], left.width, left.height, 0,
+                 "crop_output");
+  m.crop.read(disparity, stride_bytes);  // the one wait of the pass
+}
+
+const Graph& Banet2d::graph() const {
+  return impl_->graph;
+}
+
+const KernelConfig& Banet2d::config() const {
+  return impl_->config;
+}
+
+std::vector<float> Banet2d::intermediate(const std::string& name) const {
+  require(!impl_->tensors.empty(), "no intermediates before the first compute()");
+  return download(impl_->rt, impl_->tensors[impl_->tensorIndex(name)]);
+}
+
+Shape Banet2d::intermediateShape(const std::string& name) const {
+  require(!impl_->tensors.empty(), "no intermediates before the first compute()");
+  return impl_->tensors[impl_->tensorIndex(name)].shape();
+}
+
+std::uint64_t Banet2d::tensorBytes() const {
+  return impl_->bytes;
+}
+
+}  // namespace banet::model

@@ -1,0 +1,59 @@
+// BANet-2D inference on one OpenCL device: loads an authors' checkpoint (converted to
+// safetensors by tools/convert_checkpoint.py), runs the layer list of host/model/
+// banet2d_graph.h, pads and crops as the authors' evaluation. The C API wraps this class.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "host/model/banet2d_graph.h"
+#include "host/model/safetensors.h"
+#include "host/ops/image_input.h"
+#include "host/runtime/runtime.h"
+#include "host/tensor/tensor.h"
+
+namespace banet::model {
+
+class Banet2d {
+ public:
+  static constexpr int kMaxDisparity = 192;               // the authors' max_disp
+  static constexpr int kDisparities = kMaxDisparity / 4;  // D planes at 1/4 resolution
+
+  // Reads the weights, checks every key and shape (ModelFormatError lists what is wrong),
+  // folds the BatchNorms and uploads the weights in `config`'s storage precision. The
+  // Runtime must outlive the model. ModelFileError when the file cannot be read.
+  static Banet2d load(runtime::Runtime& rt, const std::string& path, const KernelConfig& config);
+  static Banet2d load(runtime::Runtime& rt, const SafeTensors& weights, const KernelConfig& config);
+
+  Banet2d(Banet2d&&) noexcept;
+  Banet2d& operator=(Banet2d&&) noexcept;
+  ~Banet2d();
+
+  // Disparity of `left` in pixels: left.height rows of left.width floats written
+  // `stride_bytes` apart. Both images must have one size (any size; padded by edge
+  // replication to a multiple of 32, centred, and cropped back). The device tensors are
+  // allocated on the first call and again only when the size changes; the whole pass is
+  // enqueued and waited for once. Throws InvalidArgument for bad arguments.
+  void compute(const ops::HostImage& left, const ops::HostImage& right, float* disparity,
+               std::ptrdiff_t stride_bytes);
+
+  const Graph& graph() const;
+  const KernelConfig& config() const;
+  // A tensor of the last compute() in NCHW order (names: graph().tensors, e.g. "f4_left",
+  // "corr", "d0", "disp_padded"); waits for the device. Throws InvalidArgument for an
+  // unknown name or before the first compute().
+  std::vector<float> intermediate(const std::string& name) const;
+  Shape intermediateShape(const std::string& name) const;
+  // Device bytes of all tensors at the current input size (0 before the first compute()).
+  std::uint64_t tensorBytes() const;
+
+ private:
+  struct Impl;
+  explicit Banet2d(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace banet::model

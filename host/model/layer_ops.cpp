@@ -1,0 +1,211 @@
+#include "host/model/layer_ops.h"
+
+#include <optional>
+#include <stdexcept>
+
+#include "host/ops/bilateral_split.h"
+#include "host/ops/context_upsample.h"
+#include "host/ops/conv2d.h"
+#include "host/ops/conv_transpose2d.h"
+#include "host/ops/correlation_volume.h"
+#include "host/ops/depthwise_conv.h"
+#include "host/ops/disparity_regression.h"
+#include "host/ops/elementwise.h"
+#include "host/ops/pointwise_conv.h"
+#include "host/ops/resize_bilinear.h"
+
+namespace banet::model {
+namespace {
+
+TensorShape weightShape(const LayerSpec& l) {
+  switch (l.kind) {
+    case LayerKind::kConv:
+    case LayerKind::kPointwise:
+      return {l.cout, l.cin, l.ksize, l.ksize};
+    case LayerKind::kDepthwise:
+      return {l.cout, 1, 3, 3};
+    case LayerKind::kDeconv:
+      return {l.cin, l.cout, l.ksize, l.ksize};
+    case LayerKind::kCorrelation:
+      return {1, l.cin, 1, 1};
+    default:
+      throw std::logic_error(std::string("a ") + layerKindName(l.kind) + " layer has no weight");
+  }
+}
+
+const char* const kBatchNormParts[] = {".weight", ".bias", ".running_mean", ".running_var"};
+
+// Weight and bias of a conv-like layer with its BatchNorm folded in.
+struct Folded {
+  std::vector<float> weight, bias;
+};
+
+Folded readFolded(const LayerSpec& l, const WeightStore& store) {
+  const TensorShape shape = weightShape(l);
+  Folded f{store.values(l.weight, shape), {}};
+  if (!l.bias.empty()) f.bias = store.values(l.bias, {l.cout});
+  if (!l.bn.empty()) {
+    const int axis = l.kind == LayerKind::kDeconv ? 1 : 0;
+    foldBatchNorm(f.weight, shape, axis, f.bias, readBatchNorm(store, l.bn, l.cout), l.bn);
+  }
+  return f;
+}
+
+// Conv-like ops share enqueue(in, out, Epilogue, label).
+template <typename Op>
+class EpilogueLayer : public LayerOp {
+ public:
+  template <typename... Args>
+  explicit EpilogueLayer(Args&&... args) : op_(std::forward<Args>(args)...) {}
+  void enqueue(const std::vector<const DeviceTensor*>& in, const std::vector<DeviceTensor*>& out,
+               const DeviceTensor* residual, int out_offset, const std::string& label) override {
+    ops::Epilogue epi;
+    epi.residual = residual;
+    epi.channel_offset = out_offset;
+    op_.enqueue(*in[0], *out[0], epi, label);
+  }
+
+ private:
+  Op op_;
+};
+
+// ResizeBilinear is built for one output size: rebuilt when the input size changes.
+class ResizeLayer : public LayerOp {
+ public:
+  ResizeLayer(runtime::Runtime& rt, const KernelConfig& config) : rt_(rt), config_(config) {}
+  void enqueue(const std::vector<const DeviceTensor*>& in, const std::vector<DeviceTensor*>& out,
+               const DeviceTensor*, int out_offset, const std::string& label) override {
+    const Shape& s = out[0]->shape();
+    if (!op_ || op_->desc().out_h != s.h || op_->desc().out_w != s.w)
+      op_.emplace(rt_, ops::ResizeBilinearDesc{s.h, s.w}, config_);
+    ops::Epilogue epi;
+    epi.channel_offset = out_offset;
+    op_->enqueue(*in[0], *out[0], epi, label);
+  }
+
+ private:
+  runtime::Runtime& rt_;
+  KernelConfig config_;
+  std::optional<ops::ResizeBilinear> op_;
+};
+
+class CorrelationLayer : public LayerOp {
+ public:
+  template <typename... Args>
+  explicit CorrelationLayer(Args&&... args) : op_(std::forward<Args>(args)...) {}
+  void enqueue(const std::vector<const DeviceTensor*>& in, const std::vector<DeviceTensor*>& out,
+               const DeviceTensor*, int, const std::string& label) override {
+    op_.enqueue(*in[0], *in[1], *out[0], label);
+  }
+
+ private:
+  ops::CorrelationVolume op_;
+};
+
+class SplitLayer : public LayerOp {
+ public:
+  SplitLayer(runtime::Runtime& rt, int channels, const KernelConfig& config)
+      : op_(rt, {channels}, config) {}
+  void enqueue(const std::vector<const DeviceTensor*>& in, const std::vector<DeviceTensor*>& out,
+               const DeviceTensor*, int, const std::string& label) override {
+    op_.enqueue(*in[0], *in[1], *out[0], *out[1], label);
+  }
+
+ private:
+  ops::BilateralSplit op_;
+};
+
+class MultiplyLayer : public LayerOp {
+ public:
+  MultiplyLayer(runtime::Runtime& rt, const KernelConfig& config)
+      : op_(rt, {ops::ElementwiseKind::kMultiply, ops::Activation::kNone}, config) {}
+  void enqueue(const std::vector<const DeviceTensor*>& in, const std::vector<DeviceTensor*>& out,
+               const DeviceTensor*, int, const std::string& label) override {
+    op_.enqueue(*in[0], *in[1], *out[0], label);
+  }
+
+ private:
+  ops::Elementwise op_;
+};
+
+class RegressionLayer : public LayerOp {
+ public:
+  RegressionLayer(runtime::Runtime& rt, int disparities, const KernelConfig& config)
+      : op_(rt, {disparities}, config) {}
+  void enqueue(const std::vector<const DeviceTensor*>& in, const std::vector<DeviceTensor*>& out,
+               const DeviceTensor*, int, const std::string& label) override {
+    op_.enqueue(*in[0], *in[1], *in[2], *out[0], nullptr, label);
+  }
+
+ private:
+  ops::DisparityRegression op_;
+};
+
+class UpsampleLayer : public LayerOp {
+ public:
+  UpsampleLayer(runtime::Runtime& rt, const KernelConfig& config) : op_(rt, config) {}
+  void enqueue(const std::vector<const DeviceTensor*>& in, const std::vector<DeviceTensor*>& out,
+               const DeviceTensor*, int, const std::string& label) override {
+    op_.enqueue(*in[0], *in[1], *out[0], label);
+  }
+
+ private:
+  ops::ContextUpsample op_;
+};
+
+}  // namespace
+
+void expectedWeights(const LayerSpec& l, std::map<std::string, TensorShape>& shapes) {
+  auto add = [&](const std::string& key, const TensorShape& shape) {
+    const auto [it, inserted] = shapes.emplace(key, shape);
+    if (!inserted && it->second != shape)
+      throw std::logic_error("layers disagree on the shape of " + key);
+  };
+  if (l.weight.empty()) return;
+  add(l.weight, weightShape(l));
+  if (!l.bias.empty()) add(l.bias, {l.cout});
+  if (!l.bn.empty())
+    for (const char* part : kBatchNormParts) add(l.bn + part, {l.cout});
+}
+
+std::unique_ptr<LayerOp> makeLayerOp(runtime::Runtime& rt, const LayerSpec& l,
+                                     const WeightStore& store, const KernelConfig& config) {
+  switch (l.kind) {
+    case LayerKind::kConv: {
+      const Folded f = readFolded(l, store);
+      return std::make_unique<EpilogueLayer<ops::Conv2d>>(
+          rt, ops::Conv2dDesc{l.cin, l.cout, l.ksize, l.stride, l.act}, f.weight, f.bias, config);
+    }
+    case LayerKind::kPointwise: {
+      const Folded f = readFolded(l, store);
+      return std::make_unique<EpilogueLayer<ops::PointwiseConv>>(
+          rt, ops::PointwiseConvDesc{l.cin, l.cout, l.act}, f.weight, f.bias, config);
+    }
+    case LayerKind::kDepthwise: {
+      const Folded f = readFolded(l, store);
+      return std::make_unique<EpilogueLayer<ops::DepthwiseConv3x3>>(
+          rt, ops::DepthwiseConvDesc{l.cout, l.stride, l.act}, f.weight, f.bias, config);
+    }
+    case LayerKind::kDeconv: {
+      const Folded f = readFolded(l, store);
+      return std::make_unique<EpilogueLayer<ops::ConvTranspose2d>>(
+          rt, ops::ConvTranspose2dDesc{l.cin, l.cout, l.ksize, l.act}, f.weight, f.bias, config);
+    }
+    case LayerKind::kCorrelation:
+      return std::make_unique<CorrelationLayer>(rt, ops::CorrelationVolumeDesc{l.cin, l.cout},
+                                                store.values(l.weight, weightShape(l)), config);
+    case LayerKind::kResize:
+      return std::make_unique<ResizeLayer>(rt, config);
+    case LayerKind::kSplit:
+      return std::make_unique<SplitLayer>(rt, l.cout, config);
+    case LayerKind::kMultiply:
+      return std::make_unique<MultiplyLayer>(rt, config);
+    case LayerKind::kRegression:
+      return std::make_unique<RegressionLayer>(rt, l.cin, config);
+    case LayerKind::kUpsample:
+      return std::make_unique<UpsampleLayer>(rt, config);
+  }
+  throw std::logic_error("unknown layer kind");
+}
+
+}  // namespace banet::model

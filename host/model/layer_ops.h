@@ -1,0 +1,37 @@
+// The op behind each LayerSpec: weights read from the checkpoint (shape-checked, BatchNorm
+// folded), the host op constructed once, and a uniform enqueue over the layer's tensors.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "host/model/banet2d_graph.h"
+#include "host/model/weight_store.h"
+#include "host/runtime/runtime.h"
+#include "host/tensor/tensor.h"
+
+namespace banet::model {
+
+class LayerOp {
+ public:
+  virtual ~LayerOp() = default;
+  // Enqueues the layer (never waits). `inputs`/`outputs` follow the LayerSpec's order;
+  // `residual` is null when the layer has none.
+  virtual void enqueue(const std::vector<const DeviceTensor*>& inputs,
+                       const std::vector<DeviceTensor*>& outputs, const DeviceTensor* residual,
+                       int out_offset, const std::string& label) = 0;
+};
+
+// Adds the checkpoint keys `layer` reads and the shape each must have: the weight in
+// PyTorch layout (transposed conv [cin][cout][k][k]), its own bias, and the four BatchNorm
+// vectors of the folded BN.
+void expectedWeights(const LayerSpec& layer, std::map<std::string, TensorShape>& shapes);
+
+// The layer's op with its weights from `store`; throws ModelFormatError for a weight that
+// is mis-shaped or not finite.
+std::unique_ptr<LayerOp> makeLayerOp(runtime::Runtime& rt, const LayerSpec& layer,
+                                     const WeightStore& store, const KernelConfig& config);
+
+}  // namespace banet::model

@@ -1,0 +1,264 @@
+// Golden tests of BANet-2D (host/model/banet2d.cpp) against the PyTorch reference
+// (tools/banet_ref.py) on the fixtures of tests/data (tools/make_fixtures.py): the weights
+// are loaded through the real safetensors path, each pair runs from its 8-bit images, and
+// the disparity and the intermediates are compared with the reference's float32 run.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "host/model/banet2d.h"
+#include "tests/support/test_support.h"
+
+namespace banet::model {
+namespace {
+
+std::string dataPath(const std::string& file) {
+  return std::string(BANET_TEST_DATA_DIR) + "/" + file;
+}
+
+const char* const kWeights = "banet2d_fixture_weights.safetensors";
+
+// One fixture pair: the reference's tensors and the inputs as RGB8 images.
+struct Pair {
+  std::string size;  // "64x96"
+  SafeTensors file;
+  int height = 0, width = 0;
+  std::vector<std::uint8_t> left, right;  // tightly packed R, G, B
+
+  explicit Pair(const std::string& s)
+      : size(s), file(SafeTensors::fromFile(dataPath("banet2d_fixture_" + s + ".safetensors"))) {
+    const auto& shape = file.entry("left").shape;  // [1, 3, H, W]
+    height = static_cast<int>(shape[2]);
+    width = static_cast<int>(shape[3]);
+    left = toRgb8(file.floats("left"));
+    right = toRgb8(file.floats("right"));
+  }
+  ops::HostImage image(const std::vector<std::uint8_t>& rgb) const {
+    return {width, height, static_cast<std::ptrdiff_t>(width) * 3, ops::PixelFormat::kRGB8,
+            rgb.data()};
+  }
+  // The fixture stores integers 0..255 as float NCHW; the network input is 8-bit RGB.
+  std::vector<std::uint8_t> toRgb8(const std::vector<float>& nchw) const {
+    std::vector<std::uint8_t> rgb(static_cast<std::size_t>(height) * width * 3);
+    for (int c = 0; c < 3; ++c)
+      for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+          const float v = nchw[(static_cast<std::size_t>(c) * height + y) * width + x];
+          EXPECT_TRUE(v >= 0 && v <= 255 && v == std::floor(v)) << "input value " << v;
+          rgb[(static_cast<std::size_t>(y) * width + x) * 3 + c] = static_cast<std::uint8_t>(v);
+        }
+    return rgb;
+  }
+};
+
+std::vector<float> runDisparity(Banet2d& model, const Pair& p) {
+  std::vector<float> disp(static_cast<std::size_t>(p.height) * p.width);
+  model.compute(p.image(p.left), p.image(p.right), disp.data(),
+                static_cast<std::ptrdiff_t>(p.width * sizeof(float)));
+  return disp;
+}
+
+struct ErrorStats {
+  double max_abs = 0, mean_abs = 0;
+};
+ErrorStats errorStats(const std::vector<float>& actual, const std::vector<float>& expected) {
+  ErrorStats s;
+  for (std::size_t i = 0; i < actual.size(); ++i) {
+    const double e = std::fabs(static_cast<double>(actual[i]) - expected[i]);
+    s.max_abs = std::max(s.max_abs, std::isnan(e) ? INFINITY : e);
+    s.mean_abs += e;
+  }
+  s.mean_abs /= static_cast<double>(actual.size());
+  return s;
+}
+
+double maxAbs(const std::vector<float>& v) {
+  double m = 0;
+  for (float x : v) m = std::max(m, std::fabs(static_cast<double>(x)));
+  return m;
+}
+
+// Softmax over the 9 channels of [9][H][W] logits, as the reference's up_weights.
+std::vector<float> softmax9(const std::vector<float>& logits, std::size_t hw) {
+  std::vector<float> w(logits.size());
+  for (std::size_t i = 0; i < hw; ++i) {
+    double m = -INFINITY, sum = 0;
+    for (int k = 0; k < 9; ++k) m = std::max(m, static_cast<double>(logits[k * hw + i]));
+    for (int k = 0; k < 9; ++k) sum += std::exp(logits[k * hw + i] - m);
+    for (int k = 0; k < 9; ++k)
+      w[k * hw + i] = static_cast<float>(std::exp(logits[k * hw + i] - m) / sum);
+  }
+  return w;
+}
+
+Shape nchwShape(const TensorEntry& e) {
+  return {static_cast<int>(e.shape[1]), static_cast<int>(e.shape[2]), static_cast<int>(e.shape[3])};
+}
+
+const std::vector<std::string> kPairs = {"64x96", "70x100", "75x209"};
+
+// The network, loaded once for all the golden tests (its kernels build once). The runtime
+// is created first, so it outlives the model at exit.
+Banet2d& goldenModel() {
+  runtime::Runtime& rt = test::testRuntime();
+  static Banet2d model = Banet2d::load(rt, dataPath(kWeights), {Precision::kF32, 8});
+  return model;
+}
+
+class Banet2dGolden : public ::testing::TestWithParam<std::string> {
+ protected:
+  Banet2d& model_ = goldenModel();
+};
+
+// Max abs error <= 1e-3 px over every pixel. The reference itself is float32; its distance
+// to the float64 run of the same weights is 1.2e-4 .. 2.2e-4 px (tools/README.md), and ours
+// differs from it by summation order only, so 1e-3 leaves a margin of about 4x.
+TEST_P(Banet2dGolden, DisparityMatchesPyTorch) {
+  const Pair p(GetParam());
+  const std::vector<float> disp = runDisparity(model_, p);
+  const std::vector<float> want = p.file.floats("disp");
+  const ErrorStats vs32 = errorStats(disp, want);
+  const ErrorStats vs64 = errorStats(disp, p.file.floats("disp_f64"));
+  std::cout << "[golden] " << p.size << " f32_cb8 disparity vs PyTorch float32: max abs "
+            << vs32.max_abs << " px, mean abs " << vs32.mean_abs << " px; vs float64: max abs "
+            << vs64.max_abs << " px, mean abs " << vs64.mean_abs << " px\n";
+  RecordProperty("max_abs_error_px", std::to_string(vs32.max_abs));
+  RecordProperty("mean_abs_error_px", std::to_string(vs32.mean_abs));
+  EXPECT_TRUE(test::allClose(disp, want, {1, p.height, p.width}, {1e-3, 0}));
+}
+
+// Each intermediate with the tolerance it needs and why, as a fraction of the tensor's
+// largest magnitude (`scale`): the float32 rounding of another summation order grows with
+// the depth of the network before a tensor, not with its units. Measured worst relative
+// errors over the three pairs are 0 (inputs), 8e-7 (s2), 2-6e-6 (F4..F16, corr, cv, attn,
+// up_weights) and 8e-6 (agg0/agg1, d0, disp_padded); the limits leave a margin of 10-20x.
+struct Check {
+  const char* name;
+  double tol;  // of max|reference|
+  const char* why;
+};
+const Check kChecks[] = {
+    {"left_padded", 0, "integers, padded by replication: exact"},
+    {"right_padded", 0, "integers, padded by replication: exact"},
+    {"s2_left", 1e-5, "two convs"},
+    {"f4_left", 5e-5, "about 40 layers deep"},
+    {"f4_right", 5e-5, "as f4_left"},
+    {"f8_left", 5e-5, "about 35 layers deep"},
+    {"f16_left", 5e-5, "about 30 layers deep"},
+    {"corr", 5e-5, "F4 error through desc and a 32-channel product sum"},
+    {"cv", 5e-5, "corr error through one conv"},
+    {"attn", 1e-4, "sigmoid of the attention branch; scale is ~1, so relative = absolute"},
+    {"agg0", 1e-4, "about 100 more layers (the aggregation branch)"},
+    {"agg1", 1e-4, "as agg0"},
+    {"d0", 1e-4, "softmax regression of agg0/agg1 (1/4-resolution pixels)"},
+    {"up_weights", 5e-5, "softmax of spx.0, computed on the host from up_logits"},
+    {"disp_padded", 1e-4, "4·Σ w·d0 over the padded image; the crop is held to 1e-3 px"},
+};
+
+TEST_P(Banet2dGolden, IntermediatesMatchPyTorch) {
+  const Pair p(GetParam());
+  runDisparity(model_, p);
+  for (const Check& c : kChecks) {
+    SCOPED_TRACE(std::string(c.name) + ": " + c.why);
+    const Shape shape = nchwShape(p.file.entry(c.name));
+    const std::vector<float> want = p.file.floats(c.name);
+    std::vector<float> got;
+    if (std::string(c.name) == "up_weights") {
+      ASSERT_EQ(model_.intermediateShape("up_logits"), shape);
+      got = softmax9(model_.intermediate("up_logits"), static_cast<std::size_t>(shape.h) * shape.w);
+    } else {
+      ASSERT_EQ(model_.intermediateShape(c.name), shape);
+      got = model_.intermediate(c.name);
+    }
+    const double scale = maxAbs(want);
+    const ErrorStats e = errorStats(got, want);
+    std::cout << "[golden] " << p.size << " " << c.name << ": max abs " << e.max_abs << " (scale "
+              << scale << ", relative " << e.max_abs / std::max(scale, 1e-30) << "), mean abs "
+              << e.mean_abs << "\n";
+    EXPECT_TRUE(test::allClose(got, want, shape, {c.tol * scale, 0}));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Fixtures, Banet2dGolden, ::testing::ValuesIn(kPairs),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           return "pair_" + info.param;
+                         });
+
+// fp16 storage (every tensor and folded weight rounded to half, fp32 arithmetic), the mode
+// for GPUs. Each stored value is off by up to 2^-12 relative, and the ~150 tensors in a row
+// compound it: measured, the relative error against the float32 reference grows from 9e-4
+// (s2, two layers) through 6e-3 (F4) to 1.4e-2 (F16, A, agg1) with no single layer standing
+// out, and the disparity ends 0.27 / 0.42 / 0.68 px off at worst, 0.03 / 0.05 / 0.06 px on
+// average (64x96 / 70x100 / 75x209). The limits are about twice that.
+constexpr double kF16StorageMaxPx = 1.5;
+constexpr double kF16StorageMeanPx = 0.15;
+
+TEST_P(Banet2dGolden, F16StorageDisparityIsClose) {
+  runtime::Runtime& rt = test::testRuntime();
+  static Banet2d model = Banet2d::load(rt, dataPath(kWeights), {Precision::kF16Storage, 8});
+  const Pair p(GetParam());
+  const std::vector<float> disp = runDisparity(model, p);
+  const std::vector<float> want = p.file.floats("disp");
+  const ErrorStats e = errorStats(disp, want);
+  std::cout << "[golden] " << p.size << " f16storage_cb8 disparity vs PyTorch float32: max abs "
+            << e.max_abs << " px, mean abs " << e.mean_abs << " px\n";
+  RecordProperty("f16_max_abs_error_px", std::to_string(e.max_abs));
+  EXPECT_TRUE(test::allClose(disp, want, {1, p.height, p.width}, {kF16StorageMaxPx, 0}));
+  EXPECT_LE(e.mean_abs, kF16StorageMeanPx);
+}
+
+// The GPU block (cb 4) and the AVX-512 block (cb 16, where F4's 24-channel concat offset
+// falls inside a block) on the smallest pair: float32 throughout, so the same 1e-3 px.
+class Banet2dGoldenLayouts : public ::testing::TestWithParam<KernelConfig> {};
+
+TEST_P(Banet2dGoldenLayouts, DisparityMatchesPyTorch) {
+  Banet2d model = Banet2d::load(test::testRuntime(), dataPath(kWeights), GetParam());
+  const Pair p("64x96");
+  const std::vector<float> disp = runDisparity(model, p);
+  const std::vector<float> want = p.file.floats("disp");
+  const ErrorStats e = errorStats(disp, want);
+  std::cout << "[golden] " << p.size << " " << GetParam().name()
+            << " disparity vs PyTorch float32: max abs " << e.max_abs << " px, mean abs "
+            << e.mean_abs << " px\n";
+  EXPECT_TRUE(test::allClose(disp, want, {1, p.height, p.width}, {1e-3, 0}));
+}
+
+INSTANTIATE_TEST_SUITE_P(Configs, Banet2dGoldenLayouts,
+                         ::testing::Values(KernelConfig{Precision::kF32, 4},
+                                           KernelConfig{Precision::kF32, 16}),
+                         test::configName);
+
+// Two runs of one input give the same bits, also after a run at another size (which
+// reallocates every tensor).
+TEST(Banet2dGoldenRepeat, RunsAreBitIdentical) {
+  Banet2d& model = goldenModel();
+  const Pair big("75x209"), small("64x96");
+  const std::vector<float> first = runDisparity(model, big);
+  const std::vector<float> second = runDisparity(model, big);
+  runDisparity(model, small);
+  const std::vector<float> third = runDisparity(model, big);
+  ASSERT_EQ(first.size(), second.size());
+  EXPECT_EQ(std::memcmp(first.data(), second.data(), first.size() * sizeof(float)), 0);
+  EXPECT_EQ(std::memcmp(first.data(), third.data(), first.size() * sizeof(float)), 0);
+
+  // Wall clock of one forward at 96x224 (the 75x209 pair padded), kernels already built.
+  const int runs = 3;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < runs; ++i) runDisparity(model, big);
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /
+      runs;
+  std::cout << "[golden] forward 75x209 (padded 96x224) f32_cb8 on "
+            << test::testRuntime().device().name << ": " << ms
+            << " ms per pair (wall clock, mean of " << runs << ")\n";
+  RecordProperty("forward_96x224_ms", std::to_string(ms));
+}
+
+}  // namespace
+}  // namespace banet::model
