@@ -28,9 +28,13 @@ void requireDisparities(const WeightStore& store, const std::map<std::string, st
                              " disparity planes (max_disp " + std::to_string(4 * s[c.dim]) +
                              "): " + c.key + " has shape " + shapeString(s) + need);
   }
-  const auto it = meta.find("max_disp");
-  if (it != meta.end() && it->second != std::to_string(Banet2d::kMaxDisparity))
-    throw ModelFormatError("checkpoint metadata says max_disp = " + it->second + need);
+  // tools/convert_checkpoint.py writes both into the header metadata.
+  for (const auto& [key, value] :
+       {std::pair<std::string, int>{"max_disp", Banet2d::kMaxDisparity}, {"num_disp", want}}) {
+    const auto it = meta.find(key);
+    if (it != meta.end() && it->second != std::to_string(value))
+      throw ModelFormatError("checkpoint metadata says " + key + " = " + it->second + need);
+  }
 }
 
 void require(bool ok, const std::string& what) {

@@ -1,0 +1,88 @@
+// Tests of the BANet-2D layer list (host/model/banet2d_graph.cpp) without a device: it
+// reads exactly the authors' key set with their shapes, runs in a valid order, and every
+// tensor's channels are written exactly once.
+#include "host/model/banet2d_graph.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+
+#include "host/model/layer_ops.h"
+
+namespace banet::model {
+namespace {
+
+std::map<std::string, TensorShape> expectedKeys(const Graph& g) {
+  std::map<std::string, TensorShape> keys;
+  for (const auto& l : g.layers) expectedWeights(l, keys);
+  return keys;
+}
+
+TEST(Banet2dGraph, ReadsExactlyTheCheckpointKeysAndShapes) {
+  const auto file = SafeTensors::fromFile(std::string(BANET_TEST_DATA_DIR) +
+                                          "/banet2d_fixture_weights.safetensors");
+  const auto keys = expectedKeys(buildBanet2dGraph(48));
+  EXPECT_EQ(keys.size(), 1079u);  // tools/README.md: the spec without num_batches_tracked
+  EXPECT_EQ(keys.size(), file.tensors().size());
+  for (const auto& t : file.tensors()) {
+    const auto it = keys.find(t.name);
+    ASSERT_NE(it, keys.end()) << t.name << " is not read by any layer";
+    EXPECT_EQ(it->second, t.shape) << t.name;
+  }
+}
+
+TEST(Banet2dGraph, EveryTensorIsWrittenOnceBeforeItIsRead) {
+  const Graph g = buildBanet2dGraph(48);
+  std::map<std::string, std::vector<int>> written;  // per tensor: write count per channel
+  for (const auto& t : g.tensors) written[t.name].assign(static_cast<std::size_t>(t.channels), 0);
+  auto complete = [&](const std::string& name) {
+    for (int n : written.at(name))
+      if (n != 1) return false;
+    return true;
+  };
+  for (int c = 0; c < 3; ++c) written[g.left_input][c] = written[g.right_input][c] = 1;
+
+  std::set<std::string> names;
+  for (const auto& l : g.layers) {
+    SCOPED_TRACE(l.name);
+    EXPECT_TRUE(names.insert(l.name).second) << "layer name used twice";
+    for (const auto& in : l.inputs) EXPECT_TRUE(complete(in)) << in << " read before written";
+    if (!l.residual.empty()) {
+      EXPECT_TRUE(complete(l.residual));
+    }
+    for (const auto& out : l.outputs)
+      for (int c = l.out_offset; c < l.out_offset + l.cout; ++c) ++written.at(out).at(c);
+  }
+  for (const auto& t : g.tensors) EXPECT_TRUE(complete(t.name)) << t.name;
+  EXPECT_EQ(g.output, "disp_padded");
+}
+
+TEST(Banet2dGraph, HasTheExpectedLayers) {
+  const Graph g = buildBanet2dGraph(48);
+  std::map<LayerKind, int> count;
+  for (const auto& l : g.layers) ++count[l.kind];
+  // 2 images × 16 backbone depthwise convs, 2 branches × 22 MV2 blocks.
+  EXPECT_EQ(count[LayerKind::kDepthwise], 2 * 16 + 2 * 22);
+  // Per image 3 BasicDeconvs, per branch conv5 and conv6, then spx_2.deconv and spx.0.
+  EXPECT_EQ(count[LayerKind::kDeconv], 2 * 3 + 2 * 2 + 2);
+  EXPECT_EQ(count[LayerKind::kCorrelation], 1);
+  EXPECT_EQ(count[LayerKind::kMultiply], 2 * 3);  // three image guides per branch
+  // Copies of skips into concats (x16, x8, x4 per image, S2) and the two attention resizes.
+  EXPECT_EQ(count[LayerKind::kResize], 2 * 3 + 1 + 2);
+  EXPECT_EQ(g.tensor("f4_left").channels, 64);
+  EXPECT_EQ(g.tensor("f16_left").scale, 16);
+  EXPECT_EQ(g.tensor("up_logits").channels, 9);
+}
+
+TEST(Banet2dGraph, DisparityCountIsAParameter) {
+  const Graph g = buildBanet2dGraph(40);
+  EXPECT_EQ(g.tensor("corr").channels, 40);
+  EXPECT_EQ(g.tensor("agg0").channels, 40);
+  const auto keys = expectedKeys(g);
+  EXPECT_EQ(keys.at("cost_stem.conv.weight"), (TensorShape{32, 40, 3, 3}));
+  EXPECT_EQ(keys.at("cost_agg1.conv_final.weight"), (TensorShape{40, 32, 1, 1}));
+}
+
+}  // namespace
+}  // namespace banet::model
