@@ -3,6 +3,7 @@
 #include <map>
 
 #include "host/model/layer_ops.h"
+#include "host/model/tensor_plan.h"
 #include "host/model/weight_store.h"
 #include "host/ops/crop_output.h"
 
@@ -51,7 +52,7 @@ struct Banet2d::Impl {
     std::shared_ptr<LayerOp> op;
   };
 
-  Impl(runtime::Runtime& runtime, const KernelConfig& cfg)
+  Impl(runtime::Runtime& runtime, const KernelConfig& cfg, const Banet2dOptions& options)
       : rt(runtime),
         config(cfg),
         graph(buildBanet2dGraph(kDisparities)),
@@ -60,6 +61,8 @@ struct Banet2d::Impl {
         crop(runtime, cfg) {
     for (std::size_t i = 0; i < graph.tensors.size(); ++i)
       index[graph.tensors[i].name] = static_cast<int>(i);
+    for (const auto& name : options.keep) tensorIndex(name);  // rejects unknown names
+    plan = planTensors(graph, options.keep, options.keep_all_tensors);
   }
 
   int tensorIndex(const std::string& name) const {
@@ -88,12 +91,25 @@ struct Banet2d::Impl {
   }
 
   void allocate(int padded_h, int padded_w) {
-    tensors.clear();
+    slots.clear();
     bytes = 0;
-    for (const TensorSpec& t : graph.tensors) {
-      tensors.emplace_back(rt, Shape{t.channels, padded_h / t.scale, padded_w / t.scale}, config);
-      bytes += tensors.back().paddedElements() * config.storageBytes();
+    for (int i : plan.slot_tensor) {
+      const TensorSpec& t = graph.tensors[i];
+      slots.emplace_back(rt, Shape{t.channels, padded_h / t.scale, padded_w / t.scale}, config);
+      bytes += slots.back().paddedElements() * config.storageBytes();
     }
+  }
+
+  DeviceTensor& tensor(int i) { return slots[plan.slot_of[i]]; }
+  DeviceTensor& tensor(const std::string& name) { return tensor(tensorIndex(name)); }
+  // A tensor whose values survive the pass, for intermediate().
+  DeviceTensor& kept(const std::string& name) {
+    const int i = tensorIndex(name);
+    require(plan.kept[i], "tensor '" + name +
+                              "' shares memory with later tensors; name it in "
+                              "Banet2dOptions::keep to read it after compute()");
+    require(!slots.empty(), "no intermediates before the first compute()");
+    return tensor(i);
   }
 
   void run() {
@@ -102,9 +118,9 @@ struct Banet2d::Impl {
     for (const Bound& b : layers) {
       in.clear();
       out.clear();
-      for (int i : b.inputs) in.push_back(&tensors[i]);
-      for (int i : b.outputs) out.push_back(&tensors[i]);
-      b.op->enqueue(in, out, b.residual >= 0 ? &tensors[b.residual] : nullptr, b.spec->out_offset,
+      for (int i : b.inputs) in.push_back(&tensor(i));
+      for (int i : b.outputs) out.push_back(&tensor(i));
+      b.op->enqueue(in, out, b.residual >= 0 ? &tensor(b.residual) : nullptr, b.spec->out_offset,
                     b.spec->name);
     }
   }
@@ -114,7 +130,8 @@ struct Banet2d::Impl {
   Graph graph;
   std::map<std::string, int> index;
   std::vector<Bound> layers;
-  std::vector<DeviceTensor> tensors;
+  TensorPlan plan;
+  std::vector<DeviceTensor> slots;  // per plan slot, allocated for the current size
   std::uint64_t bytes = 0;
   int width = 0, height = 0;                // of the last input
   ops::ImageInput left_input, right_input;  // one staging buffer each
@@ -126,15 +143,16 @@ Banet2d::Banet2d(Banet2d&&) noexcept = default;
 Banet2d& Banet2d::operator=(Banet2d&&) noexcept = default;
 Banet2d::~Banet2d() = default;
 
-Banet2d Banet2d::load(runtime::Runtime& rt, const std::string& path, const KernelConfig& config) {
-  return load(rt, SafeTensors::fromFile(path), config);
+Banet2d Banet2d::load(runtime::Runtime& rt, const std::string& path, const KernelConfig& config,
+                      const Banet2dOptions& options) {
+  return load(rt, SafeTensors::fromFile(path), config, options);
 }
 
-Banet2d Banet2d::load(runtime::Runtime& rt, const SafeTensors& weights,
-                      const KernelConfig& config) {
+Banet2d Banet2d::load(runtime::Runtime& rt, const SafeTensors& weights, const KernelConfig& config,
+                      const Banet2dOptions& options) {
   const WeightStore store(weights);
   requireDisparities(store, weights.metadata());
-  auto impl = std::make_unique<Impl>(rt, config);
+  auto impl = std::make_unique<Impl>(rt, config, options);
   std::map<std::string, TensorShape> expected;
   for (const LayerSpec& l : impl->graph.layers) expectedWeights(l, expected);
   store.requireExactly(expected);
@@ -157,15 +175,13 @@ void Banet2d::compute(const ops::HostImage& left, const ops::HostImage& right, f
   Impl& m = *impl_;
   const ops::ImagePadding pad = ops::imagePadding(left.width, left.height);
   const int ph = pad.paddedHeight(left.height), pw = pad.paddedWidth(left.width);
-  if (m.tensors.empty() || m.tensors.front().shape().h != ph || m.tensors.front().shape().w != pw)
+  if (m.slots.empty() || m.tensor(m.graph.left_input).shape().h != ph ||
+      m.tensor(m.graph.left_input).shape().w != pw)
     m.allocate(ph, pw);
-  m.width = left.width;
-  m.height = left.height;
-  m.left_input.enqueue(left, m.tensors[m.tensorIndex(m.graph.left_input)], "left_input");
-  m.right_input.enqueue(right, m.tensors[m.tensorIndex(m.graph.right_input)], "right_input");
+  m.left_input.enqueue(left, m.tensor(m.graph.left_input), "left_input");
+  m.right_input.enqueue(right, m.tensor(m.graph.right_input), "right_input");
   m.run();
-  m.crop.enqueue(m.tensors[m.tensorIndex(m.graph.output)], left.width, left.height, 0,
-                 "crop_output");
+  m.crop.enqueue(m.tensor(m.graph.output), left.width, left.height, 0, "crop_output");
   m.crop.read(disparity, stride_bytes);  // the one wait of the pass
 }
 
@@ -178,13 +194,11 @@ const KernelConfig& Banet2d::config() const {
 }
 
 std::vector<float> Banet2d::intermediate(const std::string& name) const {
-  require(!impl_->tensors.empty(), "no intermediates before the first compute()");
-  return download(impl_->rt, impl_->tensors[impl_->tensorIndex(name)]);
+  return download(impl_->rt, impl_->kept(name));
 }
 
 Shape Banet2d::intermediateShape(const std::string& name) const {
-  require(!impl_->tensors.empty(), "no intermediates before the first compute()");
-  return impl_->tensors[impl_->tensorIndex(name)].shape();
+  return impl_->kept(name).shape();
 }
 
 std::uint64_t Banet2d::tensorBytes() const {

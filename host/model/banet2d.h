@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,16 @@
 
 namespace banet::model {
 
+struct Banet2dOptions {
+  // Tensors of one shape whose lifetimes do not overlap share device memory (at 544×960,
+  // f32 cb8: 427 MB instead of 1.76 GB), so most intermediates are overwritten during a
+  // pass. These stay readable through intermediate() after compute(): the tensors named
+  // in `keep`, or every tensor with `keep_all_tensors` (tests, debugging). The inputs
+  // (left_padded, right_padded) and the output (disp_padded) always stay.
+  std::set<std::string> keep;
+  bool keep_all_tensors = false;
+};
+
 class Banet2d {
  public:
   static constexpr int kMaxDisparity = 192;               // the authors' max_disp
@@ -25,8 +36,10 @@ class Banet2d {
   // Reads the weights, checks every key and shape (ModelFormatError lists what is wrong),
   // folds the BatchNorms and uploads the weights in `config`'s storage precision. The
   // Runtime must outlive the model. ModelFileError when the file cannot be read.
-  static Banet2d load(runtime::Runtime& rt, const std::string& path, const KernelConfig& config);
-  static Banet2d load(runtime::Runtime& rt, const SafeTensors& weights, const KernelConfig& config);
+  static Banet2d load(runtime::Runtime& rt, const std::string& path, const KernelConfig& config,
+                      const Banet2dOptions& options = {});
+  static Banet2d load(runtime::Runtime& rt, const SafeTensors& weights, const KernelConfig& config,
+                      const Banet2dOptions& options = {});
 
   Banet2d(Banet2d&&) noexcept;
   Banet2d& operator=(Banet2d&&) noexcept;
@@ -42,12 +55,13 @@ class Banet2d {
 
   const Graph& graph() const;
   const KernelConfig& config() const;
-  // A tensor of the last compute() in NCHW order (names: graph().tensors, e.g. "f4_left",
-  // "corr", "d0", "disp_padded"); waits for the device. Throws InvalidArgument for an
-  // unknown name or before the first compute().
+  // A kept tensor (see Banet2dOptions) of the last compute() in NCHW order (names:
+  // graph().tensors, e.g. "f4_left", "corr", "d0", "disp_padded"); waits for the device.
+  // Throws InvalidArgument for an unknown or unkept name, or before the first compute().
   std::vector<float> intermediate(const std::string& name) const;
   Shape intermediateShape(const std::string& name) const;
-  // Device bytes of all tensors at the current input size (0 before the first compute()).
+  // Device bytes of the tensor memory at the current input size (0 before the first
+  // compute()).
   std::uint64_t tensorBytes() const;
 
  private:

@@ -103,13 +103,16 @@ Shape nchwShape(const TensorEntry& e) {
 
 const std::vector<std::string> kPairs = {"64x96", "70x100", "75x209"};
 
-// The network, loaded once for all the golden tests (its kernels build once). The runtime
-// is created first, so it outlives the model at exit.
+// The network, loaded once for all the golden tests (its kernels build once), with the
+// default memory plan. The runtime is created first, so it outlives the model at exit.
 Banet2d& goldenModel() {
   runtime::Runtime& rt = test::testRuntime();
   static Banet2d model = Banet2d::load(rt, dataPath(kWeights), {Precision::kF32, 8});
   return model;
 }
+
+// The same network keeping the tensors the golden tests compare readable after a run.
+Banet2d& inspectableModel();
 
 class Banet2dGolden : public ::testing::TestWithParam<std::string> {
  protected:
@@ -161,20 +164,33 @@ const Check kChecks[] = {
     {"disp_padded", 1e-4, "4·Σ w·d0 over the padded image; the crop is held to 1e-3 px"},
 };
 
+Banet2d& inspectableModel() {
+  runtime::Runtime& rt = test::testRuntime();
+  static Banet2d model = [&] {
+    Banet2dOptions options;
+    for (const Check& c : kChecks) options.keep.insert(c.name);
+    options.keep.erase("up_weights");
+    options.keep.insert("up_logits");
+    return Banet2d::load(rt, dataPath(kWeights), {Precision::kF32, 8}, options);
+  }();
+  return model;
+}
+
 TEST_P(Banet2dGolden, IntermediatesMatchPyTorch) {
   const Pair p(GetParam());
-  runDisparity(model_, p);
+  Banet2d& model = inspectableModel();
+  runDisparity(model, p);
   for (const Check& c : kChecks) {
     SCOPED_TRACE(std::string(c.name) + ": " + c.why);
     const Shape shape = nchwShape(p.file.entry(c.name));
     const std::vector<float> want = p.file.floats(c.name);
     std::vector<float> got;
     if (std::string(c.name) == "up_weights") {
-      ASSERT_EQ(model_.intermediateShape("up_logits"), shape);
-      got = softmax9(model_.intermediate("up_logits"), static_cast<std::size_t>(shape.h) * shape.w);
+      ASSERT_EQ(model.intermediateShape("up_logits"), shape);
+      got = softmax9(model.intermediate("up_logits"), static_cast<std::size_t>(shape.h) * shape.w);
     } else {
-      ASSERT_EQ(model_.intermediateShape(c.name), shape);
-      got = model_.intermediate(c.name);
+      ASSERT_EQ(model.intermediateShape(c.name), shape);
+      got = model.intermediate(c.name);
     }
     const double scale = maxAbs(want);
     const ErrorStats e = errorStats(got, want);
@@ -235,7 +251,7 @@ INSTANTIATE_TEST_SUITE_P(Configs, Banet2dGoldenLayouts,
                          test::configName);
 
 // Two runs of one input give the same bits, also after a run at another size (which
-// reallocates every tensor).
+// reallocates every tensor), and with every tensor in memory of its own.
 TEST(Banet2dGoldenRepeat, RunsAreBitIdentical) {
   Banet2d& model = goldenModel();
   const Pair big("75x209"), small("64x96");
@@ -246,6 +262,15 @@ TEST(Banet2dGoldenRepeat, RunsAreBitIdentical) {
   ASSERT_EQ(first.size(), second.size());
   EXPECT_EQ(std::memcmp(first.data(), second.data(), first.size() * sizeof(float)), 0);
   EXPECT_EQ(std::memcmp(first.data(), third.data(), first.size() * sizeof(float)), 0);
+  Banet2dOptions keep_all;
+  keep_all.keep_all_tensors = true;
+  Banet2d unshared =
+      Banet2d::load(test::testRuntime(), dataPath(kWeights), {Precision::kF32, 8}, keep_all);
+  const std::vector<float> fourth = runDisparity(unshared, big);
+  EXPECT_EQ(std::memcmp(first.data(), fourth.data(), first.size() * sizeof(float)), 0);
+  std::cout << "[golden] tensor memory at 96x224 f32_cb8: " << model.tensorBytes() / 1e6
+            << " MB shared by lifetime, " << unshared.tensorBytes() / 1e6
+            << " MB with one buffer per tensor\n";
 
   // Wall clock of one forward at 96x224 (the 75x209 pair padded), kernels already built.
   const int runs = 3;

@@ -5,10 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <map>
 #include <set>
 
 #include "host/model/layer_ops.h"
+#include "host/model/tensor_plan.h"
 
 namespace banet::model {
 namespace {
@@ -82,6 +84,61 @@ TEST(Banet2dGraph, DisparityCountIsAParameter) {
   const auto keys = expectedKeys(g);
   EXPECT_EQ(keys.at("cost_stem.conv.weight"), (TensorShape{32, 40, 3, 3}));
   EXPECT_EQ(keys.at("cost_agg1.conv_final.weight"), (TensorShape{40, 32, 1, 1}));
+}
+
+// fp32 bytes of a slot holding `t` at a padded H×W with channel block cb.
+double slotBytes(const TensorSpec& t, int h, int w, int cb) {
+  return 4.0 * ((t.channels + cb - 1) / cb * cb) * (h / t.scale) * (w / t.scale);
+}
+
+TEST(Banet2dGraph, TensorPlanSharesOnlyDisjointLifetimesOfOneShape) {
+  const Graph g = buildBanet2dGraph(48);
+  const std::set<std::string> keep = {"f4_left", "corr", "d0"};
+  const TensorPlan plan = planTensors(g, keep, false);
+  std::map<std::string, int> index;
+  for (std::size_t i = 0; i < g.tensors.size(); ++i) index[g.tensors[i].name] = static_cast<int>(i);
+
+  // Replays the layers: a slot holds one tensor at a time, from its first write to its
+  // last read; a kept tensor's slot holds only it.
+  std::vector<int> holder(plan.slot_tensor.size(), -1);
+  auto use = [&](const std::string& name, bool write) {
+    const int t = index.at(name), s = plan.slot_of.at(t);
+    const TensorSpec& owner = g.tensors[plan.slot_tensor[s]];
+    EXPECT_EQ(owner.channels, g.tensors[t].channels) << name;
+    EXPECT_EQ(owner.scale, g.tensors[t].scale) << name;
+    if (write && holder[s] != t) {
+      EXPECT_TRUE(holder[s] < 0 || !plan.kept[holder[s]])
+          << name << " overwrites kept " << g.tensors[holder[s]].name;
+      holder[s] = t;
+    }
+    EXPECT_EQ(holder[s], t) << name << " was overwritten by " << g.tensors[holder[s]].name;
+  };
+  use(g.left_input, true);
+  use(g.right_input, true);
+  for (const auto& l : g.layers) {
+    SCOPED_TRACE(l.name);
+    for (const auto& in : l.inputs) use(in, false);
+    if (!l.residual.empty()) use(l.residual, false);
+    for (const auto& out : l.outputs) {
+      for (const auto& in : l.inputs)  // never an input's slot (the ops reject aliasing)
+        EXPECT_NE(plan.slot_of[index.at(out)], plan.slot_of[index.at(in)]) << out << " " << in;
+      use(out, true);
+    }
+  }
+  for (const auto& name : keep) use(name, false);  // still there after the pass
+  use(g.output, false);
+
+  const int h = 544, w = 960, cb = 8;
+  double all = 0, planned = 0;
+  for (const auto& t : g.tensors) all += slotBytes(t, h, w, cb);
+  for (int t : plan.slot_tensor) planned += slotBytes(g.tensors[t], h, w, cb);
+  std::cout << "[plan] 544x960 f32_cb8: " << g.tensors.size() << " tensors in "
+            << plan.slot_tensor.size() << " slots, " << planned / 1e6 << " MB (one buffer per "
+            << "tensor: " << all / 1e6 << " MB)\n";
+  EXPECT_LT(planned, 0.25 * all);
+
+  const TensorPlan every = planTensors(g, {}, true);
+  EXPECT_EQ(every.slot_tensor.size(), g.tensors.size());
 }
 
 }  // namespace

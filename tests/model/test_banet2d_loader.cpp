@@ -237,10 +237,19 @@ TEST(Banet2dLoader, ComputeRejectsBadArguments) {
   EXPECT_THROW(model.intermediate("no_such_tensor"), InvalidArgument);
 }
 
-TEST(Banet2dLoader, IntermediatesNeedARun) {
-  Banet2d model = Banet2d::load(test::testRuntime(), kWeightsPath, kConfig);
+TEST(Banet2dLoader, IntermediatesNeedARunAndAKeptTensor) {
+  Banet2dOptions options;
+  options.keep = {"d0"};
+  Banet2d model = Banet2d::load(test::testRuntime(), kWeightsPath, kConfig, options);
   EXPECT_THROW(model.intermediate("d0"), InvalidArgument);
   EXPECT_EQ(model.tensorBytes(), 0u);
+  const SyntheticPair pair(64, 32);
+  pair.run(model);
+  EXPECT_EQ(model.intermediateShape("d0"), (Shape{1, 8, 16}));
+  EXPECT_EQ(model.intermediate("disp_padded").size(), 32u * 64u);  // always kept
+  EXPECT_THROW(model.intermediate("cv"), InvalidArgument);         // shares memory
+  options.keep = {"no_such_tensor"};
+  EXPECT_THROW(Banet2d::load(test::testRuntime(), kWeightsPath, kConfig, options), InvalidArgument);
 }
 
 // Any size runs: the padding of imagePadding, odd sizes, a width whose 1/4 is below D.
