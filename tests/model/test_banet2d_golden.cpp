@@ -272,16 +272,22 @@ TEST(Banet2dGoldenRepeat, RunsAreBitIdentical) {
             << " MB shared by lifetime, " << unshared.tensorBytes() / 1e6
             << " MB with one buffer per tensor\n";
 
-  // Wall clock of one forward at 96x224 (the 75x209 pair padded), kernels already built.
-  const int runs = 3;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < runs; ++i) runDisparity(model, big);
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /
-      runs;
+  // Wall clock of one forward at 96x224 (the 75x209 pair padded), kernels already built;
+  // the minimum of a few runs, as other processes share the machine.
+  double best = INFINITY, total = 0;
+  const int runs = 5;
+  for (int i = 0; i < runs; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    runDisparity(model, big);
+    const double t =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    best = std::min(best, t);
+    total += t;
+  }
+  const double ms = best;
   std::cout << "[golden] forward 75x209 (padded 96x224) f32_cb8 on "
-            << test::testRuntime().device().name << ": " << ms
-            << " ms per pair (wall clock, mean of " << runs << ")\n";
+            << test::testRuntime().device().name << ": " << best << " ms per pair (wall clock, "
+            << "best of " << runs << "; mean " << total / runs << " ms)\n";
   RecordProperty("forward_96x224_ms", std::to_string(ms));
 }
 

@@ -119,7 +119,7 @@ Banet2d& plainModel() {
   return model;
 }
 
-TEST(Banet2dLoader, ModulePrefixedKeysLoadAndGiveTheSameBits) {
+TEST(Banet2dGoldenWeights, ModulePrefixedKeysLoadAndGiveTheSameBits) {
   EditableFile f;
   f.renameKeys([](const std::string& k) { return "module." + k; });
   Banet2d prefixed = loadBytes(f.bytes());
@@ -128,7 +128,7 @@ TEST(Banet2dLoader, ModulePrefixedKeysLoadAndGiveTheSameBits) {
   EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)), 0);
 }
 
-TEST(Banet2dLoader, AcceptsBlock3NumberedAsInTheNote) {
+TEST(Banet2dGoldenWeights, AcceptsBlock3NumberedAsInTheNote) {
   // The architecture note writes fnet.block3.0/1; the authors' files have 3/4.
   EditableFile f;
   f.renameKeys([](std::string k) {
@@ -141,7 +141,7 @@ TEST(Banet2dLoader, AcceptsBlock3NumberedAsInTheNote) {
   EXPECT_NO_THROW(loadBytes(f.bytes()));
 }
 
-TEST(Banet2dLoader, RejectsTruncatedFile) {
+TEST(Banet2dGoldenWeights, RejectsTruncatedFile) {
   auto bytes = weightBytes();
   bytes.resize(bytes.size() / 2);
   const std::string path = ::testing::TempDir() + "banet2d_truncated.safetensors";
@@ -160,25 +160,25 @@ TEST(Banet2dLoader, RejectsTruncatedFile) {
   std::remove(path.c_str());
 }
 
-TEST(Banet2dLoader, RejectsMissingFile) {
+TEST(Banet2dGoldenWeights, RejectsMissingFile) {
   EXPECT_THROW(Banet2d::load(test::testRuntime(), kWeightsPath + ".absent", kConfig),
                ModelFileError);
 }
 
-TEST(Banet2dLoader, RejectsCorruptHeader) {
+TEST(Banet2dGoldenWeights, RejectsCorruptHeader) {
   auto bytes = weightBytes();
   bytes[8 + 1] = '#';  // inside the JSON: after the opening brace
   expectRejected(bytes, {"header is not valid JSON"});
 }
 
-TEST(Banet2dLoader, RejectsWrongShapedTensor) {
+TEST(Banet2dGoldenWeights, RejectsWrongShapedTensor) {
   EditableFile f;
   f.header["fnet.conv_stem.weight"]["shape"] = {32, 3, 9, 1};  // same size, other shape
   expectRejected(f.bytes(), {"mis-shaped", "fnet.conv_stem.weight", "expected [32, 3, 3, 3]",
                              "file has [32, 3, 9, 1]"});
 }
 
-TEST(Banet2dLoader, RejectsMissingAndUnexpectedKeys) {
+TEST(Banet2dGoldenWeights, RejectsMissingAndUnexpectedKeys) {
   EditableFile f;
   f.header.erase("spa_att.attn.weight");
   f.renameKeys([](const std::string& k) {
@@ -189,7 +189,7 @@ TEST(Banet2dLoader, RejectsMissingAndUnexpectedKeys) {
                   "cost_agg1.conv_final.bias [48]", "1 unexpected", "cost_agg1.conv_final.bais"});
 }
 
-TEST(Banet2dLoader, RejectsNonFiniteValues) {
+TEST(Banet2dGoldenWeights, RejectsNonFiniteValues) {
   for (const std::uint16_t bits : {std::uint16_t{0x7e00}, std::uint16_t{0xfc00}}) {  // NaN, -Inf
     EditableFile f;
     const std::size_t at = f.f16Offset("cost_agg0.conv4.7.pwliner.0.weight", 5);
@@ -199,7 +199,7 @@ TEST(Banet2dLoader, RejectsNonFiniteValues) {
   }
 }
 
-TEST(Banet2dLoader, RejectsNegativeBatchNormVariance) {
+TEST(Banet2dGoldenWeights, RejectsNegativeBatchNormVariance) {
   EditableFile f;
   const std::size_t at = f.f16Offset("spx_4.1.bn.running_var", 3);
   const std::uint16_t minus_one = floatToHalf(-1.0f);
@@ -207,7 +207,7 @@ TEST(Banet2dLoader, RejectsNegativeBatchNormVariance) {
   expectRejected(f.bytes(), {"spx_4.1.bn", "negative running_var", "channel 3"});
 }
 
-TEST(Banet2dLoader, RejectsAnotherDisparityCount) {
+TEST(Banet2dGoldenWeights, RejectsAnotherDisparityCount) {
   // cost_stem for D = 40 (max_disp 160): fewer bytes, the rest of its range left unused.
   EditableFile f;
   auto& stem = f.header["cost_stem.conv.weight"];
@@ -222,7 +222,7 @@ TEST(Banet2dLoader, RejectsAnotherDisparityCount) {
   expectRejected(m.bytes(), {"max_disp = 256", "needs D = 48"});
 }
 
-TEST(Banet2dLoader, ComputeRejectsBadArguments) {
+TEST(Banet2dGoldenWeights, ComputeRejectsBadArguments) {
   Banet2d& model = plainModel();
   const SyntheticPair a(64, 32), b(65, 32);
   std::vector<float> out(64 * 32);
@@ -237,7 +237,7 @@ TEST(Banet2dLoader, ComputeRejectsBadArguments) {
   EXPECT_THROW(model.intermediate("no_such_tensor"), InvalidArgument);
 }
 
-TEST(Banet2dLoader, IntermediatesNeedARunAndAKeptTensor) {
+TEST(Banet2dGoldenWeights, IntermediatesNeedARunAndAKeptTensor) {
   Banet2dOptions options;
   options.keep = {"d0"};
   Banet2d model = Banet2d::load(test::testRuntime(), kWeightsPath, kConfig, options);
@@ -254,7 +254,7 @@ TEST(Banet2dLoader, IntermediatesNeedARunAndAKeptTensor) {
 
 // Any size runs: the padding of imagePadding, odd sizes, a width whose 1/4 is below D.
 // The disparity is a convex mix of d0 ∈ [0, D − 1], times 4.
-TEST(Banet2dLoader, RunsAnyInputSize) {
+TEST(Banet2dGoldenWeights, RunsAnyInputSize) {
   Banet2d& model = plainModel();
   for (const auto& [w, h] : {std::pair<int, int>{32, 32}, {33, 47}, {250, 41}}) {
     SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h));
