@@ -2,13 +2,17 @@
 # Builds the library and tests with -fsanitize=address,undefined into build-sanitize/
 # and runs the suite there: any memory error, undefined behaviour or leak of our own
 # fails the run (PoCL's own process-lifetime allocations are suppressed, see
-# tests/sanitizer/lsan.supp).
+# tests/sanitizer/sanitizer_defaults.cpp).
 # Usage: scripts/test-sanitize.sh [extra ctest arguments]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
+# Compiled kernels do not depend on how the host code was built, so this run shares
+# build/'s PoCL cache when there is one (a cold cache costs minutes under ASan).
+cache="$PWD/build-sanitize/pocl-cache"
+[ -d build/pocl-cache ] && cache="$PWD/build/pocl-cache"
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBANET_SANITIZE=ON \
-  -DBANET_BUILD_BENCH=OFF
+  -DBANET_BUILD_BENCH=OFF -DBANET_POCL_CACHE_DIR="$cache"
 cmake --build build-sanitize -j"$jobs"
-export POCL_CACHE_DIR="$PWD/build-sanitize/pocl-cache"
+export POCL_CACHE_DIR="$cache"
 ctest --test-dir build-sanitize --output-on-failure -j"$jobs" "$@"

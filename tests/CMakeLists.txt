@@ -17,15 +17,15 @@ target_link_libraries(banet_tests PRIVATE banet_test_support GTest::gtest_main
 target_compile_definitions(banet_tests PRIVATE
                            BANET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_compile_options(banet_tests PRIVATE ${BANET_WARNINGS})
+if(BANET_SANITIZE)
+  target_sources(banet_tests PRIVATE sanitizer/sanitizer_defaults.cpp)
+endif()
 
 # PoCL's kernel cache lives in the build tree, so tests never write to $HOME.
-set(BANET_TEST_ENV "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
-if(BANET_SANITIZE)
-  # PoCL/LLVM keep process-lifetime allocations; see sanitizer/lsan.supp.
-  list(APPEND BANET_TEST_ENV
-    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/sanitizer/lsan.supp:print_suppressions=0"
-    "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
-endif()
+set(BANET_POCL_CACHE_DIR ${CMAKE_BINARY_DIR}/pocl-cache CACHE PATH
+    "PoCL kernel cache the tests use (inside the build tree by default)")
+set(BANET_TEST_ENV "POCL_CACHE_DIR=${BANET_POCL_CACHE_DIR}")
+
 gtest_discover_tests(banet_tests
   PROPERTIES ENVIRONMENT "${BANET_TEST_ENV}" LABELS unit
   DISCOVERY_TIMEOUT 60)
