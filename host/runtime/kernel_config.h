@@ -13,7 +13,7 @@ enum class Precision {
 struct KernelConfig {
   Precision storage = Precision::kF32;
   // Channel block: the innermost tensor dimension and the vector width of the kernels.
-  // 4 on GPUs (one RGBA texel), 8 or 16 on CPUs (one or two AVX registers).
+  // 4 on GPUs (one RGBA texel), 16 on CPUs (see Runtime::defaultConfig, docs/layout.md).
   int cb = 8;
 
   // -DFLT=... -DFLT_IS_HALF=... -DACC=float -DCB=...: the macros of cl_kernels/common.clh.

@@ -44,7 +44,9 @@ Runtime::Runtime(const RuntimeOptions& options) : options_(options) {
 
 KernelConfig Runtime::defaultConfig() const {
   KernelConfig config;
-  config.cb = device_.isGpu() ? 4 : 8;
+  // GPUs: one RGBA texel per block. CPUs: 16, measured fastest for the whole network
+  // even on AVX2 (bench_layout, docs/layout.md).
+  config.cb = device_.isGpu() ? 4 : 16;
   return config;
 }
 
