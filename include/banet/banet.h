@@ -1,0 +1,179 @@
+/*
+ * BANet-CL public C API: stereo disparity from a rectified image pair on any OpenCL
+ * device. C99 and C++ compatible; the ABI is stable across minor versions: structs that
+ * may grow start with their size, and the library reads only the fields it knows.
+ *
+ * Typical use:
+ *   banet_options opt;
+ *   banet_options_init(&opt);
+ *   banet_context* ctx = NULL;
+ *   if (banet_create("models/banet2d.safetensors", &opt, &ctx) != BANET_OK)
+ *     fprintf(stderr, "%s\n", banet_last_error());
+ *   banet_image left = {w, h, w * 3, BANET_PIXEL_RGB8, left_pixels};
+ *   banet_image right = {w, h, w * 3, BANET_PIXEL_RGB8, right_pixels};
+ *   banet_outputs out;
+ *   banet_outputs_init(&out);
+ *   out.disparity.data = disparity;            // w * h floats
+ *   out.disparity.stride = w * sizeof(float);  // bytes between rows
+ *   banet_compute(ctx, &left, &right, &out);
+ *   banet_destroy(ctx);
+ *
+ * Threads: contexts share nothing, so several contexts may run in parallel on as many
+ * threads. A context is not re-entrant: a call on a context that another thread is using
+ * returns BANET_BUSY at once (it does not wait) and changes nothing.
+ * Errors: every function returns a status; banet_last_error() gives the message of the
+ * last failed call on the calling thread. No function aborts or leaks on bad input.
+ */
+#ifndef BANET_BANET_H
+#define BANET_BANET_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "banet/version.h"
+
+#if defined(_WIN32)
+#define BANET_API __declspec(dllexport)
+#elif defined(__GNUC__)
+#define BANET_API __attribute__((visibility("default")))
+#else
+#define BANET_API
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum banet_status {
+  BANET_OK = 0,
+  BANET_INVALID_ARGUMENT = 1, /* NULL pointer, bad size, stride, format, mismatched pair */
+  BANET_MODEL_FILE = 2,       /* the model file is missing or unreadable */
+  BANET_MODEL_FORMAT = 3,     /* not a valid model: header, keys, shapes, dtypes, NaN, D */
+  BANET_DEVICE_NOT_FOUND = 4, /* no OpenCL device matches the options */
+  BANET_OPENCL_ERROR = 5,     /* an OpenCL call failed (message names call and error) */
+  BANET_OUT_OF_MEMORY = 6,    /* host or device allocation failed */
+  BANET_BUSY = 7,             /* the context is in use by another thread */
+  BANET_INTERNAL = 8          /* a bug: please report the message */
+} banet_status;
+
+typedef enum banet_device_kind {
+  BANET_DEVICE_AUTO = 0,    /* the first GPU, else the first CPU (env BANET_DEVICE wins) */
+  BANET_DEVICE_CPU = 1,
+  BANET_DEVICE_GPU = 2,
+  BANET_DEVICE_EXPLICIT = 3 /* platform_index / device_index, as banet_devices lists them */
+} banet_device_kind;
+
+typedef enum banet_precision {
+  BANET_PRECISION_FP32 = 0,        /* fp32 storage and compute */
+  BANET_PRECISION_FP16_STORAGE = 1 /* fp16 tensors and weights, fp32 arithmetic */
+} banet_precision;
+
+typedef struct banet_options {
+  size_t struct_size; /* sizeof(banet_options); set by banet_options_init */
+  banet_device_kind device;
+  int platform_index; /* BANET_DEVICE_EXPLICIT only */
+  int device_index;   /* BANET_DEVICE_EXPLICIT only */
+  banet_precision precision;
+  const char* cache_dir; /* compiled-kernel cache directory; NULL: none */
+  int profiling;         /* nonzero: record per-stage timings (banet_get_timings) */
+} banet_options;
+
+typedef enum banet_pixel_format {
+  BANET_PIXEL_RGB8 = 0,
+  BANET_PIXEL_BGR8 = 1,
+  BANET_PIXEL_RGBA8 = 2,
+  BANET_PIXEL_BGRA8 = 3,
+  BANET_PIXEL_GRAY8 = 4 /* replicated to three channels */
+} banet_pixel_format;
+
+/* An interleaved 8-bit image; rows are `stride` bytes apart (stride >= width * bpp). */
+typedef struct banet_image {
+  int width;  /* >= 32 */
+  int height; /* >= 32 */
+  ptrdiff_t stride;
+  banet_pixel_format format;
+  const uint8_t* data;
+} banet_image;
+
+/* A caller-allocated float plane of the input's width × height. */
+typedef struct banet_plane {
+  float* data;      /* NULL: not wanted (disparity is required) */
+  ptrdiff_t stride; /* bytes between rows, >= width * sizeof(float) */
+} banet_plane;
+
+typedef struct banet_outputs {
+  size_t struct_size;    /* sizeof(banet_outputs); set by banet_outputs_init */
+  banet_plane disparity; /* pixels of the input resolution, left image's view */
+  /* Probability mass of the disparity distribution within one level (4 px) of the
+     estimate, in [0, 1]; computed at 1/4 resolution and upsampled bilinearly. */
+  banet_plane confidence;
+  /* The attention map A in [0, 1]: near 1 where the detail branch leads (edges, thin
+     structures), near 0 where the smooth branch does; 1/4 resolution upsampled. */
+  banet_plane attention;
+} banet_outputs;
+
+typedef enum banet_stage {
+  BANET_STAGE_FEATURES = 0,    /* both feature nets and stems */
+  BANET_STAGE_CORRELATION = 1, /* matching features, correlation volume, cost stem */
+  BANET_STAGE_ATTENTION = 2,   /* scale-aware spatial attention, bilateral split */
+  BANET_STAGE_DETAIL_AGGREGATION = 3,
+  BANET_STAGE_SMOOTH_AGGREGATION = 4,
+  BANET_STAGE_REGRESSION_UPSAMPLE = 5, /* fusion, softmax, regression, upsampling, I/O */
+  BANET_STAGE_COUNT = 6
+} banet_stage;
+
+typedef struct banet_timings {
+  size_t struct_size; /* sizeof(banet_timings); set by the caller */
+  double total_ms;    /* wall time of the last banet_compute */
+  double stage_ms[BANET_STAGE_COUNT]; /* device time per stage (profiling only, else 0) */
+} banet_timings;
+
+typedef struct banet_device_info {
+  size_t struct_size; /* sizeof(banet_device_info); set by the caller */
+  char name[256];
+  char vendor[256];
+  char version[256]; /* OpenCL version string of the device */
+  char driver[256];
+  int is_gpu;
+  int compute_units;
+  uint64_t global_memory_bytes;
+  int fp16_compute; /* cl_khr_fp16 */
+} banet_device_info;
+
+typedef struct banet_context banet_context;
+
+/* Fills defaults: auto device, fp32, no cache directory, no profiling. */
+BANET_API void banet_options_init(banet_options* options);
+BANET_API void banet_outputs_init(banet_outputs* outputs);
+
+/* Loads a BANet-2D model (safetensors, see docs/model.md) onto a device. options may be
+   NULL for the defaults. On failure *context is NULL. */
+BANET_API banet_status banet_create(const char* model_path, const banet_options* options,
+                                    banet_context** context);
+/* The same from a model held in memory (the bytes are copied; the caller may free them). */
+BANET_API banet_status banet_create_from_memory(const void* data, size_t size,
+                                                const banet_options* options,
+                                                banet_context** context);
+/* Disparity (and the optional outputs) of a rectified pair of one size. Blocks until the
+   results are written. */
+BANET_API banet_status banet_compute(banet_context* context, const banet_image* left,
+                                     const banet_image* right, const banet_outputs* outputs);
+/* Frees everything the context holds; NULL is ignored. */
+BANET_API void banet_destroy(banet_context* context);
+
+BANET_API banet_status banet_get_device_info(const banet_context* context,
+                                             banet_device_info* info);
+BANET_API banet_status banet_get_timings(const banet_context* context, banet_timings* timings);
+
+/* Message of the last failed call on this thread ("" if none); valid until the next call
+   on this thread. */
+BANET_API const char* banet_last_error(void);
+BANET_API const char* banet_status_name(banet_status status); /* "BANET_BUSY" */
+BANET_API const char* banet_stage_name(banet_stage stage);    /* "features" */
+BANET_API const char* banet_version(void);                    /* "0.1.0" */
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* BANET_BANET_H */
