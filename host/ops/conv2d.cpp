@@ -32,12 +32,8 @@ Conv2d::Conv2d(runtime::Runtime& rt, const Conv2dDesc& desc, const std::vector<f
           "stride must be 1 or 2, got " + std::to_string(desc.stride));
   const std::size_t expected =
       static_cast<std::size_t>(desc.cout) * desc.cin * desc.ksize * desc.ksize;
-  require(weight.size() == expected, op,
-          "weight has " + std::to_string(weight.size()) + " values, expected " +
-              std::to_string(expected) + " (cout x cin x k x k)");
-  require(
-      bias.empty() || bias.size() == static_cast<std::size_t>(desc.cout), op,
-      "bias has " + std::to_string(bias.size()) + " values, expected " + std::to_string(desc.cout));
+  requireWeightCount(op, weight.size(), expected, "cout x cin x k x k");
+  requireBiasCount(op, bias.size(), desc.cout);
   kernel_ = rt.kernel("conv2d", "conv2d", config, "-DTW=" + std::to_string(kTileWidth));
   weight_ =
       uploadValues(rt, packConvWeight(weight, desc.cout, desc.cin, desc.ksize, config.cb), config);
@@ -56,8 +52,7 @@ void Conv2d::enqueue(const DeviceTensor& in, DeviceTensor& out, const Epilogue& 
   requireTensor(in, op, "input", {desc_.cin, in.shape().h, in.shape().w}, config_);
   const Shape own = outputShape(in.shape());
   requireOutput(out, epi, own, op, config_, {&in, epi.residual});
-  static const runtime::Buffer kNone;
-  const runtime::Buffer& residual = epi.residual ? epi.residual->buffer() : kNone;
+  const runtime::Buffer& residual = residualBuffer(epi);
   kernel_.setArgs(in.buffer(), in.shape().c, in.shape().h, in.shape().w, weight_, bias_, residual,
                   out.buffer(), epi.channel_offset, own.h, own.w, desc_.cout, desc_.ksize,
                   desc_.stride, static_cast<int>(desc_.act));

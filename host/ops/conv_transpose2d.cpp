@@ -1,5 +1,7 @@
 #include "host/ops/conv_transpose2d.h"
 
+#include "host/ops/conv2d.h"
+
 namespace banet::ops {
 namespace {
 constexpr int kTileWidth = 4;  // TW in cl_kernels/conv_transpose2d.cl
@@ -8,19 +10,16 @@ constexpr int kStride = 2;     // STRIDE there
 
 std::vector<float> packConvTransposeWeight(const std::vector<float>& w, int cin, int cout, int k,
                                            int cb) {
-  const int cin_pad = ceilDiv(cin, cb) * cb;
-  const int oblocks = ceilDiv(cout, cb);
-  std::vector<float> out(static_cast<std::size_t>(oblocks) * k * k * cin_pad * cb, 0.0f);
+  // The kernel reads the same blocked layout as conv2d's; only PyTorch's source order
+  // differs ([cin][cout][k][k]), so swap the first two axes and pack as a conv weight.
+  std::vector<float> swapped(w.size());
+  const std::size_t taps = static_cast<std::size_t>(k) * k;
   for (int ic = 0; ic < cin; ++ic)
     for (int oc = 0; oc < cout; ++oc)
-      for (int ky = 0; ky < k; ++ky)
-        for (int kx = 0; kx < k; ++kx) {
-          const std::size_t dst =
-              ((((static_cast<std::size_t>(oc / cb) * k + ky) * k + kx) * cin_pad + ic) * cb) +
-              oc % cb;
-          out[dst] = w[((static_cast<std::size_t>(ic) * cout + oc) * k + ky) * k + kx];
-        }
-  return out;
+      for (std::size_t t = 0; t < taps; ++t)
+        swapped[(static_cast<std::size_t>(oc) * cin + ic) * taps + t] =
+            w[(static_cast<std::size_t>(ic) * cout + oc) * taps + t];
+  return packConvWeight(swapped, cout, cin, k, cb);
 }
 
 ConvTranspose2d::ConvTranspose2d(runtime::Runtime& rt, const ConvTranspose2dDesc& desc,
@@ -33,12 +32,8 @@ ConvTranspose2d::ConvTranspose2d(runtime::Runtime& rt, const ConvTranspose2dDesc
           "kernel size must be 3 or 4, got " + std::to_string(desc.ksize));
   const std::size_t expected =
       static_cast<std::size_t>(desc.cin) * desc.cout * desc.ksize * desc.ksize;
-  require(weight.size() == expected, op,
-          "weight has " + std::to_string(weight.size()) + " values, expected " +
-              std::to_string(expected) + " (cin x cout x k x k)");
-  require(
-      bias.empty() || bias.size() == static_cast<std::size_t>(desc.cout), op,
-      "bias has " + std::to_string(bias.size()) + " values, expected " + std::to_string(desc.cout));
+  requireWeightCount(op, weight.size(), expected, "cin x cout x k x k");
+  requireBiasCount(op, bias.size(), desc.cout);
   kernel_ = rt.kernel("conv_transpose2d", "conv_transpose2d", config,
                       "-DTW=" + std::to_string(kTileWidth));
   weight_ = uploadValues(
@@ -58,8 +53,7 @@ void ConvTranspose2d::enqueue(const DeviceTensor& in, DeviceTensor& out, const E
   requireTensor(in, op, "input", {desc_.cin, in.shape().h, in.shape().w}, config_);
   const Shape own = outputShape(in.shape());
   requireOutput(out, epi, own, op, config_, {&in, epi.residual});
-  static const runtime::Buffer kNone;
-  const runtime::Buffer& residual = epi.residual ? epi.residual->buffer() : kNone;
+  const runtime::Buffer& residual = residualBuffer(epi);
   kernel_.setArgs(in.buffer(), in.shape().c, in.shape().h, in.shape().w, weight_, bias_, residual,
                   out.buffer(), epi.channel_offset, desc_.cout, desc_.ksize,
                   static_cast<int>(desc_.act));

@@ -30,12 +30,8 @@ DepthwiseConv3x3::DepthwiseConv3x3(runtime::Runtime& rt, const DepthwiseConvDesc
   require(tile_width_ >= 1 && tile_width_ <= 16, op,
           "tile width must be 1..16 pixels, got " + std::to_string(tile_width_));
   const std::size_t expected = static_cast<std::size_t>(desc.channels) * 9;
-  require(weight.size() == expected, op,
-          "weight has " + std::to_string(weight.size()) + " values, expected " +
-              std::to_string(expected) + " (channels x 1 x 3 x 3)");
-  require(bias.empty() || bias.size() == static_cast<std::size_t>(desc.channels), op,
-          "bias has " + std::to_string(bias.size()) + " values, expected " +
-              std::to_string(desc.channels));
+  requireWeightCount(op, weight.size(), expected, "channels x 1 x 3 x 3");
+  requireBiasCount(op, bias.size(), desc.channels);
   kernel_ = rt.kernel("depthwise_conv", "depthwise_conv3x3", config,
                       "-DTW=" + std::to_string(tile_width_));
   weight_ = uploadValues(rt, packDepthwiseWeight(weight, desc.channels, config.cb), config);
@@ -53,8 +49,7 @@ void DepthwiseConv3x3::enqueue(const DeviceTensor& in, DeviceTensor& out, const 
   requireTensor(in, op, "input", {desc_.channels, in.shape().h, in.shape().w}, config_);
   const Shape own = outputShape(in.shape());
   requireOutput(out, epi, own, op, config_, {&in, epi.residual});
-  static const runtime::Buffer kNone;
-  const runtime::Buffer& residual = epi.residual ? epi.residual->buffer() : kNone;
+  const runtime::Buffer& residual = residualBuffer(epi);
   kernel_.setArgs(in.buffer(), in.shape().h, in.shape().w, weight_, bias_, residual, out.buffer(),
                   epi.channel_offset, own.h, own.w, desc_.channels, desc_.stride,
                   static_cast<int>(desc_.act));

@@ -32,14 +32,13 @@ void DisparityRegression::enqueue(const DeviceTensor& agg0, const DeviceTensor& 
   requireOutput(disparity, {}, own, op, config_, {&agg0, &agg1, &attention});
   require(disparity.shape() == own, op,
           "disparity output has shape " + disparity.shape().str() + ", expected " + own.str());
-  static const runtime::Buffer kNone;
   if (confidence != nullptr) {
     requireOutput(*confidence, {}, own, op, config_, {&agg0, &agg1, &attention, &disparity});
     require(confidence->shape() == own, op,
             "confidence output has shape " + confidence->shape().str() + ", expected " + own.str());
   }
   kernel_.setArgs(agg0.buffer(), agg1.buffer(), attention.buffer(), own.h, own.w,
-                  disparity.buffer(), confidence != nullptr ? confidence->buffer() : kNone);
+                  disparity.buffer(), optionalBuffer(confidence));
   const std::size_t tiles = static_cast<std::size_t>(ceilDiv(own.w, kTileWidth));
   rt_.launch(kernel_, runtime::Range(tiles, static_cast<std::size_t>(own.h), 1),
              localSize3d(tiles, static_cast<std::size_t>(own.h)), label);

@@ -52,6 +52,27 @@ void requireOutput(const DeviceTensor& out, const Epilogue& epi, const Shape& ow
             "output must not alias an input");
 }
 
+void requireWeightCount(const std::string& op, std::size_t got, std::size_t expected,
+                        const std::string& layout) {
+  require(got == expected, op,
+          "weight has " + std::to_string(got) + " values, expected " + std::to_string(expected) +
+              " (" + layout + ")");
+}
+
+void requireBiasCount(const std::string& op, std::size_t got, int channels) {
+  require(got == 0 || got == static_cast<std::size_t>(channels), op,
+          "bias has " + std::to_string(got) + " values, expected " + std::to_string(channels));
+}
+
+const runtime::Buffer& optionalBuffer(const DeviceTensor* tensor) {
+  static const runtime::Buffer kNull;  // immutable: an empty handle
+  return tensor != nullptr ? tensor->buffer() : kNull;
+}
+
+const runtime::Buffer& residualBuffer(const Epilogue& epi) {
+  return optionalBuffer(epi.residual);
+}
+
 int convOutSize(int in, int k, int stride) {
   return (in + 2 * (k / 2) - k) / stride + 1;
 }

@@ -29,6 +29,17 @@ void requireOutput(const DeviceTensor& out, const Epilogue& epi, const Shape& ow
                    const std::string& op, const KernelConfig& config,
                    std::initializer_list<const DeviceTensor*> inputs);
 
+// Checks a weight tensor has `expected` values ("weight has N values, expected M (layout)")
+// and that a bias is empty or has `channels` values.
+void requireWeightCount(const std::string& op, std::size_t got, std::size_t expected,
+                        const std::string& layout);
+void requireBiasCount(const std::string& op, std::size_t got, int channels);
+
+// The residual's buffer, or a null buffer (a NULL kernel argument) when there is none.
+const runtime::Buffer& residualBuffer(const Epilogue& epi);
+// A tensor's buffer, or a null buffer for an optional tensor that is absent.
+const runtime::Buffer& optionalBuffer(const DeviceTensor* tensor);
+
 // Output size of a k×k window with stride s and zero padding k/2 (PyTorch's formula).
 int convOutSize(int in, int k, int stride);
 

@@ -42,12 +42,8 @@ PointwiseConv::PointwiseConv(runtime::Runtime& rt, const PointwiseConvDesc& desc
           "tile must be 1..16 pixels x 1..4 blocks, got " + std::to_string(tile_.width) + "x" +
               std::to_string(tile_.out_blocks));
   const std::size_t expected = static_cast<std::size_t>(desc.cout) * desc.cin;
-  require(weight.size() == expected, op,
-          "weight has " + std::to_string(weight.size()) + " values, expected " +
-              std::to_string(expected) + " (cout x cin x 1 x 1)");
-  require(
-      bias.empty() || bias.size() == static_cast<std::size_t>(desc.cout), op,
-      "bias has " + std::to_string(bias.size()) + " values, expected " + std::to_string(desc.cout));
+  requireWeightCount(op, weight.size(), expected, "cout x cin x 1 x 1");
+  requireBiasCount(op, bias.size(), desc.cout);
   kernel_ = rt.kernel(
       "pointwise_conv", "pointwise_conv", config,
       "-DTW=" + std::to_string(tile_.width) + " -DOB=" + std::to_string(tile_.out_blocks));
@@ -63,8 +59,7 @@ void PointwiseConv::enqueue(const DeviceTensor& in, DeviceTensor& out, const Epi
   requireTensor(in, op, "input", {desc_.cin, in.shape().h, in.shape().w}, config_);
   const Shape own = outputShape(in.shape());
   requireOutput(out, epi, own, op, config_, {&in, epi.residual});
-  static const runtime::Buffer kNone;
-  const runtime::Buffer& residual = epi.residual ? epi.residual->buffer() : kNone;
+  const runtime::Buffer& residual = residualBuffer(epi);
   const int hw = own.h * own.w;
   kernel_.setArgs(in.buffer(), in.shape().c, hw, weight_, bias_, residual, out.buffer(),
                   epi.channel_offset, desc_.cout, static_cast<int>(desc_.act));

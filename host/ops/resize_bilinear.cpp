@@ -26,8 +26,7 @@ void ResizeBilinear::enqueue(const DeviceTensor& in, DeviceTensor& out, const Ep
   requireTensor(in, op, "input", in.shape(), config_);
   const Shape own = outputShape(in.shape());
   requireOutput(out, epi, own, op, config_, {&in, epi.residual});
-  static const runtime::Buffer kNone;
-  const runtime::Buffer& residual = epi.residual ? epi.residual->buffer() : kNone;
+  const runtime::Buffer& residual = residualBuffer(epi);
   // PyTorch's scale for a given output size (no scale_factor): in / out, in float.
   const float scale_y = static_cast<float>(in.shape().h) / static_cast<float>(own.h);
   const float scale_x = static_cast<float>(in.shape().w) / static_cast<float>(own.w);

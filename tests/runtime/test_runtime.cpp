@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <set>
 #include <fstream>
+#include <set>
 
 #include "host/runtime/cl_error.h"
 #include "host/runtime/embedded_kernels.h"

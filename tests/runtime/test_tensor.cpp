@@ -33,10 +33,10 @@ TEST(Half, ConvertsKnownValuesWithRoundToNearestEven) {
   EXPECT_EQ(floatToHalf(1.0f), 0x3c00);
   EXPECT_EQ(floatToHalf(-2.0f), 0xc000);
   EXPECT_EQ(floatToHalf(65504.0f), 0x7bff);
-  EXPECT_EQ(floatToHalf(65520.0f), 0x7c00);  // first value that rounds to infinity
+  EXPECT_EQ(floatToHalf(65520.0f), 0x7c00);               // first value that rounds to infinity
   EXPECT_EQ(floatToHalf(std::ldexp(1.0f, -24)), 0x0001);  // smallest subnormal
   EXPECT_EQ(floatToHalf(std::ldexp(1.0f, -26)), 0x0000);
-  EXPECT_EQ(floatToHalf(1.0f + std::ldexp(1.0f, -11)), 0x3c00);  // tie -> even
+  EXPECT_EQ(floatToHalf(1.0f + std::ldexp(1.0f, -11)), 0x3c00);      // tie -> even
   EXPECT_EQ(floatToHalf(1.0f + 3 * std::ldexp(1.0f, -11)), 0x3c02);  // tie -> even (up)
   EXPECT_TRUE(std::isnan(halfToFloat(floatToHalf(NAN))));
   EXPECT_EQ(halfToFloat(0x7c00), INFINITY);
@@ -62,8 +62,7 @@ TEST_P(TensorRoundTrip, UploadThenDownloadGivesStoredValues) {
   EXPECT_EQ(download(rt, t), roundToStorage(values, config.storage));
 }
 
-INSTANTIATE_TEST_SUITE_P(Layouts, TensorRoundTrip, ::testing::ValuesIn(allConfigs()),
-                         configName);
+INSTANTIATE_TEST_SUITE_P(Layouts, TensorRoundTrip, ::testing::ValuesIn(allConfigs()), configName);
 
 TEST(DeviceTensorErrors, RejectsEmptyShapesAndBadBlocks) {
   auto& rt = testRuntime();

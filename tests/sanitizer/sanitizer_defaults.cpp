@@ -10,7 +10,9 @@ extern "C" const char* __lsan_default_suppressions() {
          "leak:libOpenCL.so\n";
 }
 
-extern "C" const char* __lsan_default_options() { return "print_suppressions=0"; }
+extern "C" const char* __lsan_default_options() {
+  return "print_suppressions=0";
+}
 
 extern "C" const char* __ubsan_default_options() {
   return "print_stacktrace=1:halt_on_error=1";
