@@ -1,0 +1,106 @@
+// banet_bench: where one BANet-2D forward pass spends its time, per size: whole-network
+// wall time, every kernel launch against the peaks this run measures, the paper's six
+// stages, start-up and device memory. Table on stdout, everything in --json, the
+// breakdown drawn by --plot. Usage: banet_bench --help. The numbers behind
+// docs/performance.md.
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+
+#include "bench/banet_bench/measure.h"
+#include "bench/banet_bench/options.h"
+#include "bench/banet_bench/peak.h"
+#include "bench/banet_bench/plot.h"
+#include "bench/banet_bench/report.h"
+#include "bench/banet_bench/startup.h"
+
+namespace {
+
+using namespace banet;
+using namespace banet::bench;
+
+double timeMs(const std::function<void()>& f) {
+  const auto t0 = std::chrono::steady_clock::now();
+  f();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The second process of the warm start-up: the same phases, one line of JSON.
+int startupProbe(const BenchOptions& options) {
+  const Session s = startSession(options, options.sizes.front());
+  std::printf("%s\n", phaseJson(s.startup).c_str());
+  return 0;
+}
+
+int runBench(const BenchOptions& options) {
+  BenchResult result;
+  result.model = options.model;
+  result.warmup = options.warmup;
+  result.runs = options.runs;
+  if (!options.plot_path.empty() && !plotAvailable())
+    throw std::invalid_argument("--plot needs OpenCV, which this build did not find");
+
+  StartupResult& st = result.startup;
+  st.pocl_cache_dir = useFreshPoclCache();
+  std::fprintf(stderr, "start-up with an empty PoCL cache (%s)...\n", st.pocl_cache_dir.c_str());
+  Session s = startSession(options, options.sizes.front());
+  st.cold = s.startup;
+  std::fprintf(stderr, "start-up in a second process on the filled cache...\n");
+  st.warm_measured = runWarmProbe(options, options.sizes.front(), st.warm, st.warm_error);
+  {
+    std::unique_ptr<model::SafeTensors> weights;
+    st.weights_read_ms = timeMs([&] {
+      weights = std::make_unique<model::SafeTensors>(model::SafeTensors::fromFile(options.model));
+    });
+    st.reload_ms = timeMs([&] { model::Banet2d::load(*s.rt, options.model, s.net->config()); });
+  }
+  result.device = s.rt->device().name;
+  result.config = s.net->config().name();
+  result.weight_bytes = s.weight_bytes;
+
+  std::fprintf(stderr, "peak FMA and bandwidth...\n");
+  {
+    runtime::RuntimeOptions ro;
+    ro.device = options.device;
+    ro.profiling = true;
+    runtime::Runtime peak_rt(ro);
+    result.peak = measurePeak(peak_rt);
+  }
+  for (const auto& [w, h] : options.sizes) {
+    std::fprintf(stderr, "%dx%d: %d warm-up + %d timed passes...\n", w, h, options.warmup,
+                 options.runs);
+    result.sizes.push_back(measureSize(s, w, h, options.warmup, options.runs));
+  }
+  removePoclCache(st.pocl_cache_dir);
+
+  printTable(stdout, result);
+  if (!options.json_path.empty()) {
+    std::ofstream f(options.json_path);
+    f << toJson(result).dump(2) << "\n";
+    if (!f) throw std::runtime_error("cannot write " + options.json_path);
+  }
+  if (!options.plot_path.empty()) writePlot(result, options.plot_path);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const BenchOptions options = parseOptions(argc, argv);
+    if (options.help) {
+      printUsage();
+      return 0;
+    }
+    return options.startup_probe ? startupProbe(options) : runBench(options);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "banet_bench: %s (try --help)\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "banet_bench: %s\n", e.what());
+    return 1;
+  }
+}

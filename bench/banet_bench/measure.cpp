@@ -1,0 +1,167 @@
+#include "bench/banet_bench/measure.h"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <random>
+
+#include "bench/banet_bench/layer_cost.h"
+
+namespace banet::bench {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n == 0 ? 0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
+}
+
+void computeOnce(Session& s, const StereoPair& pair, std::vector<float>& disparity) {
+  disparity.resize(static_cast<std::size_t>(pair.width()) * pair.height());
+  s.net->compute(pair.left(), pair.right(), disparity.data(),
+                 static_cast<std::ptrdiff_t>(pair.width() * sizeof(float)));
+}
+
+}  // namespace
+
+StereoPair::StereoPair(int width, int height) : width_(width), height_(height) {
+  const std::size_t row = static_cast<std::size_t>(width) * 3;
+  left_.resize(row * height);
+  right_.resize(left_.size());
+  std::mt19937 gen(1);
+  for (auto& p : left_) p = static_cast<std::uint8_t>(gen());
+  const int shift = std::min(8, width - 1);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x)
+      for (int c = 0; c < 3; ++c)
+        right_[y * row + x * 3 + c] = left_[y * row + std::min(width - 1, x + shift) * 3 + c];
+}
+
+ops::HostImage StereoPair::left() const {
+  return {width_, height_, width_ * 3, ops::PixelFormat::kRGB8, left_.data()};
+}
+ops::HostImage StereoPair::right() const {
+  return {width_, height_, width_ * 3, ops::PixelFormat::kRGB8, right_.data()};
+}
+
+Session startSession(const BenchOptions& options, std::pair<int, int> first_size) {
+  Session s;
+  auto t0 = Clock::now();
+  runtime::RuntimeOptions ro;
+  ro.device = options.device;
+  ro.profiling = true;
+  s.rt = std::make_unique<runtime::Runtime>(ro);
+  s.startup.runtime_ms = msSince(t0);
+
+  const KernelConfig config = s.rt->defaultConfig();
+  const std::uint64_t before = s.rt->allocatedBytes();
+  t0 = Clock::now();
+  s.net = std::make_unique<model::Banet2d>(model::Banet2d::load(*s.rt, options.model, config));
+  s.startup.load_ms = msSince(t0);
+  s.weight_bytes = s.rt->allocatedBytes() - before;
+
+  const StereoPair pair(first_size.first, first_size.second);
+  std::vector<float> disparity;
+  const std::uint64_t before_tensors = s.rt->allocatedBytes();
+  t0 = Clock::now();
+  computeOnce(s, pair, disparity);
+  s.startup.first_compute_ms = msSince(t0);
+  s.size = first_size;
+  s.size_bytes = s.rt->allocatedBytes() - before_tensors;
+  s.startup.program_builds = s.rt->programBuilds();
+  s.rt->takeLaunchRecords();
+  return s;
+}
+
+SizeResult measureSize(Session& s, int width, int height, int warmup, int runs) {
+  SizeResult r;
+  r.width = width;
+  r.height = height;
+  const ops::ImagePadding pad = ops::imagePadding(width, height);
+  r.padded_width = pad.paddedWidth(width);
+  r.padded_height = pad.paddedHeight(height);
+
+  const StereoPair pair(width, height);
+  std::vector<float> disparity;
+  const std::uint64_t before = s.rt->allocatedBytes();
+  for (int i = 0; i < warmup; ++i) computeOnce(s, pair, disparity);
+  if (warmup == 0 && s.size != std::make_pair(width, height)) computeOnce(s, pair, disparity);
+  if (s.size != std::make_pair(width, height)) {
+    s.size = {width, height};
+    s.size_bytes = s.rt->allocatedBytes() - before;
+  }
+  r.allocated_bytes = s.size_bytes;
+  r.tensor_bytes = s.net->tensorBytes();
+  s.rt->takeLaunchRecords();
+
+  // Launches keyed by label, kernel and occurrence, in the order of the first run.
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<double>> times;
+  std::map<std::string, runtime::LaunchRecord> first;
+  for (int run = 0; run < runs; ++run) {
+    const auto t0 = Clock::now();
+    computeOnce(s, pair, disparity);
+    r.wall_ms.push_back(msSince(t0));
+    std::map<std::string, int> seen;
+    for (const auto& rec : s.rt->takeLaunchRecords()) {
+      const std::string base = rec.label + "|" + rec.kernel;
+      const std::string key = base + "|" + std::to_string(seen[base]++);
+      if (!first.count(key)) {
+        order.push_back(key);
+        first.emplace(key, rec);
+      }
+      times[key].push_back(rec.milliseconds);
+    }
+  }
+  r.median_ms = median(r.wall_ms);
+  r.min_ms = *std::min_element(r.wall_ms.begin(), r.wall_ms.end());
+  r.max_ms = *std::max_element(r.wall_ms.begin(), r.wall_ms.end());
+
+  const model::Graph& graph = s.net->graph();
+  std::map<std::string, const model::LayerSpec*> layers;
+  for (const auto& l : graph.layers) layers[l.name] = &l;
+  std::map<std::string, int> launches_per_label;
+  for (const auto& key : order) ++launches_per_label[first.at(key).label];
+
+  r.stages.resize(kStages);
+  for (int i = 0; i < kStages; ++i) r.stages[i].name = stageName(i);
+  for (const auto& key : order) {
+    const runtime::LaunchRecord& rec = first.at(key);
+    KernelStat k;
+    k.kernel = rec.kernel;
+    k.label = rec.label;
+    k.dims = rec.global.dims;
+    for (int d = 0; d < 3; ++d) {
+      k.global[d] = rec.global.size[d];
+      k.local[d] = rec.local.size[d];
+    }
+    k.median_ms = median(times.at(key));
+    const auto layer = layers.find(rec.label);
+    if (layer != layers.end()) {
+      const LayerCost c =
+          layerCost(graph, *layer->second, r.padded_width, r.padded_height, s.net->config());
+      const double share = 1.0 / launches_per_label.at(rec.label);
+      k.macs = c.macs * share;
+      k.bytes = c.bytes * share;
+      k.layer_kind = model::layerKindName(layer->second->kind);
+    }
+    const int stage = stageOf(rec.label);
+    k.stage = stageName(stage);
+    r.stages[stage].ms += k.median_ms;
+    r.stages[stage].macs += k.macs;
+    ++r.stages[stage].launches;
+    r.kernel_sum_ms += k.median_ms;
+    r.macs += k.macs;
+    r.kernels.push_back(std::move(k));
+  }
+  return r;
+}
+
+}  // namespace banet::bench

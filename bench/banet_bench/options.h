@@ -1,0 +1,29 @@
+// banet_bench's command line.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace banet::bench {
+
+struct BenchOptions {
+  std::string model = "tests/data/banet2d_fixture_weights.safetensors";
+  std::vector<std::pair<int, int>> sizes;  // width, height; empty = the three defaults
+  int warmup = 1;
+  int runs = 3;
+  std::string json_path;
+  std::string plot_path;
+  std::string device;          // Runtime device spec; empty = BANET_DEVICE, then auto
+  bool startup_probe = false;  // internal: the second process of the warm start-up
+  bool help = false;
+};
+
+// The paper's latency size, Scene Flow, KITTI.
+std::vector<std::pair<int, int>> defaultSizes();
+
+// Throws std::invalid_argument with a message naming the bad argument.
+BenchOptions parseOptions(int argc, char** argv);
+void printUsage();
+
+}  // namespace banet::bench

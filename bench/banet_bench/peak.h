@@ -1,0 +1,12 @@
+// The device's FMA throughput and memory bandwidth, measured with cl_kernels/peak.cl on a
+// Runtime with profiling on (the event times of the best of a few launches).
+#pragma once
+
+#include "bench/banet_bench/results.h"
+#include "host/runtime/runtime.h"
+
+namespace banet::bench {
+
+PeakResult measurePeak(runtime::Runtime& rt);
+
+}  // namespace banet::bench

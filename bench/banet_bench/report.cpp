@@ -1,0 +1,168 @@
+#include "bench/banet_bench/report.h"
+
+#include <algorithm>
+#include <string>
+
+namespace banet::bench {
+
+namespace {
+
+using nlohmann::json;
+
+double pct(double value, double peak) {
+  return peak > 0 ? 100.0 * value / peak : 0;
+}
+
+json range(const std::size_t (&r)[3], std::size_t dims) {
+  json a = json::array();
+  for (std::size_t d = 0; d < dims; ++d) a.push_back(r[d]);
+  return a;
+}
+
+json phase(const StartupPhase& p) {
+  return {{"runtime_ms", p.runtime_ms},
+          {"load_ms", p.load_ms},
+          {"first_compute_ms", p.first_compute_ms},
+          {"total_ms", p.total_ms()},
+          {"program_builds", p.program_builds}};
+}
+
+std::string sizeText(const std::size_t (&r)[3], std::size_t dims) {
+  std::string s;
+  for (std::size_t d = 0; d < dims; ++d) s += (d ? "x" : "") + std::to_string(r[d]);
+  return s;
+}
+
+}  // namespace
+
+json toJson(const BenchResult& b) {
+  const StartupResult& st = b.startup;
+  json j;
+  j["device"] = b.device;
+  j["config"] = b.config;
+  j["model"] = b.model;
+  j["warmup"] = b.warmup;
+  j["runs"] = b.runs;
+  j["peak"] = {{"fma_gflops", b.peak.fma_gflops},
+               {"fma_vector_width", b.peak.fma_vector_width},
+               {"copy_gbps", b.peak.copy_gbps},
+               {"triad_gbps", b.peak.triad_gbps},
+               {"bandwidth_gbps", b.peak.bandwidth_gbps()},
+               {"stream_bytes", b.peak.stream_bytes}};
+  j["startup"] = {{"pocl_cache_dir", st.pocl_cache_dir},
+                  {"cold", phase(st.cold)},
+                  {"warm", st.warm_measured ? phase(st.warm) : json(nullptr)},
+                  {"warm_error", st.warm_error},
+                  {"program_build_ms_estimate",
+                   st.warm_measured ? st.cold.total_ms() - st.warm.total_ms() : 0.0},
+                  {"weights_read_ms", st.weights_read_ms},
+                  {"model_load_ms", st.reload_ms}};
+  j["sizes"] = json::array();
+  for (const SizeResult& s : b.sizes) {
+    const std::string n = s.name();
+    j["sizes"].push_back(n);
+    j["network"][n] = {{"width", s.width},
+                       {"height", s.height},
+                       {"padded_width", s.padded_width},
+                       {"padded_height", s.padded_height},
+                       {"wall_ms", s.wall_ms},
+                       {"median_ms", s.median_ms},
+                       {"min_ms", s.min_ms},
+                       {"max_ms", s.max_ms},
+                       {"kernel_sum_ms", s.kernel_sum_ms},
+                       {"launches", s.kernels.size()},
+                       {"gflops", s.median_ms > 0 ? 2 * s.macs / (s.median_ms * 1e6) : 0.0}};
+    j["macs"][n] = s.macs;
+    j["memory"][n] = {{"weight_bytes", b.weight_bytes},
+                      {"tensor_bytes", s.tensor_bytes},
+                      {"allocated_bytes_at_size", s.allocated_bytes},
+                      {"peak_bytes_estimate", b.weight_bytes + s.allocated_bytes}};
+    json stages = json::array();
+    for (const StageStat& g : s.stages)
+      stages.push_back({{"name", g.name},
+                        {"ms", g.ms},
+                        {"share", s.kernel_sum_ms > 0 ? g.ms / s.kernel_sum_ms : 0.0},
+                        {"macs", g.macs},
+                        {"launches", g.launches}});
+    j["stages"][n] = stages;
+    json kernels = json::array();
+    for (const KernelStat& k : s.kernels)
+      kernels.push_back({{"kernel", k.kernel},
+                         {"layer", k.label},
+                         {"layer_kind", k.layer_kind},
+                         {"stage", k.stage},
+                         {"global", range(k.global, k.dims)},
+                         {"local", range(k.local, k.dims)},
+                         {"median_ms", k.median_ms},
+                         {"macs", k.macs},
+                         {"gflops", k.gflops()},
+                         {"bytes", k.bytes},
+                         {"gbps", k.gbps()},
+                         {"pct_peak_flops", pct(k.gflops(), b.peak.fma_gflops)},
+                         {"pct_peak_bandwidth", pct(k.gbps(), b.peak.bandwidth_gbps())},
+                         {"pct_peak", std::max(pct(k.gflops(), b.peak.fma_gflops),
+                                               pct(k.gbps(), b.peak.bandwidth_gbps()))}});
+    j["kernels"][n] = kernels;
+  }
+  return j;
+}
+
+void printTable(std::FILE* out, const BenchResult& b, std::size_t top) {
+  const StartupResult& st = b.startup;
+  std::fprintf(out, "device: %s, config %s, model %s\n", b.device.c_str(), b.config.c_str(),
+               b.model.c_str());
+  std::fprintf(out, "peak: FMA %.1f GFLOP/s (float%d), copy %.1f GB/s, triad %.1f GB/s\n",
+               b.peak.fma_gflops, b.peak.fma_vector_width, b.peak.copy_gbps, b.peak.triad_gbps);
+  std::fprintf(out,
+               "start-up, empty PoCL cache: runtime %.0f ms + load %.0f ms + first compute %.0f "
+               "ms, %zu program builds\n",
+               st.cold.runtime_ms, st.cold.load_ms, st.cold.first_compute_ms,
+               st.cold.program_builds);
+  if (st.warm_measured)
+    std::fprintf(out,
+                 "start-up, warm cache (2nd process): runtime %.0f ms + load %.0f ms + first "
+                 "compute %.0f ms\n",
+                 st.warm.runtime_ms, st.warm.load_ms, st.warm.first_compute_ms);
+  else
+    std::fprintf(out, "start-up, warm cache: not measured (%s)\n", st.warm_error.c_str());
+  std::fprintf(out,
+               "model load (programs cached in-process): %.0f ms (weights file read %.0f ms)\n",
+               st.reload_ms, st.weights_read_ms);
+  std::fprintf(out, "weights on device: %.1f MB\n\n", b.weight_bytes / 1e6);
+
+  std::fprintf(out, "%-10s %-10s %9s %9s %9s %9s %9s %8s %10s\n", "size", "padded", "median", "min",
+               "max", "kernels", "GMAC", "GFLOP/s", "tensors");
+  for (const SizeResult& s : b.sizes)
+    std::fprintf(out, "%-10s %-10s %7.1fms %7.1fms %7.1fms %7.1fms %9.2f %8.1f %8.0fMB\n",
+                 s.name().c_str(),
+                 (std::to_string(s.padded_width) + "x" + std::to_string(s.padded_height)).c_str(),
+                 s.median_ms, s.min_ms, s.max_ms, s.kernel_sum_ms, s.macs / 1e9,
+                 2 * s.macs / (s.median_ms * 1e6), s.tensor_bytes / 1e6);
+  for (const SizeResult& s : b.sizes) {
+    std::fprintf(out, "\n%s: stages (sum of median kernel times)\n", s.name().c_str());
+    std::fprintf(out, "  %-24s %10s %7s %9s %8s\n", "stage", "ms", "share", "GMAC", "GFLOP/s");
+    for (const StageStat& g : s.stages)
+      std::fprintf(out, "  %-24s %10.2f %6.1f%% %9.3f %8.1f\n", g.name.c_str(), g.ms,
+                   s.kernel_sum_ms > 0 ? 100 * g.ms / s.kernel_sum_ms : 0, g.macs / 1e9,
+                   g.ms > 0 ? 2 * g.macs / (g.ms * 1e6) : 0);
+    std::vector<const KernelStat*> slow;
+    for (const KernelStat& k : s.kernels) slow.push_back(&k);
+    std::sort(slow.begin(), slow.end(),
+              [](const KernelStat* a, const KernelStat* c) { return a->median_ms > c->median_ms; });
+    std::fprintf(out, "%s: %zu slowest of %zu launches\n", s.name().c_str(),
+                 std::min(top, slow.size()), slow.size());
+    std::fprintf(out, "  %-36s %-22s %-14s %-8s %8s %8s %8s %7s %7s\n", "layer", "kernel", "global",
+                 "local", "ms", "GMAC", "GFLOP/s", "GB/s", "%peak");
+    for (std::size_t i = 0; i < std::min(top, slow.size()); ++i) {
+      const KernelStat& k = *slow[i];
+      const double p =
+          std::max(pct(k.gflops(), b.peak.fma_gflops), pct(k.gbps(), b.peak.bandwidth_gbps()));
+      std::fprintf(out, "  %-36s %-22s %-14s %-8s %8.2f %8.3f %8.1f %7.1f %6.1f%%\n",
+                   k.label.c_str(), k.kernel.c_str(), sizeText(k.global, k.dims).c_str(),
+                   sizeText(k.local, k.dims).c_str(), k.median_ms, k.macs / 1e9, k.gflops(),
+                   k.gbps(), p);
+    }
+  }
+}
+
+}  // namespace banet::bench

@@ -1,0 +1,81 @@
+// What banet_bench measures, as plain data: filled by measure.cpp / peak.cpp / startup.cpp,
+// written by report.cpp (table, JSON) and plot.cpp.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace banet::bench {
+
+struct PeakResult {
+  double fma_gflops = 0;  // best over the vector widths tried, 2 FLOPs per multiply-add
+  int fma_vector_width = 0;
+  double copy_gbps = 0;  // bytes read + written per second, 10^9
+  double triad_gbps = 0;
+  double bandwidth_gbps() const { return copy_gbps > triad_gbps ? copy_gbps : triad_gbps; }
+  std::uint64_t stream_bytes = 0;  // size of each streamed array
+};
+
+// One process's start-up: Runtime construction (PoCL platform init on the first one),
+// Banet2d::load (reads, checks, folds and uploads the weights, builds the programs its ops
+// need) and the first compute() (allocates the tensors, builds what is left, runs once).
+struct StartupPhase {
+  double runtime_ms = 0;
+  double load_ms = 0;
+  double first_compute_ms = 0;
+  std::size_t program_builds = 0;
+  double total_ms() const { return runtime_ms + load_ms + first_compute_ms; }
+};
+
+struct StartupResult {
+  std::string pocl_cache_dir;
+  StartupPhase cold;  // this process, empty POCL_CACHE_DIR
+  StartupPhase warm;  // a second process on the cache the first one filled
+  bool warm_measured = false;
+  std::string warm_error;      // why the second process gave no numbers
+  double weights_read_ms = 0;  // SafeTensors::fromFile alone
+  double reload_ms = 0;        // a second load() in the same Runtime: every program cached
+};
+
+struct KernelStat {
+  std::string kernel, label, stage, layer_kind;
+  std::size_t global[3] = {1, 1, 1}, local[3] = {1, 1, 1};
+  std::size_t dims = 1;
+  double median_ms = 0;
+  double macs = 0;   // multiply-accumulates of the layer (0 for data movement)
+  double bytes = 0;  // estimate: every input, residual and weight read once, output written once
+  double gflops() const { return median_ms > 0 ? 2 * macs / (median_ms * 1e6) : 0; }
+  double gbps() const { return median_ms > 0 ? bytes / (median_ms * 1e6) : 0; }
+};
+
+struct StageStat {
+  std::string name;
+  double ms = 0;  // sum of the median kernel times of the stage
+  double macs = 0;
+  std::size_t launches = 0;
+};
+
+struct SizeResult {
+  int width = 0, height = 0, padded_width = 0, padded_height = 0;
+  std::vector<double> wall_ms;  // one compute() per run: upload, every launch, one wait, read-back
+  double median_ms = 0, min_ms = 0, max_ms = 0;
+  double kernel_sum_ms = 0;  // sum of the median kernel times
+  double macs = 0;
+  std::vector<KernelStat> kernels;    // in launch order
+  std::vector<StageStat> stages;      // in pass order
+  std::uint64_t tensor_bytes = 0;     // Banet2d::tensorBytes at this size
+  std::uint64_t allocated_bytes = 0;  // Runtime::allocatedBytes growth when the size was set up
+  std::string name() const { return std::to_string(width) + "x" + std::to_string(height); }
+};
+
+struct BenchResult {
+  std::string device, config, model;
+  int warmup = 0, runs = 0;
+  PeakResult peak;
+  StartupResult startup;
+  std::uint64_t weight_bytes = 0;  // Runtime::allocatedBytes growth during load()
+  std::vector<SizeResult> sizes;
+};
+
+}  // namespace banet::bench
