@@ -1,0 +1,26 @@
+# Smoke test of banet_bench (label bench): one tiny pass, then a C++ check that the JSON
+# holds every field. No timing is asserted. The bench sets its own fresh POCL_CACHE_DIR
+# (it measures the cold start), so this costs one full set of program builds.
+add_executable(bench_json_check ${CMAKE_CURRENT_SOURCE_DIR}/bench_json_check.cpp)
+target_link_libraries(bench_json_check PRIVATE nlohmann_json::nlohmann_json)
+target_compile_options(bench_json_check PRIVATE ${BANET_WARNINGS})
+
+set(_bench_json ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json)
+set(_bench_plot ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.png)
+set(_bench_args --model ${CMAKE_SOURCE_DIR}/tests/data/banet2d_fixture_weights.safetensors
+                --size 64x64 --size 96x32 --warmup 0 --runs 1 --json ${_bench_json})
+set(_check_args ${_bench_json})
+if(OpenCV_FOUND)
+  list(APPEND _bench_args --plot ${_bench_plot})
+  list(APPEND _check_args ${_bench_plot})
+endif()
+
+add_test(NAME BenchSmoke.runs_at_64x64 COMMAND banet_bench ${_bench_args})
+set_tests_properties(BenchSmoke.runs_at_64x64 PROPERTIES
+  LABELS bench TIMEOUT 600 FIXTURES_SETUP bench_json PASS_REGULAR_EXPRESSION "slowest of")
+add_test(NAME BenchSmoke.json_has_every_field COMMAND bench_json_check ${_check_args})
+set_tests_properties(BenchSmoke.json_has_every_field PROPERTIES
+  LABELS bench FIXTURES_REQUIRED bench_json)
+add_test(NAME BenchSmoke.rejects_a_bad_size COMMAND banet_bench --size 64by64)
+set_tests_properties(BenchSmoke.rejects_a_bad_size PROPERTIES
+  LABELS bench WILL_FAIL TRUE)

@@ -1,0 +1,92 @@
+// Checks a banet_bench --json file (and, when given, that the --plot PNG exists): every
+// top-level key, every per-size section, and every field of each stage and kernel entry,
+// with the right JSON type. Values are not judged (no timing assertions).
+// Usage: bench_json_check OUT.json [OUT.png]
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace {
+
+using nlohmann::json;
+int failures = 0;
+
+void fail(const std::string& what) {
+  std::fprintf(stderr, "bench_json_check: %s\n", what.c_str());
+  ++failures;
+}
+
+// `keys` must be present in `j` (at `where`) and be numbers, except the ones in `strings`.
+void require(const json& j, const std::string& where, const std::vector<std::string>& numbers,
+             const std::vector<std::string>& strings = {},
+             const std::vector<std::string>& arrays = {}) {
+  if (!j.is_object()) return fail(where + " is not an object");
+  for (const auto& k : numbers)
+    if (!j.contains(k) || !j[k].is_number()) fail(where + "." + k + " missing or not a number");
+  for (const auto& k : strings)
+    if (!j.contains(k) || !j[k].is_string()) fail(where + "." + k + " missing or not a string");
+  for (const auto& k : arrays)
+    if (!j.contains(k) || !j[k].is_array()) fail(where + "." + k + " missing or not an array");
+}
+
+void checkPhase(const json& j, const std::string& where) {
+  require(j, where, {"runtime_ms", "load_ms", "first_compute_ms", "total_ms", "program_builds"});
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: bench_json_check OUT.json [OUT.png]\n");
+    return 2;
+  }
+  json j;
+  try {
+    std::ifstream f(argv[1]);
+    j = json::parse(f);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_json_check: cannot parse %s: %s\n", argv[1], e.what());
+    return 1;
+  }
+  require(j, "", {"warmup", "runs"}, {"device", "config", "model"}, {"sizes"});
+  require(j["peak"], "peak",
+          {"fma_gflops", "fma_vector_width", "copy_gbps", "triad_gbps", "bandwidth_gbps",
+           "stream_bytes"});
+  require(j["startup"], "startup",
+          {"program_build_ms_estimate", "weights_read_ms", "model_load_ms"},
+          {"pocl_cache_dir", "warm_error"});
+  checkPhase(j["startup"]["cold"], "startup.cold");
+  checkPhase(j["startup"]["warm"], "startup.warm");
+  for (const char* section : {"network", "macs", "memory", "stages", "kernels"})
+    if (!j.contains(section) || !j[section].is_object()) fail(std::string(section) + " missing");
+  if (failures) return 1;
+  if (j["sizes"].empty()) fail("sizes is empty");
+  for (const auto& size_name : j["sizes"]) {
+    const std::string n = size_name.get<std::string>();
+    require(j["network"][n], "network." + n,
+            {"width", "height", "padded_width", "padded_height", "median_ms", "min_ms", "max_ms",
+             "kernel_sum_ms", "launches", "gflops"},
+            {}, {"wall_ms"});
+    if (!j["macs"][n].is_number() || j["macs"][n].get<double>() <= 0)
+      fail("macs." + n + " missing or not positive");
+    require(j["memory"][n], "memory." + n,
+            {"weight_bytes", "tensor_bytes", "allocated_bytes_at_size", "peak_bytes_estimate"});
+    const json& stages = j["stages"][n];
+    if (!stages.is_array() || stages.size() != 6) fail("stages." + n + " is not 6 stages");
+    for (const auto& s : stages)
+      require(s, "stages." + n + "[]", {"ms", "share", "macs", "launches"}, {"name"});
+    const json& kernels = j["kernels"][n];
+    if (!kernels.is_array() || kernels.empty()) fail("kernels." + n + " is empty");
+    for (const auto& k : kernels)
+      require(k, "kernels." + n + "[]",
+              {"median_ms", "macs", "gflops", "bytes", "gbps", "pct_peak_flops",
+               "pct_peak_bandwidth", "pct_peak"},
+              {"kernel", "layer", "layer_kind", "stage"}, {"global", "local"});
+  }
+  if (argc > 2 && !std::ifstream(argv[2]).good()) fail(std::string("no plot at ") + argv[2]);
+  if (failures) return 1;
+  std::printf("bench_json_check: %s has every field (%zu sizes)\n", argv[1], j["sizes"].size());
+  return 0;
+}
