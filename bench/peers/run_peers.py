@@ -1,0 +1,184 @@
+#!/usr/bin/env python3
+"""BANet-CL next to its peers, measured in one run at the same sizes.
+
+Peers: PyTorch eager CPU (tools/banet_ref.py with the same weights), ONNX Runtime CPU
+(threads = cores) on an ONNX export of that model, OpenCV DNN (CPU and its OpenCL target)
+on the same ONNX file, and OpenCV StereoSGBM. BANet-CL is build/bin/banet_bench run by this
+script in the same session; every peer is printed as a ratio of its median to BANet-CL's.
+
+    bench/peers/run_peers.py [--install] [--bench build/bin/banet_bench]
+        [--model tests/data/banet2d_fixture_weights.safetensors] [--size WxH ...]
+        [--warmup 1] [--runs 3] [--json out.json]
+
+Run it with the tools/ venv (.venv/bin/python: torch, timm, safetensors). --install adds
+onnx and onnxruntime to that interpreter from PyPI and python3-opencv from Debian (OpenCV
+4.6; it lives in the system Python, so the OpenCV peers run in /usr/bin/python3 through
+cv_peers.py). A peer that cannot run says why. Never needed by CI.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / 'tools'))
+DEFAULT_SIZES = ['512x512', '960x544', '1248x384']
+
+
+def parse_size(text: str):
+    w, h = text.lower().split('x')
+    return int(w), int(h)
+
+
+def stereo_pair(w: int, h: int):
+    """Random texture and its copy shifted by 8 px, uint8 HxWx3 (like banet_bench)."""
+    import numpy as np
+    rng = np.random.default_rng(1)
+    left = rng.integers(0, 256, size=(h, w, 3), dtype=np.uint8)
+    idx = np.minimum(np.arange(w) + min(8, w - 1), w - 1)
+    return left, left[:, idx, :].copy()
+
+
+def timed(fn, warmup: int, runs: int):
+    for _ in range(warmup):
+        fn()
+    ms = []
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        fn()
+        ms.append((time.perf_counter() - t0) * 1e3)
+    return {'median_ms': statistics.median(ms), 'min_ms': min(ms), 'max_ms': max(ms)}
+
+
+def install() -> None:
+    subprocess.run([sys.executable, '-m', 'pip', 'install', 'onnx', 'onnxruntime'], check=False)
+    subprocess.run(['apt-get', 'install', '-y', 'python3-opencv'], check=False)
+
+
+def banet_cl(bench: str, model: str, sizes, warmup: int, runs: int):
+    with tempfile.TemporaryDirectory() as d:
+        out = os.path.join(d, 'bench.json')
+        cmd = [bench, '--model', model, '--warmup', str(warmup), '--runs', str(runs), '--json', out]
+        for s in sizes:
+            cmd += ['--size', s]
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+        j = json.load(open(out))
+    return {s: {k: j['network'][s][k] for k in ('median_ms', 'min_ms', 'max_ms')} for s in sizes}
+
+
+def load_torch_model(model_path: str):
+    import torch
+    from safetensors.torch import load_file
+    import banet_ref
+    net = banet_ref.BANet2D()
+    state = {k: v.float() for k, v in load_file(model_path).items()}
+    net.load_state_dict(state, strict=True)
+    net.eval()
+    torch.set_num_threads(os.cpu_count() or 1)
+    return net
+
+
+def torch_inputs(left, right):
+    import torch
+    to = lambda a: torch.from_numpy(a).permute(2, 0, 1)[None].float().contiguous()
+    return to(left), to(right)
+
+
+def export_onnx(net, l, r, path: str) -> None:
+    import torch
+    kwargs = {'opset_version': 17, 'input_names': ['left', 'right'], 'output_names': ['disp']}
+    try:
+        torch.onnx.export(net, (l, r), path, dynamo=False, **kwargs)
+    except TypeError:  # older torch without the dynamo switch
+        torch.onnx.export(net, (l, r), path, **kwargs)
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    ap.add_argument('--install', action='store_true')
+    ap.add_argument('--bench', default=str(ROOT / 'build/bin/banet_bench'))
+    ap.add_argument('--model', default=str(ROOT / 'tests/data/banet2d_fixture_weights.safetensors'))
+    ap.add_argument('--size', action='append')
+    ap.add_argument('--warmup', type=int, default=1)
+    ap.add_argument('--runs', type=int, default=3)
+    ap.add_argument('--json')
+    args = ap.parse_args()
+    sizes = args.size or DEFAULT_SIZES
+    if args.install:
+        install()
+
+    results = {s: {} for s in sizes}
+    notes = {}
+    print('BANet-CL (banet_bench)...', file=sys.stderr)
+    for s, r in banet_cl(args.bench, args.model, sizes, args.warmup, args.runs).items():
+        results[s]['banet_cl'] = r
+
+    import torch
+    net = load_torch_model(args.model)
+    with tempfile.TemporaryDirectory() as d:
+        for s in sizes:
+            w, h = parse_size(s)
+            left, right = stereo_pair(w, h)
+            l, r = torch_inputs(left, right)
+            print(f'{s}: PyTorch eager...', file=sys.stderr)
+            with torch.no_grad():
+                results[s]['pytorch_eager'] = timed(lambda: net(l, r), args.warmup, args.runs)
+            onnx_path = os.path.join(d, f'banet_{s}.onnx')
+            try:
+                with torch.no_grad():
+                    export_onnx(net, l, r, onnx_path)
+            except Exception as e:  # noqa: BLE001 - report any exporter failure
+                notes[f'onnx_export_{s}'] = f'export failed: {e}'
+                onnx_path = None
+            if onnx_path:
+                try:
+                    import onnxruntime as ort
+                    so = ort.SessionOptions()
+                    so.intra_op_num_threads = os.cpu_count() or 1
+                    sess = ort.InferenceSession(onnx_path, so, providers=['CPUExecutionProvider'])
+                    feed = {'left': l.numpy(), 'right': r.numpy()}
+                    print(f'{s}: ONNX Runtime...', file=sys.stderr)
+                    results[s]['onnxruntime_cpu'] = timed(lambda: sess.run(None, feed),
+                                                          args.warmup, args.runs)
+                except ImportError:
+                    notes['onnxruntime_cpu'] = 'onnxruntime not installed (run with --install)'
+                except Exception as e:  # noqa: BLE001
+                    notes[f'onnxruntime_cpu_{s}'] = str(e).splitlines()[0]
+            # The OpenCV peers run in the system Python (Debian's python3-opencv).
+            cmd = ['/usr/bin/python3', str(Path(__file__).with_name('cv_peers.py')), '--size', s,
+                   '--warmup', str(args.warmup), '--runs', str(args.runs)]
+            if onnx_path:
+                cmd += ['--onnx', onnx_path]
+            print(f'{s}: OpenCV...', file=sys.stderr)
+            p = subprocess.run(cmd, capture_output=True, text=True)
+            try:
+                cv = json.loads(p.stdout.strip().splitlines()[-1])
+            except (ValueError, IndexError):
+                cv = {'notes': {'opencv': f'cv_peers.py failed: {p.stderr.strip()[-300:]}'}}
+            results[s].update(cv.get('results', {}))
+            for k, v in cv.get('notes', {}).items():
+                notes[f'{k}_{s}'] = v
+
+    print(f'{"size":10s} {"peer":22s} {"median ms":>10s} {"min ms":>10s} {"vs BANet-CL":>12s}')
+    for s in sizes:
+        base = results[s]['banet_cl']['median_ms']
+        for peer, r in results[s].items():
+            print(f'{s:10s} {peer:22s} {r["median_ms"]:10.1f} {r["min_ms"]:10.1f} '
+                  f'{r["median_ms"] / base:11.2f}x')
+    for k, v in notes.items():
+        print(f'note: {k}: {v}')
+    if args.json:
+        json.dump({'sizes': sizes, 'results': results, 'notes': notes}, open(args.json, 'w'),
+                  indent=2)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
