@@ -1,11 +1,14 @@
 #include "host/model/banet2d.h"
 
 #include <map>
+#include <optional>
 
 #include "host/model/layer_ops.h"
 #include "host/model/tensor_plan.h"
 #include "host/model/weight_store.h"
 #include "host/ops/crop_output.h"
+#include "host/ops/disparity_regression.h"
+#include "host/ops/resize_bilinear.h"
 
 namespace banet::model {
 namespace {
@@ -42,6 +45,24 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw InvalidArgument("Banet2d: " + what);
 }
 
+void requirePlane(const OutputPlane& plane, const char* what, int width) {
+  require(plane.stride >= static_cast<std::ptrdiff_t>(width * sizeof(float)),
+          std::string(what) + " stride " + std::to_string(plane.stride) +
+              " is less than a row of " + std::to_string(width) + " floats");
+}
+
+// Reallocates `t` unless it already has `shape`.
+void ensureTensor(runtime::Runtime& rt, DeviceTensor& t, const Shape& shape,
+                  const KernelConfig& config) {
+  if (t && t.shape() == shape) return;
+  t = DeviceTensor();  // frees the old one first
+  t = DeviceTensor(rt, shape, config);
+}
+
+std::uint64_t tensorBytesOf(const DeviceTensor& t, const KernelConfig& config) {
+  return t ? t.paddedElements() * config.storageBytes() : 0;
+}
+
 }  // namespace
 
 struct Banet2d::Impl {
@@ -52,17 +73,32 @@ struct Banet2d::Impl {
     std::shared_ptr<LayerOp> op;
   };
 
-  Impl(runtime::Runtime& runtime, const KernelConfig& cfg, const Banet2dOptions& options)
+  // An optional output: a 1-channel map at 1/4 resolution, upsampled ×4 into `padded`
+  // (the padded input size), then cropped to the caller's size.
+  struct OptionalMap {
+    DeviceTensor padded;
+    ops::CropOutput crop;
+    OptionalMap(runtime::Runtime& rt, const KernelConfig& cfg) : crop(rt, cfg) {}
+  };
+
+  Impl(runtime::Runtime& runtime, const KernelConfig& cfg, Graph g, const Banet2dOptions& options)
       : rt(runtime),
         config(cfg),
-        graph(buildBanet2dGraph(kDisparities)),
+        graph(std::move(g)),
         left_input(runtime, cfg),
         right_input(runtime, cfg),
-        crop(runtime, cfg) {
+        crop(runtime, cfg),
+        confidence_map(runtime, cfg),
+        attention_map(runtime, cfg) {
     for (std::size_t i = 0; i < graph.tensors.size(); ++i)
       index[graph.tensors[i].name] = static_cast<int>(i);
     for (const auto& name : options.keep) tensorIndex(name);  // rejects unknown names
     plan = planTensors(graph, options.keep, options.keep_all_tensors);
+    attention = tensorIndex(graph.attention);
+    // A's memory may be reused after its last reader: it is upsampled right after it.
+    for (std::size_t l = 0; l < graph.layers.size(); ++l)
+      for (const auto& in : graph.layers[l].inputs)
+        if (in == graph.attention) attention_last_reader = l;
   }
 
   int tensorIndex(const std::string& name) const {
@@ -91,13 +127,42 @@ struct Banet2d::Impl {
   }
 
   void allocate(int padded_h, int padded_w) {
+    // Free the old size first; `slots` stays empty (reallocated next call) if this throws.
     slots.clear();
-    bytes = 0;
+    confidence_quarter = DeviceTensor();
+    confidence_map.padded = DeviceTensor();
+    attention_map.padded = DeviceTensor();
+    bytes = optional_bytes = 0;
+    std::vector<DeviceTensor> fresh;
+    std::uint64_t total = 0;
     for (int i : plan.slot_tensor) {
       const TensorSpec& t = graph.tensors[i];
-      slots.emplace_back(rt, Shape{t.channels, padded_h / t.scale, padded_w / t.scale}, config);
-      bytes += slots.back().paddedElements() * config.storageBytes();
+      fresh.emplace_back(rt, Shape{t.channels, padded_h / t.scale, padded_w / t.scale}, config);
+      total += fresh.back().paddedElements() * config.storageBytes();
     }
+    slots = std::move(fresh);
+    bytes = total;
+  }
+
+  // The tensors and ops of the requested optional outputs at the current size.
+  void prepareOptional(bool want_confidence, bool want_attention) {
+    if (!want_confidence && !want_attention) return;
+    const Shape& in = tensor(graph.left_input).shape();
+    const int scale = graph.tensors[attention].scale;
+    const Shape full{1, in.h, in.w}, quarter{1, in.h / scale, in.w / scale};
+    if (!upsample || upsample->desc().out_h != in.h || upsample->desc().out_w != in.w)
+      upsample.emplace(rt, ops::ResizeBilinearDesc{in.h, in.w}, config);
+    if (want_confidence) {
+      if (!regression) regression.emplace(rt, ops::DisparityRegressionDesc{kDisparities}, config);
+      ensureTensor(rt, confidence_quarter, quarter, config);
+      ensureTensor(rt, confidence_map.padded, full, config);
+    }
+    if (want_attention) ensureTensor(rt, attention_map.padded, full, config);
+    bytes -= optional_bytes;
+    optional_bytes = tensorBytesOf(confidence_quarter, config) +
+                     tensorBytesOf(confidence_map.padded, config) +
+                     tensorBytesOf(attention_map.padded, config);
+    bytes += optional_bytes;
   }
 
   DeviceTensor& tensor(int i) { return slots[plan.slot_of[i]]; }
@@ -112,17 +177,32 @@ struct Banet2d::Impl {
     return tensor(i);
   }
 
-  void run() {
+  void run(bool want_confidence, bool want_attention) {
     std::vector<const DeviceTensor*> in;
     std::vector<DeviceTensor*> out;
-    for (const Bound& b : layers) {
+    for (std::size_t l = 0; l < layers.size(); ++l) {
+      const Bound& b = layers[l];
       in.clear();
       out.clear();
       for (int i : b.inputs) in.push_back(&tensor(i));
       for (int i : b.outputs) out.push_back(&tensor(i));
-      b.op->enqueue(in, out, b.residual >= 0 ? &tensor(b.residual) : nullptr, b.spec->out_offset,
-                    b.spec->name);
+      const bool with_confidence = want_confidence && b.spec->kind == LayerKind::kRegression;
+      if (with_confidence) {
+        // The layer op writes d0 only; the same kernel (agg0, agg1, attn → d0) also writes
+        // the confidence when given a tensor for it, leaving d0 bit-identical.
+        regression->enqueue(*in[0], *in[1], *in[2], *out[0], &confidence_quarter, b.spec->name);
+        upsampleInto(confidence_quarter, confidence_map.padded, "confidence_upsample");
+      } else {
+        b.op->enqueue(in, out, b.residual >= 0 ? &tensor(b.residual) : nullptr, b.spec->out_offset,
+                      b.spec->name);
+      }
+      if (want_attention && l == attention_last_reader)
+        upsampleInto(tensor(attention), attention_map.padded, "attention_upsample");
     }
+  }
+
+  void upsampleInto(const DeviceTensor& quarter, DeviceTensor& padded, const std::string& label) {
+    upsample->enqueue(quarter, padded, {}, label);
   }
 
   runtime::Runtime& rt;
@@ -131,11 +211,19 @@ struct Banet2d::Impl {
   std::map<std::string, int> index;
   std::vector<Bound> layers;
   TensorPlan plan;
-  std::vector<DeviceTensor> slots;  // per plan slot, allocated for the current size
-  std::uint64_t bytes = 0;
-  int width = 0, height = 0;                // of the last input
+  std::vector<DeviceTensor> slots;          // per plan slot, allocated for the current size
+  std::uint64_t bytes = 0;                  // of the slots and the optional outputs' tensors
+  std::uint64_t optional_bytes = 0;         // of the optional outputs' tensors
   ops::ImageInput left_input, right_input;  // one staging buffer each
   ops::CropOutput crop;
+
+  // Optional outputs, allocated when first asked for at a size.
+  int attention = -1;                                  // graph tensor of A
+  std::size_t attention_last_reader = 0;               // layer after which A is upsampled
+  std::optional<ops::ResizeBilinear> upsample;         // 1/4 resolution → padded size
+  std::optional<ops::DisparityRegression> regression;  // the regression with confidence
+  DeviceTensor confidence_quarter;
+  OptionalMap confidence_map, attention_map;
 };
 
 Banet2d::Banet2d(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -152,37 +240,59 @@ Banet2d Banet2d::load(runtime::Runtime& rt, const SafeTensors& weights, const Ke
                       const Banet2dOptions& options) {
   const WeightStore store(weights);
   requireDisparities(store, weights.metadata());
-  auto impl = std::make_unique<Impl>(rt, config, options);
+  // The key set is checked before anything touches the device.
+  Graph graph = buildBanet2dGraph(kDisparities);
   std::map<std::string, TensorShape> expected;
-  for (const LayerSpec& l : impl->graph.layers) expectedWeights(l, expected);
+  for (const LayerSpec& l : graph.layers) expectedWeights(l, expected);
   store.requireExactly(expected);
+  auto impl = std::make_unique<Impl>(rt, config, std::move(graph), options);
   impl->bind(store);
   return Banet2d(std::move(impl));
 }
 
 void Banet2d::compute(const ops::HostImage& left, const ops::HostImage& right, float* disparity,
                       std::ptrdiff_t stride_bytes) {
+  Banet2dOutputs outputs;
+  outputs.disparity = {disparity, stride_bytes};
+  compute(left, right, outputs);
+}
+
+void Banet2d::compute(const ops::HostImage& left, const ops::HostImage& right,
+                      const Banet2dOutputs& outputs) {
   require(left.width > 0 && left.height > 0, "image size " + std::to_string(left.width) + "x" +
                                                  std::to_string(left.height) + " is not positive");
   require(left.width == right.width && left.height == right.height,
           "left image is " + std::to_string(left.width) + "x" + std::to_string(left.height) +
               ", right image is " + std::to_string(right.width) + "x" +
               std::to_string(right.height) + "; they must match");
-  require(disparity != nullptr, "disparity output is null");
-  require(stride_bytes >= static_cast<std::ptrdiff_t>(left.width * sizeof(float)),
-          "disparity stride " + std::to_string(stride_bytes) + " is less than a row of " +
-              std::to_string(left.width) + " floats");
+  require(outputs.disparity.data != nullptr, "disparity output is null");
+  requirePlane(outputs.disparity, "disparity", left.width);
+  const bool want_confidence = outputs.confidence.data != nullptr;
+  const bool want_attention = outputs.attention.data != nullptr;
+  if (want_confidence) requirePlane(outputs.confidence, "confidence", left.width);
+  if (want_attention) requirePlane(outputs.attention, "attention", left.width);
+
   Impl& m = *impl_;
   const ops::ImagePadding pad = ops::imagePadding(left.width, left.height);
   const int ph = pad.paddedHeight(left.height), pw = pad.paddedWidth(left.width);
   if (m.slots.empty() || m.tensor(m.graph.left_input).shape().h != ph ||
       m.tensor(m.graph.left_input).shape().w != pw)
     m.allocate(ph, pw);
+  m.prepareOptional(want_confidence, want_attention);
   m.left_input.enqueue(left, m.tensor(m.graph.left_input), "left_input");
   m.right_input.enqueue(right, m.tensor(m.graph.right_input), "right_input");
-  m.run();
+  m.run(want_confidence, want_attention);
   m.crop.enqueue(m.tensor(m.graph.output), left.width, left.height, 0, "crop_output");
-  m.crop.read(disparity, stride_bytes);  // the one wait of the pass
+  if (want_confidence)
+    m.confidence_map.crop.enqueue(m.confidence_map.padded, left.width, left.height, 0,
+                                  "confidence_crop");
+  if (want_attention)
+    m.attention_map.crop.enqueue(m.attention_map.padded, left.width, left.height, 0,
+                                 "attention_crop");
+  m.crop.read(outputs.disparity.data, outputs.disparity.stride);  // the one wait of the pass
+  if (want_confidence)
+    m.confidence_map.crop.read(outputs.confidence.data, outputs.confidence.stride);
+  if (want_attention) m.attention_map.crop.read(outputs.attention.data, outputs.attention.stride);
 }
 
 const Graph& Banet2d::graph() const {

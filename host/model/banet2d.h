@@ -28,6 +28,22 @@ struct Banet2dOptions {
   bool keep_all_tensors = false;
 };
 
+// A caller's float plane of the input's size: rows `stride` bytes apart (stride >= width · 4;
+// the bytes between rows are not touched). Null data: not wanted.
+struct OutputPlane {
+  float* data = nullptr;
+  std::ptrdiff_t stride = 0;
+};
+
+struct Banet2dOutputs {
+  OutputPlane disparity;  // required: disparity of the left image in pixels
+  // Optional, computed only when asked for, each at 1/4 resolution, upsampled bilinearly ×4
+  // to the padded size and cropped like the disparity: the probability mass within one
+  // level of the estimate (Σ P[d] over |d − d0| ≤ 1), and the attention map A.
+  OutputPlane confidence;
+  OutputPlane attention;
+};
+
 class Banet2d {
  public:
   static constexpr int kMaxDisparity = 192;               // the authors' max_disp
@@ -52,6 +68,9 @@ class Banet2d {
   // enqueued and waited for once. Throws InvalidArgument for bad arguments.
   void compute(const ops::HostImage& left, const ops::HostImage& right, float* disparity,
                std::ptrdiff_t stride_bytes);
+  // The same with the optional outputs; the disparity is bit-identical with or without them.
+  void compute(const ops::HostImage& left, const ops::HostImage& right,
+               const Banet2dOutputs& outputs);
 
   const Graph& graph() const;
   const KernelConfig& config() const;

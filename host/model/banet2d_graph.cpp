@@ -362,6 +362,42 @@ const char* layerKindName(LayerKind kind) {
   return "unknown";
 }
 
+const char* stageName(Stage stage) {
+  switch (stage) {
+    case Stage::kFeatures:
+      return "features";
+    case Stage::kCorrelation:
+      return "correlation";
+    case Stage::kAttention:
+      return "attention";
+    case Stage::kDetailAggregation:
+      return "detail_aggregation";
+    case Stage::kSmoothAggregation:
+      return "smooth_aggregation";
+    case Stage::kRegressionUpsample:
+      return "regression_upsample";
+  }
+  return "unknown";
+}
+
+Stage stageOfLabel(const std::string& label) {
+  // Layer names start with the checkpoint prefix of their module (see the builders above).
+  const struct {
+    const char* prefix;
+    Stage stage;
+  } prefixes[] = {{"fnet.", Stage::kFeatures},
+                  {"stem_", Stage::kFeatures},
+                  {"build_cv.", Stage::kCorrelation},
+                  {"cost_stem", Stage::kCorrelation},
+                  {"spa_att.", Stage::kAttention},
+                  {"bilateral_split", Stage::kAttention},
+                  {"cost_agg0.", Stage::kDetailAggregation},
+                  {"cost_agg1.", Stage::kSmoothAggregation}};
+  for (const auto& p : prefixes)
+    if (label.rfind(p.prefix, 0) == 0) return p.stage;
+  return Stage::kRegressionUpsample;
+}
+
 const TensorSpec& Graph::tensor(const std::string& name) const {
   for (const auto& t : tensors)
     if (t.name == name) return t;
@@ -393,6 +429,7 @@ Graph buildBanet2dGraph(int num_disp) {
 
   regressionAndUpsampling(b, num_disp);
   g.output = "disp_padded";
+  g.attention = "attn";
   return g;
 }
 

@@ -52,9 +52,29 @@ struct Graph {
   std::vector<TensorSpec> tensors;
   std::vector<LayerSpec> layers;  // in execution order
   std::string left_input, right_input, output;
+  // The attention map A (1 channel, 1/4 resolution), an output on request. The other one,
+  // the confidence, is a second output the kRegression layer writes only when asked.
+  std::string attention;
 
   const TensorSpec& tensor(const std::string& name) const;  // throws std::out_of_range
 };
+
+// The stages of a forward pass, the groups per-stage timings sum (the C API's
+// banet_stage, in the same order).
+enum class Stage {
+  kFeatures,            // feature nets and stems: fnet.*, stem_*
+  kCorrelation,         // build_cv.*, cost_stem
+  kAttention,           // spa_att.*, bilateral_split
+  kDetailAggregation,   // cost_agg0.*
+  kSmoothAggregation,   // cost_agg1.*
+  kRegressionUpsample,  // everything else: regression, spx*, upsampling, input, crops
+};
+constexpr int kStageCount = 6;
+
+const char* stageName(Stage stage);  // "features", "correlation", ...
+// The stage of a launch by its label: a layer name ("fnet.block1.0.conv_pw[left]") or one
+// of the executor's own labels ("left_input", "crop_output").
+Stage stageOfLabel(const std::string& label);
 
 // The complete BANet-2D inference graph for `num_disp` disparity planes (48 for the
 // authors' max_disp 192). Tensors the golden tests compare carry the fixture names:

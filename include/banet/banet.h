@@ -20,7 +20,8 @@
  *
  * Threads: contexts share nothing, so several contexts may run in parallel on as many
  * threads. A context is not re-entrant: a call on a context that another thread is using
- * returns BANET_BUSY at once (it does not wait) and changes nothing.
+ * returns BANET_BUSY at once (it does not wait) and changes nothing. banet_destroy must
+ * not run while another thread uses the context (it cannot answer BUSY).
  * Errors: every function returns a status; banet_last_error() gives the message of the
  * last failed call on the calling thread. No function aborts or leaks on bad input.
  */
@@ -74,7 +75,8 @@ typedef struct banet_options {
   int platform_index; /* BANET_DEVICE_EXPLICIT only */
   int device_index;   /* BANET_DEVICE_EXPLICIT only */
   banet_precision precision;
-  const char* cache_dir; /* compiled-kernel cache directory; NULL: none */
+  const char* cache_dir; /* reserved for a compiled-kernel cache; unused so far (PoCL
+                            keeps its own in POCL_CACHE_DIR); NULL: none */
   int profiling;         /* nonzero: record per-stage timings (banet_get_timings) */
 } banet_options;
 
@@ -88,8 +90,8 @@ typedef enum banet_pixel_format {
 
 /* An interleaved 8-bit image; rows are `stride` bytes apart (stride >= width * bpp). */
 typedef struct banet_image {
-  int width;  /* >= 32 */
-  int height; /* >= 32 */
+  int width;  /* 32 .. 32768 */
+  int height; /* 32 .. 32768 */
   ptrdiff_t stride;
   banet_pixel_format format;
   const uint8_t* data;
@@ -124,7 +126,7 @@ typedef enum banet_stage {
 
 typedef struct banet_timings {
   size_t struct_size; /* sizeof(banet_timings); set by the caller */
-  double total_ms;    /* wall time of the last banet_compute */
+  double total_ms;    /* wall time of the last successful banet_compute */
   double stage_ms[BANET_STAGE_COUNT]; /* device time per stage (profiling only, else 0) */
 } banet_timings;
 

@@ -1,0 +1,240 @@
+// The C functions of include/banet/banet.h over banet::model::Banet2d. Each one catches
+// every exception (host/api/error_status.h) and try-locks the context it uses
+// (host/api/context.h), so a second thread gets BANET_BUSY at once.
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <new>
+#include <string>
+#include <system_error>
+
+#include "banet/banet.h"
+#include "host/api/arguments.h"
+#include "host/api/context.h"
+#include "host/api/error_status.h"
+#include "host/api/test_hooks.h"
+
+using banet::api::ContextLock;
+using banet::api::fail;
+using banet::api::guarded;
+
+banet_context::banet_context(const banet::runtime::RuntimeOptions& options,
+                             banet::Precision precision, const banet::model::SafeTensors& weights)
+    : runtime(options),
+      model(banet::model::Banet2d::load(runtime, weights, {precision, runtime.defaultConfig().cb})),
+      profiling(options.profiling) {
+  timings.struct_size = sizeof(timings);
+}
+
+namespace banet::api {
+namespace {
+
+constexpr const char* kBusy = "the context is in use by another thread";
+
+void requireContext(const banet_context* context) {
+  if (context == nullptr) throw InvalidArgument("context is NULL");
+}
+
+// banet_stage and model::Stage list the stages in one order.
+static_assert(BANET_STAGE_COUNT == model::kStageCount);
+static_assert(BANET_STAGE_FEATURES == static_cast<int>(model::Stage::kFeatures));
+static_assert(BANET_STAGE_CORRELATION == static_cast<int>(model::Stage::kCorrelation));
+static_assert(BANET_STAGE_ATTENTION == static_cast<int>(model::Stage::kAttention));
+static_assert(BANET_STAGE_DETAIL_AGGREGATION == static_cast<int>(model::Stage::kDetailAggregation));
+static_assert(BANET_STAGE_SMOOTH_AGGREGATION == static_cast<int>(model::Stage::kSmoothAggregation));
+static_assert(BANET_STAGE_REGRESSION_UPSAMPLE ==
+              static_cast<int>(model::Stage::kRegressionUpsample));
+
+#define BANET_STRINGIFY2(x) #x
+#define BANET_STRINGIFY(x) BANET_STRINGIFY2(x)
+constexpr const char* kVersion = BANET_STRINGIFY(BANET_VERSION_MAJOR) "." BANET_STRINGIFY(
+    BANET_VERSION_MINOR) "." BANET_STRINGIFY(BANET_VERSION_PATCH);
+
+// Creates the context from loaded weights; *out stays NULL on failure.
+banet_status createContext(const model::SafeTensors& weights, const ContextOptions& options,
+                           banet_context** out) {
+  auto context = std::make_unique<banet_context>(options.runtime, options.precision, weights);
+  *out = context.release();
+  return BANET_OK;
+}
+
+void copyString(char (&dst)[256], const std::string& src) {
+  const std::size_t n = std::min(src.size(), sizeof(dst) - 1);
+  std::memcpy(dst, src.data(), n);
+  std::memset(dst + n, 0, sizeof(dst) - n);
+}
+
+void recordTimings(banet_context& c, double total_ms) {
+  banet_timings t{};
+  t.struct_size = sizeof(t);
+  t.total_ms = total_ms;
+  if (c.profiling)
+    for (const runtime::LaunchRecord& r : c.runtime.takeLaunchRecords())
+      t.stage_ms[static_cast<int>(model::stageOfLabel(r.label))] += r.milliseconds;
+  c.timings = t;
+}
+
+}  // namespace
+
+void test::setComputeHook(banet_context* context, std::function<void()> hook) {
+  context->compute_hook = std::move(hook);
+}
+
+}  // namespace banet::api
+
+extern "C" {
+
+void banet_options_init(banet_options* options) {
+  if (options == nullptr) return;
+  std::memset(options, 0, sizeof(*options));
+  options->struct_size = sizeof(*options);
+  options->device = BANET_DEVICE_AUTO;
+  options->precision = BANET_PRECISION_FP32;
+  options->cache_dir = nullptr;
+}
+
+void banet_outputs_init(banet_outputs* outputs) {
+  if (outputs == nullptr) return;
+  std::memset(outputs, 0, sizeof(*outputs));
+  outputs->struct_size = sizeof(*outputs);
+}
+
+banet_status banet_create(const char* model_path, const banet_options* options,
+                          banet_context** context) {
+  if (context != nullptr) *context = nullptr;
+  return guarded("banet_create", [&] {
+    if (context == nullptr)
+      throw banet::InvalidArgument("context is NULL (it receives the new one)");
+    if (model_path == nullptr) throw banet::InvalidArgument("model_path is NULL");
+    const banet::api::ContextOptions parsed = banet::api::contextOptions(options);
+    // A directory opens like a file on POSIX but has no bytes to read.
+    std::error_code ec;
+    if (std::filesystem::is_directory(model_path, ec))
+      throw banet::ModelFileError(std::string("model path '") + model_path + "' is a directory");
+    return banet::api::createContext(banet::model::SafeTensors::fromFile(model_path), parsed,
+                                     context);
+  });
+}
+
+banet_status banet_create_from_memory(const void* data, size_t size, const banet_options* options,
+                                      banet_context** context) {
+  if (context != nullptr) *context = nullptr;
+  return guarded("banet_create_from_memory", [&] {
+    if (context == nullptr)
+      throw banet::InvalidArgument("context is NULL (it receives the new one)");
+    if (data == nullptr) throw banet::InvalidArgument("data is NULL");
+    if (size == 0) throw banet::InvalidArgument("size is 0");
+    const banet::api::ContextOptions parsed = banet::api::contextOptions(options);
+    return banet::api::createContext(banet::model::SafeTensors::fromMemory(data, size), parsed,
+                                     context);
+  });
+}
+
+banet_status banet_compute(banet_context* context, const banet_image* left,
+                           const banet_image* right, const banet_outputs* outputs) {
+  return guarded("banet_compute", [&] {
+    banet::api::requireContext(context);
+    const ContextLock lock(*context);
+    if (!lock.owned()) return fail(BANET_BUSY, std::string("banet_compute: ") + banet::api::kBusy);
+    if (context->compute_hook) context->compute_hook();
+    const auto start = std::chrono::steady_clock::now();
+    const banet::ops::HostImage l = banet::api::hostImage(left, "left");
+    const banet::ops::HostImage r = banet::api::hostImage(right, "right");
+    banet::api::requireSameSize(l, r);
+    const banet::model::Banet2dOutputs planes = banet::api::outputPlanes(outputs, l.width);
+    // Drops the records of an earlier pass that failed half-way.
+    if (context->profiling) context->runtime.takeLaunchRecords();
+    context->model.compute(l, r, planes);
+    banet::api::recordTimings(*context, std::chrono::duration<double, std::milli>(
+                                            std::chrono::steady_clock::now() - start)
+                                            .count());
+    return BANET_OK;
+  });
+}
+
+void banet_destroy(banet_context* context) {
+  delete context;
+}
+
+banet_status banet_get_device_info(const banet_context* context, banet_device_info* info) {
+  return guarded("banet_get_device_info", [&] {
+    banet::api::requireContext(context);
+    if (info == nullptr) throw banet::InvalidArgument("info is NULL");
+    banet::api::requireStructSize(info->struct_size, sizeof(banet_device_info), "info");
+    const ContextLock lock(*context);
+    if (!lock.owned())
+      return fail(BANET_BUSY, std::string("banet_get_device_info: ") + banet::api::kBusy);
+    const banet::runtime::DeviceInfo& d = context->runtime.device();
+    // Only the fields of this version: a larger struct keeps its other bytes.
+    banet::api::copyString(info->name, d.name);
+    banet::api::copyString(info->vendor, d.vendor);
+    banet::api::copyString(info->version, d.device_version);
+    banet::api::copyString(info->driver, d.driver_version);
+    info->is_gpu = d.isGpu() ? 1 : 0;
+    info->compute_units = static_cast<int>(d.compute_units);
+    info->global_memory_bytes = d.global_mem_bytes;
+    info->fp16_compute = d.fp16_compute ? 1 : 0;
+    return BANET_OK;
+  });
+}
+
+banet_status banet_get_timings(const banet_context* context, banet_timings* timings) {
+  return guarded("banet_get_timings", [&] {
+    banet::api::requireContext(context);
+    if (timings == nullptr) throw banet::InvalidArgument("timings is NULL");
+    banet::api::requireStructSize(timings->struct_size, sizeof(banet_timings), "timings");
+    const ContextLock lock(*context);
+    if (!lock.owned())
+      return fail(BANET_BUSY, std::string("banet_get_timings: ") + banet::api::kBusy);
+    timings->total_ms = context->timings.total_ms;
+    std::copy(std::begin(context->timings.stage_ms), std::end(context->timings.stage_ms),
+              timings->stage_ms);
+    return BANET_OK;
+  });
+}
+
+const char* banet_last_error(void) {
+  return banet::api::lastError();
+}
+
+const char* banet_status_name(banet_status status) {
+  int value = 0;
+  std::memcpy(&value, &status, sizeof(value));  // any int a caller passes is defined
+  switch (value) {
+    case BANET_OK:
+      return "BANET_OK";
+    case BANET_INVALID_ARGUMENT:
+      return "BANET_INVALID_ARGUMENT";
+    case BANET_MODEL_FILE:
+      return "BANET_MODEL_FILE";
+    case BANET_MODEL_FORMAT:
+      return "BANET_MODEL_FORMAT";
+    case BANET_DEVICE_NOT_FOUND:
+      return "BANET_DEVICE_NOT_FOUND";
+    case BANET_OPENCL_ERROR:
+      return "BANET_OPENCL_ERROR";
+    case BANET_OUT_OF_MEMORY:
+      return "BANET_OUT_OF_MEMORY";
+    case BANET_BUSY:
+      return "BANET_BUSY";
+    case BANET_INTERNAL:
+      return "BANET_INTERNAL";
+    default:
+      return "BANET_UNKNOWN_STATUS";
+  }
+}
+
+const char* banet_stage_name(banet_stage stage) {
+  int value = 0;
+  std::memcpy(&value, &stage, sizeof(value));
+  if (value < 0 || value >= BANET_STAGE_COUNT) return "unknown";
+  return banet::model::stageName(static_cast<banet::model::Stage>(value));
+}
+
+const char* banet_version(void) {
+  return banet::api::kVersion;
+}
+
+}  // extern "C"

@@ -1,0 +1,48 @@
+// What a banet_context holds: its own OpenCL runtime (device, queue, programs), the model
+// on it, the last run's timings, and the flag that makes concurrent use answer BANET_BUSY.
+#pragma once
+
+#include <atomic>
+#include <functional>
+
+#include "banet/banet.h"
+#include "host/model/banet2d.h"
+#include "host/model/safetensors.h"
+#include "host/runtime/runtime.h"
+
+struct banet_context {
+  banet_context(const banet::runtime::RuntimeOptions& options, banet::Precision precision,
+                const banet::model::SafeTensors& weights);
+
+  banet::runtime::Runtime runtime;  // declared first: outlives the model
+  banet::model::Banet2d model;
+  bool profiling = false;
+  banet_timings timings{};  // of the last successful banet_compute
+
+  // Held by the call that uses the context; a second thread finds it set and returns
+  // BANET_BUSY instead of waiting. Mutable: const calls (device info, timings) take it too.
+  mutable std::atomic<bool> busy{false};
+  // Tests only (host/api/test_hooks.h): runs inside banet_compute while it holds the context.
+  std::function<void()> compute_hook;
+};
+
+namespace banet::api {
+
+// Try-lock of a context's busy flag for the lifetime of a call.
+class ContextLock {
+ public:
+  explicit ContextLock(const banet_context& context) noexcept
+      : flag_(context.busy), owned_(!flag_.exchange(true, std::memory_order_acquire)) {}
+  ~ContextLock() {
+    if (owned_) flag_.store(false, std::memory_order_release);
+  }
+  ContextLock(const ContextLock&) = delete;
+  ContextLock& operator=(const ContextLock&) = delete;
+  bool owned() const { return owned_; }
+
+ private:
+  std::atomic<bool>& flag_;
+  bool owned_;
+};
+
+}  // namespace banet::api

@@ -1,0 +1,34 @@
+# Tests of the public C API (include/banet/banet.h) and its C++ wrapper (banet.hpp): they
+# link libbanet only; host/api/test_hooks.h is the one internal header they use (BUSY).
+find_package(Threads REQUIRED)
+
+file(GLOB BANET_API_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_api_*.cpp)
+add_executable(banet_api_tests ${BANET_API_TEST_SOURCES} api_test_support.cpp)
+target_include_directories(banet_api_tests PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(banet_api_tests PRIVATE banet GTest::gtest_main nlohmann_json::nlohmann_json
+                                              Threads::Threads)
+target_compile_definitions(banet_api_tests PRIVATE
+                           BANET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data")
+target_compile_options(banet_api_tests PRIVATE ${BANET_WARNINGS})
+
+# The header from C99, strict: a C program that runs a pair and gets every bad-input status.
+add_executable(banet_api_c_check c_api_check.c)
+set_target_properties(banet_api_c_check PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                                                   C_EXTENSIONS OFF)
+target_link_libraries(banet_api_c_check PRIVATE banet)
+target_compile_definitions(banet_api_c_check PRIVATE
+                           BANET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data")
+target_compile_options(banet_api_c_check PRIVATE -Wall -Wextra -Werror -pedantic-errors)
+
+if(BANET_SANITIZE)
+  foreach(target banet_api_tests banet_api_c_check)
+    target_sources(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../sanitizer/sanitizer_defaults.cpp)
+  endforeach()
+endif()
+
+gtest_discover_tests(banet_api_tests
+  PROPERTIES ENVIRONMENT "${BANET_TEST_ENV}" LABELS api
+  DISCOVERY_TIMEOUT 60)
+add_test(NAME ApiC99.RunsAPairAndGetsEveryBadInputStatus COMMAND banet_api_c_check)
+set_tests_properties(ApiC99.RunsAPairAndGetsEveryBadInputStatus PROPERTIES
+  ENVIRONMENT "${BANET_TEST_ENV}" LABELS api PASS_REGULAR_EXPRESSION "all checks passed")
