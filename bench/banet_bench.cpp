@@ -35,6 +35,22 @@ int startupProbe(const BenchOptions& options) {
   return 0;
 }
 
+runtime::RuntimeOptions profilingOptions(const BenchOptions& options) {
+  runtime::RuntimeOptions ro;
+  ro.device = options.device;
+  ro.profiling = true;
+  return ro;
+}
+
+int peakOnly(const BenchOptions& options) {
+  runtime::Runtime rt(profilingOptions(options));
+  const PeakResult p = measurePeak(rt);
+  std::printf("%s: FMA %.1f GFLOP/s (float%d), copy %.1f GB/s, triad %.1f GB/s\n",
+              rt.device().name.c_str(), p.fma_gflops, p.fma_vector_width, p.copy_gbps,
+              p.triad_gbps);
+  return 0;
+}
+
 int runBench(const BenchOptions& options) {
   BenchResult result;
   result.model = options.model;
@@ -63,10 +79,7 @@ int runBench(const BenchOptions& options) {
 
   std::fprintf(stderr, "peak FMA and bandwidth...\n");
   {
-    runtime::RuntimeOptions ro;
-    ro.device = options.device;
-    ro.profiling = true;
-    runtime::Runtime peak_rt(ro);
+    runtime::Runtime peak_rt(profilingOptions(options));
     result.peak = measurePeak(peak_rt);
   }
   for (const auto& [w, h] : options.sizes) {
@@ -95,6 +108,7 @@ int main(int argc, char** argv) {
       printUsage();
       return 0;
     }
+    if (options.peak_only) return peakOnly(options);
     return options.startup_probe ? startupProbe(options) : runBench(options);
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "banet_bench: %s (try --help)\n", e.what());

@@ -43,6 +43,10 @@ BenchOptions parseOptions(int argc, char** argv) {
       o.help = true;
       continue;
     }
+    if (a == "--peak-only") {
+      o.peak_only = true;
+      continue;
+    }
     if (a == "--startup-probe") {
       o.startup_probe = true;
       continue;
@@ -75,7 +79,7 @@ BenchOptions parseOptions(int argc, char** argv) {
 void printUsage() {
   std::printf(
       "usage: banet_bench [--model PATH] [--size WxH]... [--warmup N] [--runs N]\n"
-      "                   [--json OUT.json] [--plot OUT.png] [--device SPEC]\n"
+      "                   [--json OUT.json] [--plot OUT.png] [--device SPEC] [--peak-only]\n"
       "Profiles one BANet-2D forward pass per size: whole-network wall time of compute()\n"
       "(upload, every launch, one wait, read-back; median/min/max over --runs), every kernel\n"
       "launch from profiling events (time, MACs, estimated bytes, GFLOP/s, GB/s, %% of the\n"
@@ -85,7 +89,8 @@ void printUsage() {
       "--plot draws the stage and kernel breakdown (PNG, needs OpenCV at build time).\n"
       "Defaults: --model tests/data/banet2d_fixture_weights.safetensors, sizes 512x512,\n"
       "960x544 and 1248x384, --warmup 1 --runs 3. --device: a Runtime device spec (as\n"
-      "BANET_DEVICE). POCL_CACHE_DIR is set to a fresh temporary directory (PoCL only).\n");
+      "BANET_DEVICE). --peak-only: print the measured peaks and stop. POCL_CACHE_DIR is set to a "
+      "fresh temporary directory (PoCL only).\n");
 }
 
 }  // namespace banet::bench

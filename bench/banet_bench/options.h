@@ -16,6 +16,7 @@ struct BenchOptions {
   std::string plot_path;
   std::string device;          // Runtime device spec; empty = BANET_DEVICE, then auto
   bool startup_probe = false;  // internal: the second process of the warm start-up
+  bool peak_only = false;      // measure and print the device peaks, nothing else
   bool help = false;
 };
 
