@@ -64,7 +64,8 @@ def main() -> None:
                     return net.forward()
                 results[peer] = timed(run, a.warmup, a.runs)
             except cv2.error as e:
-                notes[peer] = 'cannot import/run the model: ' + str(e).strip().splitlines()[-1][:200]
+                msg = ' '.join(str(e).split())
+                notes[peer] = 'cannot import/run the model: ' + msg[msg.find('error:'):][:300]
     print(json.dumps({'results': results, 'notes': notes}))
 
 

@@ -109,6 +109,7 @@ def main() -> int:
     ap.add_argument('--warmup', type=int, default=1)
     ap.add_argument('--runs', type=int, default=3)
     ap.add_argument('--json')
+    ap.add_argument('--onnx-dir', help='keep the ONNX exports here (default: a temporary dir)')
     args = ap.parse_args()
     sizes = args.size or DEFAULT_SIZES
     if args.install:
@@ -122,7 +123,9 @@ def main() -> int:
 
     import torch
     net = load_torch_model(args.model)
-    with tempfile.TemporaryDirectory() as d:
+    with tempfile.TemporaryDirectory() as tmp:
+        d = args.onnx_dir or tmp
+        os.makedirs(d, exist_ok=True)
         for s in sizes:
             w, h = parse_size(s)
             left, right = stereo_pair(w, h)
