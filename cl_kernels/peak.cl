@@ -3,7 +3,9 @@
 //
 // peak_fma: a work-item runs 8 independent multiply-add chains of PEAK_VEC lanes for
 // `iterations` steps (8 chains hide the FMA latency; the host tries several widths and
-// keeps the fastest). x·a + b with a < 1 converges, so values stay normal. The sum is
+// keeps the fastest), unrolled. fma() as the network's kernels use it: mad() without
+// -cl-mad-enable becomes a separate multiply and add on PoCL (measured: half the rate).
+// x·a + b with a < 1 converges, so values stay normal. The sum is
 // stored whole so the compiler cannot drop a chain or a lane. NDRange: (n work-items).
 // peak_copy / peak_triad: streams of float4, one element per work-item. NDRange: (n4).
 #ifndef PEAK_VEC
@@ -24,15 +26,16 @@ __kernel void peak_fma(__global VT* out, int iterations, float a, float b) {
   VT x0 = (VT)(seed), x1 = (VT)(seed + 0.1f), x2 = (VT)(seed + 0.2f), x3 = (VT)(seed + 0.3f);
   VT x4 = (VT)(seed + 0.4f), x5 = (VT)(seed + 0.5f), x6 = (VT)(seed + 0.6f), x7 = (VT)(seed + 0.7f);
   const VT va = (VT)(a), vb = (VT)(b);
+#pragma unroll 16
   for (int i = 0; i < iterations; ++i) {
-    x0 = mad(x0, va, vb);
-    x1 = mad(x1, va, vb);
-    x2 = mad(x2, va, vb);
-    x3 = mad(x3, va, vb);
-    x4 = mad(x4, va, vb);
-    x5 = mad(x5, va, vb);
-    x6 = mad(x6, va, vb);
-    x7 = mad(x7, va, vb);
+    x0 = fma(x0, va, vb);
+    x1 = fma(x1, va, vb);
+    x2 = fma(x2, va, vb);
+    x3 = fma(x3, va, vb);
+    x4 = fma(x4, va, vb);
+    x5 = fma(x5, va, vb);
+    x6 = fma(x6, va, vb);
+    x7 = fma(x7, va, vb);
   }
   const VT s = ((x0 + x1) + (x2 + x3)) + ((x4 + x5) + (x6 + x7));
   out[gid] = s;
