@@ -77,16 +77,18 @@ int runBench(const BenchOptions& options) {
   result.config = s.net->config().name();
   result.weight_bytes = s.weight_bytes;
 
+  // The peaks before and after the network passes, the better of each kept: a machine
+  // shared with other work makes single short measurements low.
+  runtime::Runtime peak_rt(profilingOptions(options));
   std::fprintf(stderr, "peak FMA and bandwidth...\n");
-  {
-    runtime::Runtime peak_rt(profilingOptions(options));
-    result.peak = measurePeak(peak_rt);
-  }
+  const PeakResult before = measurePeak(peak_rt);
   for (const auto& [w, h] : options.sizes) {
     std::fprintf(stderr, "%dx%d: %d warm-up + %d timed passes...\n", w, h, options.warmup,
                  options.runs);
     result.sizes.push_back(measureSize(s, w, h, options.warmup, options.runs));
   }
+  std::fprintf(stderr, "peak FMA and bandwidth again...\n");
+  result.peak = betterOf(before, measurePeak(peak_rt));
   removePoclCache(st.pocl_cache_dir);
 
   printTable(stdout, result);

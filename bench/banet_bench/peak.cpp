@@ -64,4 +64,11 @@ PeakResult measurePeak(runtime::Runtime& rt) {
   return peak;
 }
 
+PeakResult betterOf(const PeakResult& a, const PeakResult& b) {
+  PeakResult r = a.fma_gflops >= b.fma_gflops ? a : b;
+  r.copy_gbps = std::max(a.copy_gbps, b.copy_gbps);
+  r.triad_gbps = std::max(a.triad_gbps, b.triad_gbps);
+  return r;
+}
+
 }  // namespace banet::bench

@@ -8,5 +8,7 @@
 namespace banet::bench {
 
 PeakResult measurePeak(runtime::Runtime& rt);
+// Each peak the higher of the two.
+PeakResult betterOf(const PeakResult& a, const PeakResult& b);
 
 }  // namespace banet::bench
