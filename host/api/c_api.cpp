@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <new>
 #include <string>
 #include <system_error>
@@ -20,11 +21,12 @@ using banet::api::ContextLock;
 using banet::api::fail;
 using banet::api::guarded;
 
-banet_context::banet_context(const banet::runtime::RuntimeOptions& options,
+banet_context::banet_context(std::unique_ptr<banet::runtime::Runtime> rt, bool profiled,
                              banet::Precision precision, const banet::model::SafeTensors& weights)
-    : runtime(options),
-      model(banet::model::Banet2d::load(runtime, weights, {precision, runtime.defaultConfig().cb})),
-      profiling(options.profiling) {
+    : runtime(std::move(rt)),
+      model(
+          banet::model::Banet2d::load(*runtime, weights, {precision, runtime->defaultConfig().cb})),
+      profiling(profiled) {
   timings.struct_size = sizeof(timings);
 }
 
@@ -52,10 +54,21 @@ static_assert(BANET_STAGE_REGRESSION_UPSAMPLE ==
 constexpr const char* kVersion = BANET_STRINGIFY(BANET_VERSION_MAJOR) "." BANET_STRINGIFY(
     BANET_VERSION_MINOR) "." BANET_STRINGIFY(BANET_VERSION_PATCH);
 
+// Device discovery and context creation, one thread at a time: neither the ICD loader
+// (ocl-icd) nor PoCL 3.1 initialise their platforms and devices thread-safely on first use
+// (two threads creating their first contexts at once: one found no platform, or PoCL
+// returned a NULL device string). Model loading and everything after run in parallel.
+std::unique_ptr<runtime::Runtime> createRuntime(const runtime::RuntimeOptions& options) {
+  static std::mutex discovery;
+  const std::lock_guard<std::mutex> lock(discovery);
+  return std::make_unique<runtime::Runtime>(options);
+}
+
 // Creates the context from loaded weights; *out stays NULL on failure.
 banet_status createContext(const model::SafeTensors& weights, const ContextOptions& options,
                            banet_context** out) {
-  auto context = std::make_unique<banet_context>(options.runtime, options.precision, weights);
+  auto context = std::make_unique<banet_context>(
+      createRuntime(options.runtime), options.runtime.profiling, options.precision, weights);
   *out = context.release();
   return BANET_OK;
 }
@@ -71,7 +84,7 @@ void recordTimings(banet_context& c, double total_ms) {
   t.struct_size = sizeof(t);
   t.total_ms = total_ms;
   if (c.profiling)
-    for (const runtime::LaunchRecord& r : c.runtime.takeLaunchRecords())
+    for (const runtime::LaunchRecord& r : c.runtime->takeLaunchRecords())
       t.stage_ms[static_cast<int>(model::stageOfLabel(r.label))] += r.milliseconds;
   c.timings = t;
 }
@@ -145,7 +158,7 @@ banet_status banet_compute(banet_context* context, const banet_image* left,
     banet::api::requireSameSize(l, r);
     const banet::model::Banet2dOutputs planes = banet::api::outputPlanes(outputs, l.width);
     // Drops the records of an earlier pass that failed half-way.
-    if (context->profiling) context->runtime.takeLaunchRecords();
+    if (context->profiling) context->runtime->takeLaunchRecords();
     context->model.compute(l, r, planes);
     banet::api::recordTimings(*context, std::chrono::duration<double, std::milli>(
                                             std::chrono::steady_clock::now() - start)
@@ -166,7 +179,7 @@ banet_status banet_get_device_info(const banet_context* context, banet_device_in
     const ContextLock lock(*context);
     if (!lock.owned())
       return fail(BANET_BUSY, std::string("banet_get_device_info: ") + banet::api::kBusy);
-    const banet::runtime::DeviceInfo& d = context->runtime.device();
+    const banet::runtime::DeviceInfo& d = context->runtime->device();
     // Only the fields of this version: a larger struct keeps its other bytes.
     banet::api::copyString(info->name, d.name);
     banet::api::copyString(info->vendor, d.vendor);

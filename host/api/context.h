@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <functional>
+#include <memory>
 
 #include "banet/banet.h"
 #include "host/model/banet2d.h"
@@ -11,10 +12,10 @@
 #include "host/runtime/runtime.h"
 
 struct banet_context {
-  banet_context(const banet::runtime::RuntimeOptions& options, banet::Precision precision,
-                const banet::model::SafeTensors& weights);
+  banet_context(std::unique_ptr<banet::runtime::Runtime> runtime, bool profiling,
+                banet::Precision precision, const banet::model::SafeTensors& weights);
 
-  banet::runtime::Runtime runtime;  // declared first: outlives the model
+  std::unique_ptr<banet::runtime::Runtime> runtime;  // declared first: outlives the model
   banet::model::Banet2d model;
   bool profiling = false;
   banet_timings timings{};  // of the last successful banet_compute

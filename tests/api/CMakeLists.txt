@@ -24,6 +24,7 @@ if(BANET_SANITIZE)
   foreach(target banet_api_tests banet_api_c_check)
     target_sources(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../sanitizer/sanitizer_defaults.cpp)
   endforeach()
+  target_sources(banet_api_tests PRIVATE asan_thread_defaults.cpp)  # contexts on threads
 endif()
 
 gtest_discover_tests(banet_api_tests

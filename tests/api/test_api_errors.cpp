@@ -7,6 +7,8 @@
 #include <cstring>
 #include <string>
 
+#include <unistd.h>
+
 #include "banet/banet.h"
 #include "tests/api/api_test_support.h"
 
@@ -238,8 +240,9 @@ banet_status createFromPath(const std::string& path) {
   return s;
 }
 
+// Unique per process: other build trees may run this test at the same time.
 std::string tempPath(const std::string& name) {
-  return ::testing::TempDir() + "banet_api_" + name;
+  return ::testing::TempDir() + "banet_api_" + std::to_string(getpid()) + "_" + name;
 }
 
 TEST(ApiModelErrors, MissingFileOrDirectory) {
