@@ -6,7 +6,6 @@
 #include <cstring>
 #include <filesystem>
 #include <memory>
-#include <mutex>
 #include <new>
 #include <string>
 #include <system_error>
@@ -54,13 +53,8 @@ static_assert(BANET_STAGE_REGRESSION_UPSAMPLE ==
 constexpr const char* kVersion = BANET_STRINGIFY(BANET_VERSION_MAJOR) "." BANET_STRINGIFY(
     BANET_VERSION_MINOR) "." BANET_STRINGIFY(BANET_VERSION_PATCH);
 
-// Device discovery and context creation, one thread at a time: neither the ICD loader
-// (ocl-icd) nor PoCL 3.1 initialise their platforms and devices thread-safely on first use
-// (two threads creating their first contexts at once: one found no platform, or PoCL
-// returned a NULL device string). Model loading and everything after run in parallel.
+// Runtime creation is serialised inside Runtime itself (host/runtime/runtime.cpp).
 std::unique_ptr<runtime::Runtime> createRuntime(const runtime::RuntimeOptions& options) {
-  static std::mutex discovery;
-  const std::lock_guard<std::mutex> lock(discovery);
   return std::make_unique<runtime::Runtime>(options);
 }
 

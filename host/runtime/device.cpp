@@ -1,6 +1,7 @@
 #include "host/runtime/device.h"
 
 #include <cstdlib>
+#include <mutex>
 #include <sstream>
 
 #include "host/runtime/cl_error.h"
@@ -92,6 +93,12 @@ std::string DeviceInfo::id() const {
 }
 
 std::vector<DeviceInfo> discoverDevices() {
+  // The ICD loader and PoCL initialise their platform lists on first use without a lock:
+  // two threads discovering at once saw no platform or a NULL device string (found by
+  // the API's two-thread test under ASan). The only process-wide state here, and it
+  // guards state that is not ours.
+  static std::mutex discovery;
+  std::lock_guard<std::mutex> lock(discovery);
   cl_uint num_platforms = 0;
   cl_int err = clGetPlatformIDs(0, nullptr, &num_platforms);
   // ocl-icd reports "no platform" as CL_PLATFORM_NOT_FOUND_KHR (-1001): not an error here.

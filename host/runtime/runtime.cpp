@@ -1,6 +1,7 @@
 #include "host/runtime/runtime.h"
 
 #include <cstdlib>
+#include <mutex>
 
 #include "host/runtime/cl_error.h"
 #include "host/runtime/kernel_source.h"
@@ -30,6 +31,12 @@ std::string envOr(const std::string& value, const char* env) {
 
 Runtime::Runtime(const RuntimeOptions& options) : options_(options) {
   options_.kernel_dir = envOr(options.kernel_dir, "BANET_KERNEL_DIR");
+  // Neither ocl-icd nor PoCL 3.1 set up platforms, devices and their first context
+  // thread-safely (two threads creating their first Runtimes at once: one found no
+  // platform, or PoCL returned a NULL device string). Creation is serialised; everything
+  // after it runs in parallel.
+  static std::mutex creation;
+  const std::lock_guard<std::mutex> lock(creation);
   device_ = selectDevice(options.device);
   cl_int err = CL_SUCCESS;
   cl_context_properties props[] = {CL_CONTEXT_PLATFORM,
