@@ -40,6 +40,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.2 REQUIRED)
 
 set(BANET_WARNINGS -Wall -Wextra -Werror)
+include(GNUInstallDirs)
 
 # --- OpenCL kernels, embedded into the library at build time -------------------
 file(GLOB BANET_KERNEL_FILES CONFIGURE_DEPENDS
@@ -60,21 +61,59 @@ file(GLOB_RECURSE BANET_HOST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/host/api/*.cpp)
 add_library(banet ${BANET_HOST_SOURCES} ${BANET_EMBEDDED_KERNELS})
 target_include_directories(banet
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_SOURCE_DIR})
-target_compile_definitions(banet PUBLIC CL_TARGET_OPENCL_VERSION=120
-                                        BANET_VERSION_STRING="${PROJECT_VERSION}")
-target_link_libraries(banet PUBLIC OpenCL::OpenCL PRIVATE nlohmann_json::nlohmann_json)
+# The public headers (include/banet/) need neither OpenCL nor these macros, so an installed
+# libbanet exports only its include path; inside the tree banet_internal carries the rest.
+set(BANET_INTERNAL_DEFINITIONS CL_TARGET_OPENCL_VERSION=120
+                               BANET_VERSION_STRING="${PROJECT_VERSION}")
+target_compile_definitions(banet PRIVATE ${BANET_INTERNAL_DEFINITIONS})
+target_link_libraries(banet PRIVATE OpenCL::OpenCL $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_compile_options(banet PRIVATE ${BANET_WARNINGS})
+set_target_properties(banet PROPERTIES VERSION ${PROJECT_VERSION}
+                                       SOVERSION ${PROJECT_VERSION_MAJOR})
 
 # Internal (C++) interface for tools, tests and benches inside this tree.
 add_library(banet_internal INTERFACE)
 target_include_directories(banet_internal INTERFACE ${CMAKE_SOURCE_DIR})
-target_link_libraries(banet_internal INTERFACE banet)
+target_compile_definitions(banet_internal INTERFACE ${BANET_INTERNAL_DEFINITIONS})
+target_link_libraries(banet_internal INTERFACE banet OpenCL::OpenCL)
 
 add_executable(banet_devices host/tools/banet_devices.cpp)
 target_link_libraries(banet_devices PRIVATE banet_internal)
 target_compile_options(banet_devices PRIVATE ${BANET_WARNINGS})
+
+# --- banet_stereo: the command-line tool (public C API only; OpenCV reads and writes
+# the pictures and never links into libbanet) -------------------------------------
+find_package(OpenCV QUIET COMPONENTS core imgcodecs imgproc)
+if(OpenCV_FOUND)
+  set(BANET_BUILD_STEREO ON)
+  file(GLOB BANET_STEREO_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/tools/stereo/*.cpp)
+  add_library(banet_stereo_support STATIC ${BANET_STEREO_SOURCES})
+  target_include_directories(banet_stereo_support PUBLIC ${CMAKE_SOURCE_DIR}/host/tools
+                                                         ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(banet_stereo_support PUBLIC banet opencv_core opencv_imgcodecs
+                                                    opencv_imgproc)
+  target_compile_options(banet_stereo_support PRIVATE ${BANET_WARNINGS})
+  # Where the tool looks for its default model: next to its install prefix, then here.
+  file(RELATIVE_PATH BANET_DATA_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR}
+       ${CMAKE_INSTALL_FULL_DATADIR}/banet)
+  target_compile_definitions(banet_stereo_support PRIVATE
+    BANET_SOURCE_DIR="${CMAKE_SOURCE_DIR}" BANET_DATA_FROM_BIN="${BANET_DATA_FROM_BIN}")
+
+  add_executable(banet_stereo host/tools/banet_stereo.cpp)
+  target_link_libraries(banet_stereo PRIVATE banet_stereo_support)
+  target_compile_options(banet_stereo PRIVATE ${BANET_WARNINGS})
+  if(BANET_SANITIZE)
+    target_sources(banet_stereo PRIVATE tests/sanitizer/sanitizer_defaults.cpp)
+  endif()
+else()
+  set(BANET_BUILD_STEREO OFF)
+  message(WARNING "OpenCV (core, imgcodecs, imgproc) not found: banet_stereo is not built "
+                  "(Debian: apt-get install libopencv-dev)")
+endif()
+
+include(cmake/install.cmake)
 
 if(BANET_BUILD_TESTS)
   enable_testing()

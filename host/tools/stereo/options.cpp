@@ -1,0 +1,235 @@
+#include "stereo/options.h"
+
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <map>
+
+namespace banet::stereo {
+namespace {
+
+bool parseNumber(const std::string& text, double* value) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (errno != 0 || end != text.c_str() + text.size() || !std::isfinite(v)) return false;
+  *value = v;
+  return true;
+}
+
+bool parseIndex(const std::string& text, int* value) {
+  if (text.empty() || text.size() > 6) return false;
+  for (char c : text)
+    if (c < '0' || c > '9') return false;
+  *value = std::atoi(text.c_str());
+  return true;
+}
+
+std::optional<ColorRange> parseColorRange(const std::string& text) {
+  const auto colon = text.find(':');
+  if (colon == std::string::npos) return std::nullopt;
+  double lo = 0, hi = 0;
+  if (!parseNumber(text.substr(0, colon), &lo) || !parseNumber(text.substr(colon + 1), &hi) ||
+      !(hi > lo))
+    return std::nullopt;
+  return ColorRange{static_cast<float>(lo), static_cast<float>(hi)};
+}
+
+// Checks that need every option: returns the usage error or "".
+std::string checkCombination(const Options& o) {
+  if (!o.list.empty()) {
+    if (!o.left.empty() || !o.right.empty() || !o.output.empty())
+      return "--list replaces --left, --right and --output (each list line is "
+             "\"left right output\")";
+    if (!o.color.empty() || !o.attention.empty() || !o.confidence.empty() || !o.depth.empty())
+      return "--list writes the disparity of each line only; --color, --attention, "
+             "--confidence and --depth need a single pair (--left/--right)";
+  } else {
+    if (o.left.empty() || o.right.empty()) return "--left and --right are required (or --list)";
+    if (o.output.empty() && o.color.empty() && o.attention.empty() && o.confidence.empty() &&
+        o.depth.empty())
+      return "nothing to write: give --output, --color, --attention, --confidence or --depth";
+  }
+  if (!o.output.empty() && disparityFormatOf(o.output) == DisparityFormat::kUnknown)
+    return "--output needs a .pfm (float) or .png (KITTI 16-bit) file name, got '" + o.output + "'";
+  if (!o.depth.empty() && disparityFormatOf(o.depth) != DisparityFormat::kPfm)
+    return "--depth writes a .pfm file, got '" + o.depth + "'";
+  if (!o.depth.empty() && (!o.focal || !o.baseline))
+    return "--depth needs --focal (pixels) and --baseline";
+  return "";
+}
+
+}  // namespace
+
+DisparityFormat disparityFormatOf(const std::string& path) {
+  std::string ext = path.size() >= 4 ? path.substr(path.size() - 4) : std::string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".pfm") return DisparityFormat::kPfm;
+  if (ext == ".png") return DisparityFormat::kKittiPng;
+  return DisparityFormat::kUnknown;
+}
+
+std::optional<DeviceSpec> parseDeviceSpec(const std::string& text) {
+  if (text == "auto") return DeviceSpec{BANET_DEVICE_AUTO, 0, 0};
+  if (text == "cpu") return DeviceSpec{BANET_DEVICE_CPU, 0, 0};
+  if (text == "gpu") return DeviceSpec{BANET_DEVICE_GPU, 0, 0};
+  const auto colon = text.find(':');
+  DeviceSpec spec{BANET_DEVICE_EXPLICIT, 0, 0};
+  if (colon == std::string::npos || !parseIndex(text.substr(0, colon), &spec.platform) ||
+      !parseIndex(text.substr(colon + 1), &spec.device))
+    return std::nullopt;
+  return spec;
+}
+
+ParseResult parseArguments(int argc, const char* const* argv) {
+  ParseResult result;
+  Options& o = result.options;
+  using Setter = std::function<std::string(const std::string&)>;  // returns an error or ""
+  auto path = [](std::string* field) {
+    return Setter([field](const std::string& v) {
+      *field = v;
+      return v.empty() ? std::string("needs a non-empty path") : std::string();
+    });
+  };
+  auto positive = [](std::optional<double>* field) {
+    return Setter([field](const std::string& v) {
+      double x = 0;
+      if (!parseNumber(v, &x) || !(x > 0)) return std::string("needs a number > 0");
+      *field = x;
+      return std::string();
+    });
+  };
+  const std::map<std::string, Setter> valued = {
+      {"--model", path(&o.model)},
+      {"--left", path(&o.left)},
+      {"--right", path(&o.right)},
+      {"--list", path(&o.list)},
+      {"--output", path(&o.output)},
+      {"--color", path(&o.color)},
+      {"--attention", path(&o.attention)},
+      {"--confidence", path(&o.confidence)},
+      {"--depth", path(&o.depth)},
+      {"--focal", positive(&o.focal)},
+      {"--baseline", positive(&o.baseline)},
+      {"--scale",
+       [&o](const std::string& v) {
+         double x = 0;
+         if (!parseNumber(v, &x) || !(x > 0) || x > 8)
+           return std::string("needs a number in (0, 8]");
+         o.scale = x;
+         return std::string();
+       }},
+      {"--color-range",
+       [&o](const std::string& v) {
+         o.color_range = parseColorRange(v);
+         return o.color_range ? std::string() : std::string("needs MIN:MAX with MIN < MAX");
+       }},
+      {"--device",
+       [&o](const std::string& v) {
+         const auto spec = parseDeviceSpec(v);
+         if (!spec) return std::string("needs auto, cpu, gpu or PLATFORM:DEVICE (e.g. 0:1)");
+         o.device = *spec;
+         return std::string();
+       }},
+      {"--precision",
+       [&o](const std::string& v) {
+         if (v == "fp32")
+           o.precision = BANET_PRECISION_FP32;
+         else if (v == "fp16")
+           o.precision = BANET_PRECISION_FP16_STORAGE;
+         else
+           return std::string("needs fp32 or fp16");
+         return std::string();
+       }},
+  };
+  const std::map<std::string, bool*> flags = {{"--timings", &o.timings},
+                                              {"--quiet", &o.quiet},
+                                              {"--help", &o.help},
+                                              {"-h", &o.help},
+                                              {"--version", &o.version}};
+
+  for (int i = 1; i < argc; ++i) {
+    std::string arg = argv[i];
+    std::optional<std::string> inline_value;
+    const auto eq = arg.find('=');
+    if (arg.rfind("--", 0) == 0 && eq != std::string::npos) {
+      inline_value = arg.substr(eq + 1);
+      arg = arg.substr(0, eq);
+    }
+    if (const auto flag = flags.find(arg); flag != flags.end()) {
+      if (inline_value) {
+        result.error = arg + " takes no value";
+        return result;
+      }
+      *flag->second = true;
+      continue;
+    }
+    const auto setter = valued.find(arg);
+    if (setter == valued.end()) {
+      result.error = "unknown argument '" + arg + "'";
+      return result;
+    }
+    std::string value;
+    if (inline_value) {
+      value = *inline_value;
+    } else if (i + 1 < argc) {
+      value = argv[++i];
+    } else {
+      result.error = arg + " needs a value";
+      return result;
+    }
+    if (const std::string error = setter->second(value); !error.empty()) {
+      result.error = arg + " " + error + " (got '" + value + "')";
+      return result;
+    }
+  }
+  if (!o.help && !o.version) result.error = checkCombination(o);
+  return result;
+}
+
+std::string usageText() {
+  return R"(usage: banet_stereo --left L --right R [outputs] [options]
+       banet_stereo --list pairs.txt [options]
+
+Disparity of a rectified stereo pair with BANet-2D on an OpenCL device.
+
+inputs
+  --left PATH, --right PATH  the rectified pair (any format OpenCV reads; same size,
+                             at least 32x32 after --scale)
+  --list PATH                many pairs: lines "left right output" (relative paths are
+                             relative to the list's folder; '#' starts a comment);
+                             progress on stderr
+  --scale F                  resize both images by F (INTER_AREA) before the network,
+                             e.g. 0.5 for half size; outputs have the resized size and
+                             disparities are in its pixels
+
+outputs (at least one; parent folders are created)
+  --output PATH              disparity: .pfm float pixels, .png KITTI 16-bit (value/256)
+  --color PATH               colour-mapped disparity with a legend in pixels (PNG/JPEG)
+  --color-range MIN:MAX      fixed range of --color (default: the disparity's range)
+  --attention PATH           attention map A, 8-bit grey (255 = detail branch leads)
+  --confidence PATH          confidence, 8-bit grey (255 = all probability within 4 px)
+  --depth PATH               depth f*B/d as .pfm (d <= 0: +inf); needs --focal, --baseline
+  --focal PX                 focal length in pixels of the input images (before --scale)
+  --baseline B               stereo baseline (metres; depth comes out in its unit)
+
+model and device
+  --model PATH               BANet-2D safetensors (default: the shipped model; until
+                             trained weights ship, the untrained fixture weights)
+  --device SPEC              auto (default: BANET_DEVICE, else first GPU, else CPU), cpu,
+                             gpu or PLATFORM:DEVICE as banet_devices lists them
+  --precision fp32|fp16      fp16: half-precision tensors and weights (GPU mode)
+
+other
+  --timings                  per-stage device times of each pair on stderr
+  --quiet                    only errors and warnings on stderr
+  --help, --version
+
+exit codes: 0 ok, 2 usage, 3 input/output file, 4 model, 5 device, 1 internal error
+)";
+}
+
+}  // namespace banet::stereo

@@ -1,0 +1,19 @@
+// Portable float map (PFM), one channel: "Pf\n<width> <height>\n<scale>\n" then float rows
+// from the bottom row up; a negative scale means little-endian values. OpenCV's imread
+// reads what writePfm writes.
+#pragma once
+
+#include <string>
+
+#include <opencv2/core.hpp>
+
+namespace banet::stereo {
+
+// Writes a CV_32FC1 plane (non-finite values are kept); throws ToolError(kExitInput).
+void writePfm(const std::string& path, const cv::Mat& plane);
+
+// Reads a one-channel PFM of either byte order into a top-down CV_32FC1 plane; throws
+// ToolError(kExitInput) for a missing, truncated or malformed file.
+cv::Mat readPfm(const std::string& path);
+
+}  // namespace banet::stereo

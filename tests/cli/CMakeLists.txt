@@ -1,0 +1,172 @@
+# Tests of banet_stereo (label cli) and of the install tree (label install). The tool and
+# these tests need OpenCV; without it the top-level CMakeLists.txt skips both.
+if(NOT BANET_BUILD_STEREO)
+  message(STATUS "tests/cli skipped: banet_stereo is not built (OpenCV missing)")
+  return()
+endif()
+
+set(_data ${CMAKE_CURRENT_SOURCE_DIR}/../data)
+set(_work ${CMAKE_CURRENT_BINARY_DIR}/work)
+set(_run ${CMAKE_COMMAND} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
+set(_fixture64 ${_data}/banet2d_fixture_64x96.safetensors)
+set(_fixture70 ${_data}/banet2d_fixture_70x100.safetensors)
+
+# --- unit tests of the tool's pieces (options, PFM, KITTI PNG, colour map, depth, list)
+file(GLOB _unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(banet_cli_tests ${_unit_sources})
+target_link_libraries(banet_cli_tests PRIVATE banet_stereo_support GTest::gtest_main)
+target_compile_options(banet_cli_tests PRIVATE ${BANET_WARNINGS})
+target_compile_definitions(banet_cli_tests PRIVATE
+                           BANET_CLI_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/scratch")
+gtest_discover_tests(banet_cli_tests PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
+
+# --- the checks the tests below run on the tool's files (OpenCV reads them back)
+add_executable(cli_check cli_check.cpp)
+target_link_libraries(cli_check PRIVATE banet_internal banet_stereo_support)
+target_compile_options(cli_check PRIVATE ${BANET_WARNINGS})
+if(BANET_SANITIZE)
+  foreach(t banet_cli_tests cli_check)
+    target_sources(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../sanitizer/sanitizer_defaults.cpp)
+  endforeach()
+endif()
+
+# A test that runs COMMAND (a list) and expects exit code RC; OUTPUT: a regex that stdout +
+# stderr must match; NEEDS / GIVES: CTest fixtures.
+function(banet_cli_test name)
+  cmake_parse_arguments(T "" "RC;OUTPUT;FORBID;LABEL" "COMMAND;NEEDS;GIVES" ${ARGN})
+  list(JOIN T_COMMAND "|" _command)
+  set(_args -DCOMMAND=${_command} -DEXPECT_RC=${T_RC} -DWORKING_DIRECTORY=${_work})
+  if(DEFINED T_OUTPUT)
+    list(APPEND _args -DEXPECT_OUTPUT=${T_OUTPUT})
+  endif()
+  if(DEFINED T_FORBID)
+    list(APPEND _args -DFORBID_OUTPUT=${T_FORBID})
+  endif()
+  if(NOT T_LABEL)
+    set(T_LABEL cli)
+  endif()
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} ${_args} -P
+                                ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
+  set_tests_properties(${name} PROPERTIES LABELS ${T_LABEL} ENVIRONMENT "${BANET_TEST_ENV}")
+  if(T_NEEDS)
+    set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED "${T_NEEDS}")
+  endif()
+  if(T_GIVES)
+    set_tests_properties(${name} PROPERTIES FIXTURES_SETUP "${T_GIVES}")
+  endif()
+endfunction()
+
+set(_tool $<TARGET_FILE:banet_stereo>)
+set(_check $<TARGET_FILE:cli_check>)
+file(MAKE_DIRECTORY ${_work})
+
+# Inputs: the fixture pairs as PNG/PPM, broken inputs, a pair list (paths relative to it).
+banet_cli_test(CliSetup.ExportPair64x96 RC 0 GIVES cli_inputs
+  COMMAND ${_check} export ${_fixture64} . f64)
+banet_cli_test(CliSetup.ExportPair70x100 RC 0 GIVES cli_inputs
+  COMMAND ${_check} export ${_fixture70} . f70)
+banet_cli_test(CliSetup.BadInputs RC 0 GIVES cli_inputs COMMAND ${_check} bad-inputs .)
+file(WRITE ${_work}/pairs.txt
+  "# left right output (relative to this file)\n"
+  "f64_left.png f64_right.png list/f64.pfm\n"
+  "\n"
+  "f70_left.png   f70_right.png   list/f70.png   # KITTI PNG\n")
+file(WRITE ${_work}/bad_pairs.txt "f64_left.png f64_right.png\n")
+
+# --- exit codes
+banet_cli_test(CliExit.NoArgumentsIsUsage RC 2 COMMAND ${_tool} OUTPUT "usage: banet_stereo")
+banet_cli_test(CliExit.HelpIsOk RC 0 COMMAND ${_tool} --help OUTPUT "exit codes: 0 ok")
+banet_cli_test(CliExit.VersionIsOk RC 0 COMMAND ${_tool} --version
+  OUTPUT "banet_stereo ${PROJECT_VERSION} \\(libbanet ${PROJECT_VERSION}\\)")
+banet_cli_test(CliExit.UnknownOptionIsUsage RC 2 COMMAND ${_tool} --frobnicate
+  OUTPUT "unknown argument '--frobnicate'")
+banet_cli_test(CliExit.MissingValueIsUsage RC 2 COMMAND ${_tool} --left a.png --right
+  OUTPUT "--right needs a value")
+banet_cli_test(CliExit.BadDeviceSpecIsUsage RC 2
+  COMMAND ${_tool} --left a.png --right b.png --output d.pfm --device fast
+  OUTPUT "--device needs auto, cpu, gpu or PLATFORM:DEVICE")
+banet_cli_test(CliExit.BadOutputExtensionIsUsage RC 2
+  COMMAND ${_tool} --left a.png --right b.png --output d.txt OUTPUT "needs a .pfm")
+banet_cli_test(CliExit.DepthWithoutFocalIsUsage RC 2
+  COMMAND ${_tool} --left a.png --right b.png --depth z.pfm --baseline 0.1
+  OUTPUT "--depth needs --focal")
+banet_cli_test(CliExit.MissingImageIsInput RC 3 NEEDS cli_inputs
+  COMMAND ${_tool} --left missing.png --right f64_right.png --output d.pfm
+  OUTPUT "missing.png: no such file")
+banet_cli_test(CliExit.UndecodableImageIsInput RC 3 NEEDS cli_inputs
+  COMMAND ${_tool} --left not_an_image.png --right f64_right.png --output d.pfm
+  OUTPUT "not_an_image.png: not an image")
+banet_cli_test(CliExit.MismatchedSizesIsInput RC 3 NEEDS cli_inputs
+  COMMAND ${_tool} --left f64_left.png --right narrow.png --output d.pfm
+  OUTPUT "differs in size: f64_left.png is 96x64, narrow.png is 95x64")
+banet_cli_test(CliExit.TooSmallIsInput RC 3 NEEDS cli_inputs
+  COMMAND ${_tool} --left tiny.png --right tiny.png --output d.pfm
+  OUTPUT "16x16 is smaller than the 32x32")
+banet_cli_test(CliExit.MissingModelIsModel RC 4 NEEDS cli_inputs
+  COMMAND ${_tool} --model no_such_model.safetensors --left f64_left.png --right f64_right.png
+          --output d.pfm
+  OUTPUT "BANET_MODEL_FILE")
+banet_cli_test(CliExit.CorruptModelIsModel RC 4 NEEDS cli_inputs
+  COMMAND ${_tool} --model not_an_image.png --left f64_left.png --right f64_right.png
+          --output d.pfm
+  OUTPUT "BANET_MODEL_FORMAT")
+banet_cli_test(CliExit.AbsentDeviceIsDevice RC 5 NEEDS cli_inputs
+  COMMAND ${_tool} --device 9:9 --left f64_left.png --right f64_right.png --output d.pfm
+  OUTPUT "BANET_DEVICE_NOT_FOUND")
+banet_cli_test(CliExit.UnwritableOutputIsInput RC 3 NEEDS cli_inputs
+  COMMAND ${_tool} --left f64_left.png --right f64_right.png --output f64_left.png/d.pfm
+  OUTPUT "cannot create folder")
+banet_cli_test(CliExit.BadListLineIsInput RC 3 NEEDS cli_inputs
+  COMMAND ${_tool} --list bad_pairs.txt OUTPUT "bad_pairs.txt:1: expected \"left right output\"")
+
+# --- one run writing every output, then checks of each file
+banet_cli_test(CliRun.FixturePairAllOutputs RC 0 NEEDS cli_inputs GIVES cli_outputs
+  COMMAND ${_tool} --left f64_left.png --right f64_right.png --output run/disp.pfm
+          --color run/color.png --attention run/attention.png --confidence run/confidence.png
+          --focal 100 --baseline 0.25 --depth run/depth.pfm --timings
+  OUTPUT "UNTRAINED fixture weights.*96x64, disparity.*timings: total [0-9.]+ ms; features")
+banet_cli_test(CliRun.KittiPng RC 0 NEEDS cli_inputs GIVES cli_outputs
+  COMMAND ${_tool} --quiet --left f64_left.ppm --right f64_right.ppm --output run/disp.png
+  FORBID "model .* on ")
+# The fixture's disparity comes from PyTorch in float32; docs/model.md holds the library to
+# 1e-3 px on every pixel. The PNG input is lossless, so the same bound applies here.
+banet_cli_test(CliOutput.PfmMatchesFixtureDisparity RC 0 NEEDS cli_outputs
+  COMMAND ${_check} golden ${_fixture64} run/disp.pfm 1e-3)
+banet_cli_test(CliOutput.KittiPngIsPfmTimes256 RC 0 NEEDS cli_outputs
+  COMMAND ${_check} kitti run/disp.pfm run/disp.png)
+banet_cli_test(CliOutput.DepthIsFocalTimesBaselineOverDisparity RC 0 NEEDS cli_outputs
+  COMMAND ${_check} depth run/disp.pfm run/depth.pfm 100 0.25)
+banet_cli_test(CliOutput.ColorHasLegend RC 0 NEEDS cli_outputs
+  COMMAND ${_check} color run/color.png 96 64)
+banet_cli_test(CliOutput.AttentionIsGray8 RC 0 NEEDS cli_outputs
+  COMMAND ${_check} size run/attention.png 96 64 1 8u)
+banet_cli_test(CliOutput.ConfidenceIsGray8 RC 0 NEEDS cli_outputs
+  COMMAND ${_check} size run/confidence.png 96 64 1 8u)
+
+# --- --scale and --list
+banet_cli_test(CliRun.HalfScale RC 0 NEEDS cli_inputs GIVES cli_scaled
+  COMMAND ${_tool} --scale 0.5 --left f70_left.png --right f70_right.png --output run/half.pfm
+  OUTPUT "50x35, disparity")
+banet_cli_test(CliOutput.HalfScaleSize RC 0 NEEDS cli_scaled
+  COMMAND ${_check} size run/half.pfm 50 35 1 32f)
+banet_cli_test(CliList.TwoPairsWithProgress RC 0 NEEDS cli_inputs GIVES cli_list
+  COMMAND ${_tool} --list pairs.txt
+  OUTPUT "\\[1/2\\] .*f64_left.png -> .*list/f64.pfm: 96x64.*\\[2/2\\] .*list/f70.png: 100x70.*2 of 2 pairs done")
+banet_cli_test(CliList.FirstPairMatchesFixture RC 0 NEEDS cli_list
+  COMMAND ${_check} golden ${_fixture64} list/f64.pfm 1e-3)
+banet_cli_test(CliList.SecondPairIsKittiPng RC 0 NEEDS cli_list
+  COMMAND ${_check} size list/f70.png 100 70 1 16u)
+
+# --- the install tree and a consumer project built against it (label install). Not in a
+# BANET_SANITIZE build: its libbanet needs the sanitizer runtime, which an outside
+# consumer does not link (the packaging is the same in both builds).
+if(NOT BANET_SANITIZE)
+  add_test(NAME InstallTree.ConsumersBuildAndRun
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install
+            -DCONSUMER=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DPAIR=${_work}/f64
+            -DCHECK=${_check} -DFIXTURE=${_fixture64} -DC_COMPILER=${CMAKE_C_COMPILER}
+            -DLIBDIR=${CMAKE_INSTALL_LIBDIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+  set_tests_properties(InstallTree.ConsumersBuildAndRun PROPERTIES
+    LABELS install ENVIRONMENT "${BANET_TEST_ENV}" FIXTURES_REQUIRED cli_inputs TIMEOUT 300)
+endif()
