@@ -9,6 +9,8 @@ packages=(
   libeigen3-dev                                             # CPU reference operators
   libgtest-dev                                              # unit tests
   nlohmann-json3-dev                                        # model headers (safetensors)
+  libopencv-dev                                             # banet_stereo: image files
+  opencv-doc                                                # the demo's Aloe stereo pair
 )
 
 missing=()
