@@ -6,6 +6,7 @@
 
 #include "host/runtime/cl_error.h"
 #include "tests/reference/ref_bilateral_split.h"
+#include "tests/support/padding_lanes.h"
 #include "tests/support/test_support.h"
 
 namespace banet::test {
@@ -26,22 +27,6 @@ const SplitCase kCases[] = {
 
 void PrintTo(const SplitCase& c, std::ostream* os) {
   *os << c.name;
-}
-
-// The kernel stores whole blocks, so check it kept the padding lanes (c >= C) zero.
-::testing::AssertionResult paddingIsZero(runtime::Runtime& rt, const DeviceTensor& t) {
-  std::vector<unsigned char> bytes(t.buffer().bytes());
-  rt.read(t.buffer(), bytes.data(), bytes.size());
-  const auto blocked = fromStorage(bytes, t.config().storage);
-  const int cb = t.config().cb;
-  const std::size_t pixels = static_cast<std::size_t>(t.shape().h) * t.shape().w;
-  const std::size_t last_block = static_cast<std::size_t>(t.blocks() - 1) * pixels * cb;
-  for (std::size_t p = 0; p < pixels; ++p)
-    for (int l = t.shape().c % cb; l > 0 && l < cb; ++l)
-      if (blocked[last_block + p * cb + l] != 0.0f)
-        return ::testing::AssertionFailure() << "padding lane " << l << " of pixel " << p << " is "
-                                             << blocked[last_block + p * cb + l];
-  return ::testing::AssertionSuccess();
 }
 
 class BilateralSplitTest : public ::testing::TestWithParam<std::tuple<KernelConfig, SplitCase>> {};
@@ -72,8 +57,8 @@ TEST_P(BilateralSplitTest, MatchesNaiveReference) {
   const Tolerance tol = storageTolerance(config, {1e-6, 1e-6});
   EXPECT_TRUE(allClose(download(rt, detail), expected.detail, shape, tol));
   EXPECT_TRUE(allClose(download(rt, smooth), expected.smooth, shape, tol));
-  EXPECT_TRUE(paddingIsZero(rt, detail));
-  EXPECT_TRUE(paddingIsZero(rt, smooth));
+  EXPECT_TRUE(paddingLanesZero(downloadRaw(rt, detail), detail));
+  EXPECT_TRUE(paddingLanesZero(downloadRaw(rt, smooth), smooth));
 }
 
 std::string caseName(const ::testing::TestParamInfo<BilateralSplitTest::ParamType>& info) {

@@ -6,6 +6,7 @@
 
 #include "host/runtime/cl_error.h"
 #include "tests/reference/ref_conv_transpose2d.h"
+#include "tests/support/padding_lanes.h"
 #include "tests/support/test_support.h"
 
 namespace banet::test {
@@ -43,23 +44,6 @@ void PrintTo(const ConvTransposeCase& c, std::ostream* os) {
   *os << c.name;
 }
 
-// Padding lanes (channels >= C of the last block) must stay zero; download() drops them, so
-// read the raw storage.
-::testing::AssertionResult paddingLanesStayZero(runtime::Runtime& rt, const DeviceTensor& t) {
-  std::vector<unsigned char> bytes(t.buffer().bytes());
-  rt.read(t.buffer(), bytes.data(), bytes.size());
-  const auto raw = fromStorage(bytes, t.config().storage);
-  const int cb = t.config().cb;
-  const std::size_t pixels = static_cast<std::size_t>(t.shape().h) * t.shape().w;
-  const std::size_t last = static_cast<std::size_t>(t.blocks() - 1) * pixels * cb;
-  for (std::size_t p = 0; p < pixels; ++p)
-    for (int l = t.shape().c - (t.blocks() - 1) * cb; l < cb; ++l)
-      if (raw[last + p * cb + l] != 0.0f)
-        return ::testing::AssertionFailure()
-               << "padding lane " << l << " of pixel " << p << " holds " << raw[last + p * cb + l];
-  return ::testing::AssertionSuccess();
-}
-
 class ConvTranspose2dTest
     : public ::testing::TestWithParam<std::tuple<KernelConfig, ConvTransposeCase>> {};
 
@@ -87,7 +71,7 @@ TEST_P(ConvTranspose2dTest, MatchesScatterReference) {
   if (c.residual) dres = makeTensor(rt, own, config, res);
   deconv.enqueue(din, dout, {c.residual ? &dres : nullptr, c.channel_offset});
   const auto got = download(rt, dout);
-  EXPECT_TRUE(paddingLanesStayZero(rt, dout));
+  EXPECT_TRUE(paddingLanesZero(downloadRaw(rt, dout), dout));
 
   auto expected = prefill;
   const int output_padding = c.k == 3 ? 1 : 0;
