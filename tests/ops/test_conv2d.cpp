@@ -51,27 +51,17 @@ TEST_P(Conv2dTest, MatchesNaiveReference) {
       c.bias ? roundToStorage(randomValues(c.cout, 3), config.storage) : std::vector<float>{};
   ops::Conv2d conv(rt, {c.cin, c.cout, c.k, c.stride, c.act}, weight, bias, config);
   const Shape own = conv.outputShape(in_shape);
-  const auto res = c.residual ? roundToStorage(randomValues(own.elements(), 4), config.storage)
-                              : std::vector<float>{};
-
-  // Pre-fill the wide output so a write outside the op's channels would show.
-  const Shape out_shape{c.out_channels, own.h, own.w};
-  const auto prefill = roundToStorage(randomValues(out_shape.elements(), 5), config.storage);
+  EpilogueCheck check(rt, config, own, c.residual, c.channel_offset, c.out_channels);
   DeviceTensor din = makeTensor(rt, in_shape, config, in);
-  DeviceTensor dout = makeTensor(rt, out_shape, config, prefill);
-  DeviceTensor dres;
-  if (c.residual) dres = makeTensor(rt, own, config, res);
-  conv.enqueue(din, dout, {c.residual ? &dres : nullptr, c.channel_offset});
-  const auto got = download(rt, dout);
-
-  auto expected = prefill;
-  const auto ref = ref::conv2d(in, in_shape, weight, bias, c.cout, c.k, c.stride, c.act, res);
-  std::copy(ref.begin(), ref.end(),
-            expected.begin() + static_cast<std::ptrdiff_t>(c.channel_offset) * own.h * own.w);
+  conv.enqueue(din, check.output(), check.epilogue());
+  const auto got = download(rt, check.output());
+  const auto expected = check.expected(ref::conv2d(in, in_shape, weight, bias, c.cout, c.k,
+                                                   c.stride, c.act, check.residualValues()));
   // fp32 rounding of a sum of n = cin·k² products of values in [-1, 1] grows like n·2^-24;
   // 2e-6·n leaves a wide margin over that while a wrong tap or channel errs by ~0.1 or more.
   const double n = static_cast<double>(c.cin) * c.k * c.k;
-  EXPECT_TRUE(allClose(got, expected, out_shape, storageTolerance(config, {2e-6 * n, 1e-5})));
+  EXPECT_TRUE(
+      allClose(got, expected, check.outputShape(), storageTolerance(config, {2e-6 * n, 1e-5})));
 }
 
 std::string caseName(const ::testing::TestParamInfo<Conv2dTest::ParamType>& info) {

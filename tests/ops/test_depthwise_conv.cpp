@@ -60,26 +60,15 @@ TEST_P(DepthwiseConvTest, MatchesNaiveReference) {
       c.bias ? roundToStorage(randomValues(c.channels, 3), config.storage) : std::vector<float>{};
   ops::DepthwiseConv3x3 conv(rt, {c.channels, c.stride, c.act}, weight, bias, config, c.tile_width);
   const Shape own = conv.outputShape(in_shape);
-  const auto res = c.residual ? roundToStorage(randomValues(own.elements(), 4), config.storage)
-                              : std::vector<float>{};
-
-  // Pre-fill the wide output so a write outside the op's channels would show.
-  const Shape out_shape{c.out_channels, own.h, own.w};
-  const auto prefill = roundToStorage(randomValues(out_shape.elements(), 5), config.storage);
+  EpilogueCheck check(rt, config, own, c.residual, c.channel_offset, c.out_channels);
   DeviceTensor din = makeTensor(rt, in_shape, config, in);
-  DeviceTensor dout = makeTensor(rt, out_shape, config, prefill);
-  DeviceTensor dres;
-  if (c.residual) dres = makeTensor(rt, own, config, res);
-  conv.enqueue(din, dout, {c.residual ? &dres : nullptr, c.channel_offset});
-  const auto got = download(rt, dout);
-
-  auto expected = prefill;
-  const auto ref = ref::depthwiseConv3x3(in, in_shape, weight, bias, c.stride, c.act, res);
-  std::copy(ref.begin(), ref.end(),
-            expected.begin() + static_cast<std::ptrdiff_t>(c.channel_offset) * own.h * own.w);
+  conv.enqueue(din, check.output(), check.epilogue());
+  const auto got = download(rt, check.output());
+  const auto expected = check.expected(
+      ref::depthwiseConv3x3(in, in_shape, weight, bias, c.stride, c.act, check.residualValues()));
   // At most 9 products of values in [-1, 1] plus bias and residual: fp32 rounding stays near
   // 11·2^-24 ≈ 7e-7, so 2e-5 is a wide margin while a dropped tap errs by ~0.1 or more.
-  EXPECT_TRUE(allClose(got, expected, out_shape, storageTolerance(config, {2e-5, 1e-5})));
+  EXPECT_TRUE(allClose(got, expected, check.outputShape(), storageTolerance(config, {2e-5, 1e-5})));
 }
 
 std::string caseName(const ::testing::TestParamInfo<DepthwiseConvTest::ParamType>& info) {

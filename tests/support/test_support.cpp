@@ -1,5 +1,6 @@
 #include "tests/support/test_support.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -40,6 +41,24 @@ DeviceTensor makeTensor(runtime::Runtime& rt, const Shape& shape, const KernelCo
   DeviceTensor t(rt, shape, config);
   upload(rt, nchw, t);
   return t;
+}
+
+EpilogueCheck::EpilogueCheck(runtime::Runtime& rt, const KernelConfig& config, const Shape& own,
+                             bool residual, int channel_offset, int out_channels)
+    : own_(own), out_shape_{out_channels, own.h, own.w}, offset_(channel_offset) {
+  if (residual) {
+    residual_ = roundToStorage(randomValues(own.elements(), 4), config.storage);
+    dres_ = makeTensor(rt, own, config, residual_);
+  }
+  prefill_ = roundToStorage(randomValues(out_shape_.elements(), 5), config.storage);
+  dout_ = makeTensor(rt, out_shape_, config, prefill_);
+}
+
+std::vector<float> EpilogueCheck::expected(const std::vector<float>& ref) const {
+  std::vector<float> out = prefill_;
+  std::copy(ref.begin(), ref.end(),
+            out.begin() + static_cast<std::ptrdiff_t>(offset_) * own_.h * own_.w);
+  return out;
 }
 
 ::testing::AssertionResult allClose(const std::vector<float>& actual,

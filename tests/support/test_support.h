@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "host/ops/op_common.h"
 #include "host/runtime/runtime.h"
 #include "host/tensor/tensor.h"
 
@@ -37,6 +38,27 @@ std::vector<float> roundToStorage(std::vector<float> v, Precision storage);
 
 DeviceTensor makeTensor(runtime::Runtime& rt, const Shape& shape, const KernelConfig& config,
                         const std::vector<float>& nchw);
+
+// The output side of a conv-like op's test: an optional residual of the op's own shape
+// and a wider output pre-filled with random values, so a write outside the op's channels
+// (or a missing one) shows.
+class EpilogueCheck {
+ public:
+  EpilogueCheck(runtime::Runtime& rt, const KernelConfig& config, const Shape& own, bool residual,
+                int channel_offset, int out_channels);
+  const std::vector<float>& residualValues() const { return residual_; }  // empty: none
+  ops::Epilogue epilogue() const { return {residual_.empty() ? nullptr : &dres_, offset_}; }
+  DeviceTensor& output() { return dout_; }
+  const Shape& outputShape() const { return out_shape_; }
+  // The wide output as it should be when the op's own result is `ref` (NCHW of `own`).
+  std::vector<float> expected(const std::vector<float>& ref) const;
+
+ private:
+  Shape own_, out_shape_;
+  int offset_;
+  std::vector<float> residual_, prefill_;
+  DeviceTensor dres_, dout_;
+};
 
 // |actual - expected| <= abs + rel * |expected| everywhere. Each caller writes why.
 struct Tolerance {
