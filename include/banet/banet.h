@@ -58,7 +58,7 @@ typedef enum banet_status {
 } banet_status;
 
 typedef enum banet_device_kind {
-  BANET_DEVICE_AUTO = 0,    /* the first GPU, else the first CPU (env BANET_DEVICE wins) */
+  BANET_DEVICE_AUTO = 0, /* the first GPU, else the first CPU (env BANET_DEVICE wins) */
   BANET_DEVICE_CPU = 1,
   BANET_DEVICE_GPU = 2,
   BANET_DEVICE_EXPLICIT = 3 /* platform_index / device_index, as banet_devices lists them */
@@ -125,8 +125,8 @@ typedef enum banet_stage {
 } banet_stage;
 
 typedef struct banet_timings {
-  size_t struct_size; /* sizeof(banet_timings); set by the caller */
-  double total_ms;    /* wall time of the last successful banet_compute */
+  size_t struct_size;                 /* sizeof(banet_timings); set by the caller */
+  double total_ms;                    /* wall time of the last successful banet_compute */
   double stage_ms[BANET_STAGE_COUNT]; /* device time per stage (profiling only, else 0) */
 } banet_timings;
 
@@ -163,8 +163,7 @@ BANET_API banet_status banet_compute(banet_context* context, const banet_image* 
 /* Frees everything the context holds; NULL is ignored. */
 BANET_API void banet_destroy(banet_context* context);
 
-BANET_API banet_status banet_get_device_info(const banet_context* context,
-                                             banet_device_info* info);
+BANET_API banet_status banet_get_device_info(const banet_context* context, banet_device_info* info);
 BANET_API banet_status banet_get_timings(const banet_context* context, banet_timings* timings);
 
 /* Message of the last failed call on this thread ("" if none); valid until the next call
