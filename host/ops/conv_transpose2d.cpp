@@ -49,10 +49,8 @@ Shape ConvTranspose2d::outputShape(const Shape& in) const {
 void ConvTranspose2d::enqueue(const DeviceTensor& in, DeviceTensor& out, const Epilogue& epi,
                               const std::string& label) const {
   const std::string op = "conv_transpose2d";
-  require(static_cast<bool>(in), op, "input tensor is not allocated");
-  requireTensor(in, op, "input", {desc_.cin, in.shape().h, in.shape().w}, config_);
   const Shape own = outputShape(in.shape());
-  requireOutput(out, epi, own, op, config_, {&in, epi.residual});
+  requireEpilogueArgs(op, in, desc_.cin, own, out, epi, config_);
   const runtime::Buffer& residual = residualBuffer(epi);
   kernel_.setArgs(in.buffer(), in.shape().c, in.shape().h, in.shape().w, weight_, bias_, residual,
                   out.buffer(), epi.channel_offset, desc_.cout, desc_.ksize,

@@ -45,10 +45,8 @@ Shape DepthwiseConv3x3::outputShape(const Shape& in) const {
 void DepthwiseConv3x3::enqueue(const DeviceTensor& in, DeviceTensor& out, const Epilogue& epi,
                                const std::string& label) const {
   const std::string op = "depthwise_conv3x3";
-  require(static_cast<bool>(in), op, "input tensor is not allocated");
-  requireTensor(in, op, "input", {desc_.channels, in.shape().h, in.shape().w}, config_);
   const Shape own = outputShape(in.shape());
-  requireOutput(out, epi, own, op, config_, {&in, epi.residual});
+  requireEpilogueArgs(op, in, desc_.channels, own, out, epi, config_);
   const runtime::Buffer& residual = residualBuffer(epi);
   kernel_.setArgs(in.buffer(), in.shape().h, in.shape().w, weight_, bias_, residual, out.buffer(),
                   epi.channel_offset, own.h, own.w, desc_.channels, desc_.stride,

@@ -73,6 +73,12 @@ const runtime::Buffer& residualBuffer(const Epilogue& epi) {
   return optionalBuffer(epi.residual);
 }
 
+void requireEpilogueArgs(const std::string& op, const DeviceTensor& in, int cin, const Shape& own,
+                         const DeviceTensor& out, const Epilogue& epi, const KernelConfig& config) {
+  requireTensor(in, op, "input", {cin, in.shape().h, in.shape().w}, config);
+  requireOutput(out, epi, own, op, config, {&in, epi.residual});
+}
+
 int convOutSize(int in, int k, int stride) {
   return (in + 2 * (k / 2) - k) / stride + 1;
 }

@@ -29,6 +29,11 @@ void requireOutput(const DeviceTensor& out, const Epilogue& epi, const Shape& ow
                    const std::string& op, const KernelConfig& config,
                    std::initializer_list<const DeviceTensor*> inputs);
 
+// The checks of every op with an Epilogue: `in` is allocated, in the op's layout, with
+// `cin` channels (any H×W), and `out`/`epi` can take the op's output of shape `own`.
+void requireEpilogueArgs(const std::string& op, const DeviceTensor& in, int cin, const Shape& own,
+                         const DeviceTensor& out, const Epilogue& epi, const KernelConfig& config);
+
 // Checks a weight tensor has `expected` values ("weight has N values, expected M (layout)")
 // and that a bias is empty or has `channels` values.
 void requireWeightCount(const std::string& op, std::size_t got, std::size_t expected,

@@ -55,10 +55,8 @@ PointwiseConv::PointwiseConv(runtime::Runtime& rt, const PointwiseConvDesc& desc
 void PointwiseConv::enqueue(const DeviceTensor& in, DeviceTensor& out, const Epilogue& epi,
                             const std::string& label) const {
   const std::string op = "pointwise_conv";
-  require(static_cast<bool>(in), op, "input tensor is not allocated");
-  requireTensor(in, op, "input", {desc_.cin, in.shape().h, in.shape().w}, config_);
   const Shape own = outputShape(in.shape());
-  requireOutput(out, epi, own, op, config_, {&in, epi.residual});
+  requireEpilogueArgs(op, in, desc_.cin, own, out, epi, config_);
   const runtime::Buffer& residual = residualBuffer(epi);
   const int hw = own.h * own.w;
   kernel_.setArgs(in.buffer(), in.shape().c, hw, weight_, bias_, residual, out.buffer(),

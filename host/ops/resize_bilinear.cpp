@@ -22,10 +22,8 @@ Shape ResizeBilinear::outputShape(const Shape& in) const {
 void ResizeBilinear::enqueue(const DeviceTensor& in, DeviceTensor& out, const Epilogue& epi,
                              const std::string& label) const {
   const std::string op = "resize_bilinear";
-  require(static_cast<bool>(in), op, "input tensor is not allocated");
-  requireTensor(in, op, "input", in.shape(), config_);
   const Shape own = outputShape(in.shape());
-  requireOutput(out, epi, own, op, config_, {&in, epi.residual});
+  requireEpilogueArgs(op, in, in.shape().c, own, out, epi, config_);
   const runtime::Buffer& residual = residualBuffer(epi);
   // PyTorch's scale for a given output size (no scale_factor): in / out, in float.
   const float scale_y = static_cast<float>(in.shape().h) / static_cast<float>(own.h);
