@@ -59,32 +59,23 @@ TEST_P(ConvTranspose2dTest, MatchesScatterReference) {
   ops::ConvTranspose2d deconv(rt, {c.cin, c.cout, c.k, c.act}, weight, bias, config);
   const Shape own = deconv.outputShape(in_shape);
   ASSERT_EQ(own, (Shape{c.cout, 2 * c.h, 2 * c.w}));
-  const auto res = c.residual ? roundToStorage(randomValues(own.elements(), 14), config.storage)
-                              : std::vector<float>{};
-
-  // Pre-fill the wide output so a write outside the op's channels would show.
-  const Shape out_shape{c.out_channels, own.h, own.w};
-  const auto prefill = roundToStorage(randomValues(out_shape.elements(), 15), config.storage);
+  EpilogueCheck check(rt, config, own, c.residual, c.channel_offset, c.out_channels);
   DeviceTensor din = makeTensor(rt, in_shape, config, in);
-  DeviceTensor dout = makeTensor(rt, out_shape, config, prefill);
-  DeviceTensor dres;
-  if (c.residual) dres = makeTensor(rt, own, config, res);
-  deconv.enqueue(din, dout, {c.residual ? &dres : nullptr, c.channel_offset});
-  const auto got = download(rt, dout);
-  EXPECT_TRUE(paddingLanesZero(downloadRaw(rt, dout), dout));
+  deconv.enqueue(din, check.output(), check.epilogue());
+  const auto got = download(rt, check.output());
+  EXPECT_TRUE(paddingLanesZero(downloadRaw(rt, check.output()), check.output()));
 
-  auto expected = prefill;
   const int output_padding = c.k == 3 ? 1 : 0;
   const auto ref = ref::convTranspose2d(in, in_shape, weight, bias, c.cout, c.k, 2, 1,
-                                        output_padding, c.act, res);
+                                        output_padding, c.act, check.residualValues());
   ASSERT_EQ(ref.size(), own.elements());
-  std::copy(ref.begin(), ref.end(),
-            expected.begin() + static_cast<std::ptrdiff_t>(c.channel_offset) * own.h * own.w);
+  const auto expected = check.expected(ref);
   // An output pixel sums at most n = cin·4 products (2×2 taps with stride 2) of values in
   // [-1, 1]; fp32 rounding grows like n·2^-24, and 2e-6·n leaves a wide margin over that
   // while a wrong tap or channel errs by ~0.1 or more.
   const double n = static_cast<double>(c.cin) * 4;
-  EXPECT_TRUE(allClose(got, expected, out_shape, storageTolerance(config, {2e-6 * n, 1e-5})));
+  EXPECT_TRUE(
+      allClose(got, expected, check.outputShape(), storageTolerance(config, {2e-6 * n, 1e-5})));
 }
 
 std::string caseName(const ::testing::TestParamInfo<ConvTranspose2dTest::ParamType>& info) {

@@ -48,29 +48,19 @@ TEST_P(ResizeBilinearTest, MatchesTentReference) {
   const auto in = roundToStorage(randomValues(in_shape.elements(), 21), config.storage);
   ops::ResizeBilinear resize(rt, {c.out_h, c.out_w}, config);
   const Shape own = resize.outputShape(in_shape);
-  const auto res = c.residual ? roundToStorage(randomValues(own.elements(), 22), config.storage)
-                              : std::vector<float>{};
-
-  // Pre-fill the wide output so a write outside the op's channels would show.
-  const Shape out_shape{c.out_channels, own.h, own.w};
-  const auto prefill = roundToStorage(randomValues(out_shape.elements(), 23), config.storage);
+  EpilogueCheck check(rt, config, own, c.residual, c.channel_offset, c.out_channels);
   DeviceTensor din = makeTensor(rt, in_shape, config, in);
-  DeviceTensor dout = makeTensor(rt, out_shape, config, prefill);
-  DeviceTensor dres;
-  if (c.residual) dres = makeTensor(rt, own, config, res);
-  resize.enqueue(din, dout, {c.residual ? &dres : nullptr, c.channel_offset});
-  const auto got = download(rt, dout);
-  EXPECT_TRUE(paddingLanesZero(downloadRaw(rt, dout), dout));
+  resize.enqueue(din, check.output(), check.epilogue());
+  const auto got = download(rt, check.output());
+  EXPECT_TRUE(paddingLanesZero(downloadRaw(rt, check.output()), check.output()));
 
-  auto expected = prefill;
-  const auto ref = ref::resizeBilinear(in, in_shape, c.out_h, c.out_w, res);
-  std::copy(ref.begin(), ref.end(),
-            expected.begin() + static_cast<std::ptrdiff_t>(c.channel_offset) * own.h * own.w);
+  const auto ref = ref::resizeBilinear(in, in_shape, c.out_h, c.out_w, check.residualValues());
+  const auto expected = check.expected(ref);
   // A convex blend of 4 values in [-1, 1]: fp32 arithmetic errs by a few 2^-24. The kernel's
   // float scale and src (|src| < 16 here) are off by ~ulp(16) = 2^-19 ≈ 2e-6, which moves λ
   // by that much and the result by at most twice it; 2e-5 covers both with margin while a
   // wrong neighbour or λ errs by ~0.1.
-  EXPECT_TRUE(allClose(got, expected, out_shape, storageTolerance(config, {2e-5, 1e-5})));
+  EXPECT_TRUE(allClose(got, expected, check.outputShape(), storageTolerance(config, {2e-5, 1e-5})));
 }
 
 std::string caseName(const ::testing::TestParamInfo<ResizeBilinearTest::ParamType>& info) {
