@@ -34,9 +34,9 @@ add_test(NAME banet_devices.lists_a_device COMMAND banet_devices)
 set_tests_properties(banet_devices.lists_a_device PROPERTIES
   ENVIRONMENT "${BANET_TEST_ENV}" PASS_REGULAR_EXPRESSION "compute units" LABELS tools)
 
-# The C API tests (tests/api/) and the command-line tool tests (tests/cli/) have their own
-# lists.
-foreach(dir api cli)
+# The C API tests (tests/api/), the command-line tool tests (tests/cli/) and banet_eval's
+# (tests/eval/) have their own lists.
+foreach(dir api cli eval)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

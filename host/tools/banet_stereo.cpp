@@ -50,12 +50,7 @@ std::string resolveModel(const Options& o, const char* argv0) {
   if (!o.model.empty()) return o.model;
   const ModelChoice choice = defaultModel(executablePath(argv0));
   if (choice.untrained_fixture)
-    std::fprintf(stderr,
-                 "banet_stereo: warning: no trained model is shipped yet (issue 5), so this runs "
-                 "the UNTRAINED fixture weights\n  %s\n  The disparity they produce is not "
-                 "meaningful: it exercises the pipeline, it does not measure the scene. "
-                 "Use --model PATH for real weights.\n",
-                 choice.path.c_str());
+    std::fputs(untrainedFixtureWarning("banet_stereo", choice).c_str(), stderr);
   return choice.path;
 }
 

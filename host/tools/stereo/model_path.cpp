@@ -29,6 +29,15 @@ std::string executablePath(const char* argv0) {
   return argv0 != nullptr ? std::string(argv0) : std::string();
 }
 
+std::string untrainedFixtureWarning(const std::string& tool, const ModelChoice& choice) {
+  return tool +
+         ": warning: no trained model is shipped yet (issue 5), so this runs the UNTRAINED "
+         "fixture weights\n  " +
+         choice.path +
+         "\n  The disparity they produce is not meaningful: it exercises the pipeline, it "
+         "does not measure the scene. Use --model PATH for real weights.\n";
+}
+
 ModelChoice defaultModel(const std::string& executable) {
   const fs::path data = fs::path(executable).parent_path() / BANET_DATA_FROM_BIN;
   const fs::path source = BANET_SOURCE_DIR;

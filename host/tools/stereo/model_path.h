@@ -17,6 +17,9 @@ struct ModelChoice {
 // Throws ToolError(kExitModel) listing the places it looked.
 ModelChoice defaultModel(const std::string& executable);
 
+// The warning a tool prints when `choice` is the untrained fixture: "TOOL: warning: ...".
+std::string untrainedFixtureWarning(const std::string& tool, const ModelChoice& choice);
+
 // The running program's path (/proc/self/exe), else argv[0].
 std::string executablePath(const char* argv0);
 

@@ -1,24 +1,13 @@
 #include "stereo/options.h"
 
 #include <cctype>
-#include <cerrno>
-#include <cmath>
 #include <cstdlib>
-#include <functional>
 #include <map>
+
+#include "stereo/command_line.h"
 
 namespace banet::stereo {
 namespace {
-
-bool parseNumber(const std::string& text, double* value) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(text.c_str(), &end);
-  if (errno != 0 || end != text.c_str() + text.size() || !std::isfinite(v)) return false;
-  *value = v;
-  return true;
-}
 
 bool parseIndex(const std::string& text, int* value) {
   if (text.empty() || text.size() > 6) return false;
@@ -84,10 +73,16 @@ std::optional<DeviceSpec> parseDeviceSpec(const std::string& text) {
   return spec;
 }
 
+std::optional<banet_precision> parsePrecision(const std::string& text) {
+  if (text == "fp32") return BANET_PRECISION_FP32;
+  if (text == "fp16") return BANET_PRECISION_FP16_STORAGE;
+  return std::nullopt;
+}
+
 ParseResult parseArguments(int argc, const char* const* argv) {
   ParseResult result;
   Options& o = result.options;
-  using Setter = std::function<std::string(const std::string&)>;  // returns an error or ""
+  using Setter = OptionSetter;
   auto path = [](std::string* field) {
     return Setter([field](const std::string& v) {
       *field = v;
@@ -136,12 +131,9 @@ ParseResult parseArguments(int argc, const char* const* argv) {
        }},
       {"--precision",
        [&o](const std::string& v) {
-         if (v == "fp32")
-           o.precision = BANET_PRECISION_FP32;
-         else if (v == "fp16")
-           o.precision = BANET_PRECISION_FP16_STORAGE;
-         else
-           return std::string("needs fp32 or fp16");
+         const auto precision = parsePrecision(v);
+         if (!precision) return std::string("needs fp32 or fp16");
+         o.precision = *precision;
          return std::string();
        }},
   };
@@ -151,41 +143,8 @@ ParseResult parseArguments(int argc, const char* const* argv) {
                                               {"-h", &o.help},
                                               {"--version", &o.version}};
 
-  for (int i = 1; i < argc; ++i) {
-    std::string arg = argv[i];
-    std::optional<std::string> inline_value;
-    const auto eq = arg.find('=');
-    if (arg.rfind("--", 0) == 0 && eq != std::string::npos) {
-      inline_value = arg.substr(eq + 1);
-      arg = arg.substr(0, eq);
-    }
-    if (const auto flag = flags.find(arg); flag != flags.end()) {
-      if (inline_value) {
-        result.error = arg + " takes no value";
-        return result;
-      }
-      *flag->second = true;
-      continue;
-    }
-    const auto setter = valued.find(arg);
-    if (setter == valued.end()) {
-      result.error = "unknown argument '" + arg + "'";
-      return result;
-    }
-    std::string value;
-    if (inline_value) {
-      value = *inline_value;
-    } else if (i + 1 < argc) {
-      value = argv[++i];
-    } else {
-      result.error = arg + " needs a value";
-      return result;
-    }
-    if (const std::string error = setter->second(value); !error.empty()) {
-      result.error = arg + " " + error + " (got '" + value + "')";
-      return result;
-    }
-  }
+  result.error = parseCommandLine(argc, argv, valued, flags);
+  if (!result.error.empty()) return result;
   if (!o.help && !o.version) result.error = checkCombination(o);
   return result;
 }

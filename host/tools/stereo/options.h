@@ -49,6 +49,9 @@ ParseResult parseArguments(int argc, const char* const* argv);
 // "auto", "cpu", "gpu" or "PLATFORM:DEVICE" (indices as banet_devices lists them).
 std::optional<DeviceSpec> parseDeviceSpec(const std::string& text);
 
+// "fp32" or "fp16" (half-precision storage).
+std::optional<banet_precision> parsePrecision(const std::string& text);
+
 std::string usageText();
 
 enum class DisparityFormat { kPfm, kKittiPng, kUnknown };

@@ -9,7 +9,12 @@
 
 namespace banet::stereo {
 
-std::vector<PairJob> readPairList(const std::string& path) {
+std::string listLocation(const std::string& path, int line) {
+  return path + ":" + std::to_string(line) + ": ";
+}
+
+std::vector<ListLine> readListFile(const std::string& path,
+                                   const std::vector<std::string>& field_names) {
   std::ifstream in(path);
   if (!in) throw ToolError(kExitInput, path + ": cannot read the pair list");
   const std::filesystem::path folder = std::filesystem::path(path).parent_path();
@@ -17,24 +22,39 @@ std::vector<PairJob> readPairList(const std::string& path) {
     const std::filesystem::path file(p);
     return file.is_absolute() ? p : (folder / file).string();
   };
-  std::vector<PairJob> jobs;
+  std::string expected;
+  for (const std::string& name : field_names) expected += (expected.empty() ? "" : " ") + name;
+  std::vector<ListLine> lines;
   std::string text;
   for (int line = 1; std::getline(in, text); ++line) {
     const auto hash = text.find('#');
     if (hash != std::string::npos) text.resize(hash);
     std::istringstream fields(text);
-    std::vector<std::string> f;
-    for (std::string w; fields >> w;) f.push_back(w);
-    if (f.empty()) continue;
-    const std::string where = path + ":" + std::to_string(line) + ": ";
-    if (f.size() != 3)
-      throw ToolError(kExitInput, where + "expected \"left right output\", found " +
-                                      std::to_string(f.size()) + " field(s)");
-    if (disparityFormatOf(f[2]) == DisparityFormat::kUnknown)
-      throw ToolError(kExitInput, where + "the output '" + f[2] + "' is neither .pfm nor .png");
-    jobs.push_back({resolve(f[0]), resolve(f[1]), resolve(f[2]), line});
+    ListLine item;
+    item.line = line;
+    for (std::string w; fields >> w;) {
+      item.fields.push_back(w);
+      item.paths.push_back(resolve(w));
+    }
+    if (item.fields.empty()) continue;
+    if (item.fields.size() != field_names.size())
+      throw ToolError(kExitInput, listLocation(path, line) + "expected \"" + expected +
+                                      "\", found " + std::to_string(item.fields.size()) +
+                                      " field(s)");
+    lines.push_back(std::move(item));
   }
-  if (jobs.empty()) throw ToolError(kExitInput, path + ": no pairs in the list");
+  if (lines.empty()) throw ToolError(kExitInput, path + ": no pairs in the list");
+  return lines;
+}
+
+std::vector<PairJob> readPairList(const std::string& path) {
+  std::vector<PairJob> jobs;
+  for (const ListLine& l : readListFile(path, {"left", "right", "output"})) {
+    if (disparityFormatOf(l.paths[2]) == DisparityFormat::kUnknown)
+      throw ToolError(kExitInput, listLocation(path, l.line) + "the output '" + l.fields[2] +
+                                      "' is neither .pfm nor .png");
+    jobs.push_back({l.paths[0], l.paths[1], l.paths[2], l.line});
+  }
   return jobs;
 }
 

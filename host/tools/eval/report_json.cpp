@@ -1,0 +1,138 @@
+#include "eval/report_json.h"
+
+#include <cmath>
+#include <fstream>
+
+#include <opencv2/core/version.hpp>
+
+#include "banet/banet.h"
+#include "stereo/exit_codes.h"
+#include "stereo/image_io.h"
+
+namespace banet::eval {
+namespace {
+
+using nlohmann::json;
+
+json number(double v) {
+  return std::isfinite(v) ? json(v) : json(nullptr);
+}
+
+json metricsJson(const Metrics& m) {
+  return {{"valid_pixels", m.valid}, {"epe", number(m.epe)},   {"bad1", number(m.bad1)},
+          {"bad2", number(m.bad2)},  {"bad3", number(m.bad3)}, {"d1", number(m.d1)}};
+}
+
+json scoreJson(const MethodScore& s, bool with_density) {
+  json j = metricsJson(s.metrics);
+  j["ms"] = s.milliseconds;
+  if (with_density) j["density"] = s.density;
+  return j;
+}
+
+json totalsJson(const MethodTotals& t, bool with_density) {
+  json j = {{"pixel_weighted", metricsJson(t.pixel_weighted)},
+            {"mean_of_pairs", metricsJson(t.mean_of_pairs)},
+            {"mean_ms", t.mean_milliseconds}};
+  if (with_density) j["mean_density"] = t.mean_density;
+  return j;
+}
+
+json deviceSpecJson(const stereo::DeviceSpec& d) {
+  switch (d.kind) {
+    case BANET_DEVICE_CPU:
+      return "cpu";
+    case BANET_DEVICE_GPU:
+      return "gpu";
+    case BANET_DEVICE_EXPLICIT:
+      return std::to_string(d.platform) + ":" + std::to_string(d.device);
+    default:
+      return "auto";
+  }
+}
+
+json sgbmJson(const SgbmParameters& p) {
+  return {{"implementation", std::string("OpenCV ") + CV_VERSION + " cv::StereoSGBM"},
+          {"input", "grey (cv::COLOR_BGR2GRAY) of the evaluated pair"},
+          {"minDisparity", p.min_disparity},
+          {"numDisparities", p.num_disparities},
+          {"blockSize", p.block_size},
+          {"P1", p.p1},
+          {"P2", p.p2},
+          {"disp12MaxDiff", p.disp12_max_diff},
+          {"preFilterCap", p.pre_filter_cap},
+          {"uniquenessRatio", p.uniqueness_ratio},
+          {"speckleWindowSize", p.speckle_window_size},
+          {"speckleRange", p.speckle_range},
+          {"mode", p.mode},
+          {"output", "fixed point / 16; negative = invalid"},
+          {"fill",
+           "KITTI devkit interpolateBackground: an inner row gap takes the smaller of its "
+           "two valid neighbours, a border gap its one neighbour; empty rows take the "
+           "nearest valid row"}};
+}
+
+}  // namespace
+
+json reportJson(const EvalRun& run, const EvalOptions& o) {
+  json options = {{"list", o.list},
+                  {"left", o.left},
+                  {"right", o.right},
+                  {"gt", o.gt},
+                  {"gt_format", gtFormatName(o.gt_format)},
+                  {"gt_scale", o.gt_scale},
+                  {"scale", o.scale},
+                  {"model", o.model},
+                  {"device", deviceSpecJson(o.device)},
+                  {"precision", o.precision == BANET_PRECISION_FP32 ? "fp32" : "fp16"},
+                  {"sgbm", o.sgbm},
+                  {"sgbm_disparities", o.sgbm_disparities},
+                  {"per_pair", o.per_pair},
+                  {"json", o.json},
+                  {"error_map", o.error_map}};
+  json pairs = json::array();
+  for (const PairScore& p : run.pairs) {
+    json j = {{"left", p.pair.left},
+              {"right", p.pair.right},
+              {"gt", p.pair.gt},
+              {"line", p.pair.line},
+              {"stem", p.stem},
+              {"width", p.size.width},
+              {"height", p.size.height},
+              {"gt_format", gtFormatName(p.gt_format)},
+              {"banet", scoreJson(p.banet, false)},
+              {"sgbm", p.sgbm ? scoreJson(*p.sgbm, true) : json(nullptr)}};
+    pairs.push_back(std::move(j));
+  }
+  return {{"tool", "banet_eval"},
+          {"version", banet_version()},
+          {"options", options},
+          {"model", {{"path", run.info.model}, {"untrained_fixture", run.info.untrained_fixture}}},
+          {"device", run.info.device},
+          {"metrics",
+           {{"error", "|d - gt| px over pixels with known gt (finite, > 0)"},
+            {"epe", "mean error, px"},
+            {"bad1", "% error > 1 px"},
+            {"bad2", "% error > 2 px"},
+            {"bad3", "% error > 3 px"},
+            {"d1", "% error > 3 px and > 5 % of gt"},
+            {"pixel_weighted", "over all known pixels of all pairs"},
+            {"mean_of_pairs", "mean of the per-pair values (pairs with known pixels)"}}},
+          {"sgbm_parameters", o.sgbm ? sgbmJson(run.info.sgbm) : json(nullptr)},
+          {"pairs", pairs},
+          {"totals",
+           {{"pairs", run.pairs.size()},
+            {"banet", totalsJson(run.banet, false)},
+            {"sgbm", run.sgbm ? totalsJson(*run.sgbm, true) : json(nullptr)}}}};
+}
+
+void writeJson(const std::string& path, const json& report) {
+  stereo::createParentFolders(path);
+  std::ofstream out(path);
+  if (!out) throw stereo::ToolError(stereo::kExitInput, path + ": cannot open for writing");
+  out << report.dump(2) << '\n';
+  out.close();
+  if (!out) throw stereo::ToolError(stereo::kExitInput, path + ": write failed (disk full?)");
+}
+
+}  // namespace banet::eval

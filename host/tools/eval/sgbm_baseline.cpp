@@ -1,0 +1,95 @@
+#include "eval/sgbm_baseline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace banet::eval {
+namespace {
+
+bool valid(float d) {
+  return !std::isnan(d);
+}
+
+void fillRow(float* d, int n) {
+  int first = -1, last = -1;
+  for (int x = 0; x < n; ++x) {
+    if (!valid(d[x])) continue;
+    // Inner gap (last, x): both ends are valid, take the smaller disparity.
+    if (last >= 0 && x - last > 1) std::fill(d + last + 1, d + x, std::min(d[last], d[x]));
+    if (first < 0) first = x;
+    last = x;
+  }
+  if (first < 0) return;  // nothing valid: left to the column pass
+  std::fill(d, d + first, d[first]);
+  std::fill(d + last + 1, d + n, d[last]);
+}
+
+}  // namespace
+
+cv::Mat fillInvalidDisparities(const cv::Mat& disparity) {
+  CV_Assert(disparity.type() == CV_32FC1);
+  cv::Mat filled = disparity.clone();
+  for (int y = 0; y < filled.rows; ++y) fillRow(filled.ptr<float>(y), filled.cols);
+  // After the row pass a row is either all valid or all invalid. The devkit's column pass
+  // extends the first and last valid rows up and down; an empty row between valid rows
+  // (which it leaves invalid) copies the nearest valid row too, the one above on a tie.
+  std::vector<int> valid_rows;
+  for (int y = 0; y < filled.rows; ++y)
+    if (filled.cols > 0 && valid(filled.at<float>(y, 0))) valid_rows.push_back(y);
+  if (valid_rows.empty()) return filled;
+  size_t next = 0;  // the first valid row at or below y
+  for (int y = 0; y < filled.rows; ++y) {
+    while (next < valid_rows.size() && valid_rows[next] < y) ++next;
+    if (next < valid_rows.size() && valid_rows[next] == y) continue;
+    const int below = next < valid_rows.size() ? valid_rows[next] : -1;
+    const int above = next > 0 ? valid_rows[next - 1] : -1;
+    const int source = above < 0 ? below : below < 0 || y - above <= below - y ? above : below;
+    filled.row(source).copyTo(filled.row(y));
+  }
+  return filled;
+}
+
+SgbmResult runSgbm(const cv::Mat& left_bgr, const cv::Mat& right_bgr, const SgbmParameters& p) {
+  cv::Mat left, right;
+  cv::cvtColor(left_bgr, left, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(right_bgr, right, cv::COLOR_BGR2GRAY);
+  const auto sgbm = cv::StereoSGBM::create(p.min_disparity, p.num_disparities, p.block_size, p.p1,
+                                           p.p2, p.disp12_max_diff, p.pre_filter_cap,
+                                           p.uniqueness_ratio, p.speckle_window_size,
+                                           p.speckle_range, cv::StereoSGBM::MODE_SGBM_3WAY);
+  cv::Mat fixed_point;  // CV_16S, disparity * 16; (min_disparity - 1) * 16 where invalid
+  SgbmResult result;
+  const auto start = std::chrono::steady_clock::now();
+  if (left.cols > p.min_disparity + p.num_disparities)
+    sgbm->compute(left, right, fixed_point);
+  else  // no column has the whole range to search (OpenCV 4.6 aborts on such an image)
+    fixed_point = cv::Mat(left.size(), CV_16S, cv::Scalar((p.min_disparity - 1) * 16));
+  result.milliseconds =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+
+  result.raw.create(fixed_point.size(), CV_32FC1);
+  const std::int16_t invalid_below = static_cast<std::int16_t>(p.min_disparity * 16);
+  std::int64_t valid_count = 0;
+  for (int y = 0; y < fixed_point.rows; ++y) {
+    const auto* s = fixed_point.ptr<std::int16_t>(y);
+    float* d = result.raw.ptr<float>(y);
+    for (int x = 0; x < fixed_point.cols; ++x) {
+      const bool ok = s[x] >= invalid_below;
+      d[x] = ok ? s[x] / 16.f : std::numeric_limits<float>::quiet_NaN();
+      valid_count += ok;
+    }
+  }
+  result.density =
+      100.0 * static_cast<double>(valid_count) / std::max<size_t>(1, result.raw.total());
+  result.filled = fillInvalidDisparities(result.raw);
+  return result;
+}
+
+}  // namespace banet::eval
