@@ -237,7 +237,9 @@ def write_safetensors(path: str, tensors: Mapping, meta: Optional[Dict[str, str]
     for name, t in tensors.items():
         t = t.detach().to('cpu').contiguous()
         dt = _ST_DTYPES[str(t.dtype).replace('torch.', '')]
-        raw = t.view(torch.uint8).numpy().tobytes() if t.numel() else b''
+        # reshape(-1): a [N, C, 1, 1] tensor from a channels_last model counts as contiguous
+        # but keeps a non-unit last stride, which view(uint8) refuses.
+        raw = t.reshape(-1).view(torch.uint8).numpy().tobytes() if t.numel() else b''
         if sys.byteorder != 'little' and t.element_size() > 1:
             raise OSError('big-endian hosts are not supported')
         header[name] = {'dtype': dt, 'shape': list(t.shape),

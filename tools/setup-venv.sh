@@ -9,7 +9,8 @@ usage() {
 Usage: tools/setup-venv.sh [--venv DIR] [--python PYTHON] [--force] [--help]
 
 Creates a Python virtual environment (default: .venv at the repository root) and installs
-tools/requirements.txt into it (torch, torchvision, timm, safetensors, numpy, pytest; ~6 GB
+tools/requirements.txt into it (torch, torchvision, timm, safetensors, numpy, pytest,
+opencv-python-headless, matplotlib; ~6 GB
 with the CUDA runtime wheels that PyPI's torch depends on). Nothing in the C++ build or its
 tests needs this environment.
 
@@ -23,6 +24,8 @@ Then, for example:
   .venv/bin/python tools/convert_checkpoint.py model.pth model.safetensors
   .venv/bin/python tools/make_fixtures.py --check
   .venv/bin/python -m pytest tools/test_tools.py -q
+  .venv/bin/python tools/synth_stereo.py --out data/synth --train 1200 --test 100
+  .venv/bin/python tools/train.py --data data/synth --run runs/banet2d --steps 2400
 USAGE
 }
 

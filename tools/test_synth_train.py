@@ -1,0 +1,130 @@
+"""Tests of the synthetic data generator and the training script (by hand, not in CI: CI has
+no torch).
+
+    .venv/bin/python -m pytest tools/test_synth_train.py -q
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+
+import numpy as np
+import pytest
+import torch
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+
+import synth_stereo  # noqa: E402
+import train  # noqa: E402
+
+NO_TEXTURES = synth_stereo.NaturalImages('/nonexistent')  # procedural textures only
+
+
+def test_pair_is_deterministic_by_seed():
+    a = synth_stereo.generate_pair(3, 64, 128, 40.0, NO_TEXTURES)
+    b = synth_stereo.generate_pair(3, 64, 128, 40.0, NO_TEXTURES)
+    c = synth_stereo.generate_pair(4, 64, 128, 40.0, NO_TEXTURES)
+    for x, y in zip(a, b):
+        assert np.array_equal(x, y)
+    assert not np.array_equal(a[2], c[2])
+
+
+def test_disparity_range_and_finiteness():
+    for seed in range(6):
+        _, _, disp = synth_stereo.generate_pair(seed, 64, 160, 120.0, NO_TEXTURES)
+        assert np.isfinite(disp).all()
+        assert disp.min() >= 0.0
+        # Objects flatten to a constant plane when their slope would leave [0, max]; the
+        # background's curvature term may add a little, hence the 5 % margin.
+        assert disp.max() <= 120.0 * 1.05
+
+
+def test_right_view_is_left_view_seen_through_the_disparity():
+    """Where a left pixel is visible in the right view (the right view's surface at x - d has
+    the same disparity), the colours agree: the geometry of the two renders is consistent."""
+    rng = np.random.default_rng(11)
+    h, w = 96, 192
+    layers, _ = synth_stereo.make_scene(rng, h, w, 48.0, NO_TEXTURES)
+    for layer in layers:
+        layer.highlight = None  # highlights move between the views on purpose
+    left, disp_l = synth_stereo.render_view(layers, h, w, right=False)
+    right, disp_r = synth_stereo.render_view(layers, h, w, right=True)
+    ys, xs = np.mgrid[0:h, 0:w].astype(np.float32)
+    xr = xs - disp_l
+    inside = xr >= 1
+    xr_i = np.clip(np.round(xr).astype(int), 0, w - 1)
+    visible = inside & (np.abs(disp_r[ys.astype(int), xr_i] - disp_l) < 0.25)
+    import cv2
+    warped = cv2.remap(right.astype(np.float32), xr.astype(np.float32), ys, cv2.INTER_LINEAR)
+    err = np.abs(warped - left).max(axis=2)[visible]
+    assert visible.mean() > 0.5
+    # Bilinear resampling of a texture twice (once per view) differs by a fraction of the
+    # local contrast; occlusion edges blend a pixel or two. The median stays tiny, and a
+    # sign or offset error in the right view's mapping would make it ~0.2 or more.
+    assert np.median(err) < 0.02
+    assert np.mean(err < 0.1) > 0.9
+
+
+def test_pfm_roundtrip(tmp_path):
+    plane = np.arange(12, dtype=np.float32).reshape(3, 4) * 0.5
+    plane[1, 2] = np.inf
+    path = str(tmp_path / 'd.pfm')
+    synth_stereo.write_pfm(path, plane)
+    back = synth_stereo.read_pfm(path)
+    assert np.array_equal(back, plane)
+
+
+def test_loss_ignores_unknown_and_out_of_range_gt():
+    gt = torch.tensor([[[[10.0, 0.0, float('inf'), 250.0]]]])
+    disp = torch.tensor([[[[12.0, 99.0, 99.0, 99.0]]]])
+    d0 = torch.full((1, 1, 1, 1), 3.0)  # bilinear x4 of a constant 3 is 12 everywhere
+    # Only the first pixel counts: SmoothL1(2) = 1.5 for both terms.
+    assert train.stereo_loss(disp, d0, gt).item() == pytest.approx(0.3 * 1.5 + 1.0 * 1.5)
+    e, bad, n = train.error_stats(disp, gt)
+    assert (e, bad, n) == (2.0, 0, 1)
+
+
+def _tiny_dataset(root):
+    args = synth_stereo.main(['--out', str(root), '--train', '3', '--test', '1', '--height', '64',
+                              '--width', '128', '--max-disp', '30', '--jobs', '1', '--quiet',
+                              '--textures', '/nonexistent'])
+    assert args == 0
+
+
+def _weights(run):
+    state = torch.load(os.path.join(run, 'checkpoint.pt'), weights_only=False)
+    return state['step'], state['model']
+
+
+def test_resume_continues_exactly(tmp_path):
+    """Two steps in one go and one step, stop, one more step give the same weights."""
+    _tiny_dataset(tmp_path / 'data')
+    common = ['--data', str(tmp_path / 'data'), '--steps', '2', '--batch', '1', '--crop', '64',
+              '96', '--threads', '1', '--eval-every', '1000', '--print-every', '1000']
+    torch.use_deterministic_algorithms(True)
+    try:
+        assert train.main(common + ['--run', str(tmp_path / 'a')]) == 0
+        # --stop-after-minutes tiny: the piece ends after its first step.
+        assert train.main(common + ['--run', str(tmp_path / 'b'), '--stop-after-minutes',
+                                    '1e-6']) == 0
+        assert _weights(tmp_path / 'b')[0] == 1
+        assert train.main(common + ['--run', str(tmp_path / 'b')]) == 0
+    finally:
+        torch.use_deterministic_algorithms(False)
+    step_a, wa = _weights(tmp_path / 'a')
+    step_b, wb = _weights(tmp_path / 'b')
+    assert step_a == step_b == 2
+    for k in wa:
+        assert torch.equal(wa[k], wb[k]), k
+    assert os.path.exists(tmp_path / 'b' / 'curve.png')
+
+
+def test_resume_refuses_another_schedule(tmp_path):
+    _tiny_dataset(tmp_path / 'data')
+    common = ['--data', str(tmp_path / 'data'), '--run', str(tmp_path / 'r'), '--batch', '1',
+              '--crop', '64', '96', '--threads', '1', '--eval-every', '1000']
+    assert train.main(common + ['--steps', '1']) == 0
+    with pytest.raises(SystemExit, match='schedule'):
+        train.main(common + ['--steps', '5'])
