@@ -13,70 +13,19 @@
 #include <sstream>
 
 #include "host/model/banet2d.h"
+#include "tests/model/golden_pair.h"
 #include "tests/support/test_support.h"
 
 namespace banet::model {
 namespace {
 
-std::string dataPath(const std::string& file) {
-  return std::string(BANET_TEST_DATA_DIR) + "/" + file;
-}
+using test_golden::dataPath;
+using test_golden::errorStats;
+using test_golden::ErrorStats;
+using test_golden::Pair;
+using test_golden::runDisparity;
 
 const char* const kWeights = "banet2d_fixture_weights.safetensors";
-
-// One fixture pair: the reference's tensors and the inputs as RGB8 images.
-struct Pair {
-  std::string size;  // "64x96"
-  SafeTensors file;
-  int height = 0, width = 0;
-  std::vector<std::uint8_t> left, right;  // tightly packed R, G, B
-
-  explicit Pair(const std::string& s)
-      : size(s), file(SafeTensors::fromFile(dataPath("banet2d_fixture_" + s + ".safetensors"))) {
-    const auto& shape = file.entry("left").shape;  // [1, 3, H, W]
-    height = static_cast<int>(shape[2]);
-    width = static_cast<int>(shape[3]);
-    left = toRgb8(file.floats("left"));
-    right = toRgb8(file.floats("right"));
-  }
-  ops::HostImage image(const std::vector<std::uint8_t>& rgb) const {
-    return {width, height, static_cast<std::ptrdiff_t>(width) * 3, ops::PixelFormat::kRGB8,
-            rgb.data()};
-  }
-  // The fixture stores integers 0..255 as float NCHW; the network input is 8-bit RGB.
-  std::vector<std::uint8_t> toRgb8(const std::vector<float>& nchw) const {
-    std::vector<std::uint8_t> rgb(static_cast<std::size_t>(height) * width * 3);
-    for (int c = 0; c < 3; ++c)
-      for (int y = 0; y < height; ++y)
-        for (int x = 0; x < width; ++x) {
-          const float v = nchw[(static_cast<std::size_t>(c) * height + y) * width + x];
-          EXPECT_TRUE(v >= 0 && v <= 255 && v == std::floor(v)) << "input value " << v;
-          rgb[(static_cast<std::size_t>(y) * width + x) * 3 + c] = static_cast<std::uint8_t>(v);
-        }
-    return rgb;
-  }
-};
-
-std::vector<float> runDisparity(Banet2d& model, const Pair& p) {
-  std::vector<float> disp(static_cast<std::size_t>(p.height) * p.width);
-  model.compute(p.image(p.left), p.image(p.right), disp.data(),
-                static_cast<std::ptrdiff_t>(p.width * sizeof(float)));
-  return disp;
-}
-
-struct ErrorStats {
-  double max_abs = 0, mean_abs = 0;
-};
-ErrorStats errorStats(const std::vector<float>& actual, const std::vector<float>& expected) {
-  ErrorStats s;
-  for (std::size_t i = 0; i < actual.size(); ++i) {
-    const double e = std::fabs(static_cast<double>(actual[i]) - expected[i]);
-    s.max_abs = std::max(s.max_abs, std::isnan(e) ? INFINITY : e);
-    s.mean_abs += e;
-  }
-  s.mean_abs /= static_cast<double>(actual.size());
-  return s;
-}
 
 double maxAbs(const std::vector<float>& v) {
   double m = 0;

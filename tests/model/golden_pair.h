@@ -1,0 +1,79 @@
+// The golden-test pair of the model tests: a reference file of tools/make_fixtures.py or
+// tools/make_model_golden.py (left/right as float NCHW integers 0..255, disp, disp_f64) with
+// its images as 8-bit RGB, a forward run of it, and error statistics.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "host/model/banet2d.h"
+#include "host/model/safetensors.h"
+
+namespace banet::model::test_golden {
+
+inline std::string dataPath(const std::string& file) {
+  return std::string(BANET_TEST_DATA_DIR) + "/" + file;
+}
+
+struct Pair {
+  std::string size;  // "64x96": a label for messages
+  SafeTensors file;
+  int height = 0, width = 0;
+  std::vector<std::uint8_t> left, right;  // tightly packed R, G, B
+
+  // A fixture pair of tests/data by its size, banet2d_fixture_<size>.safetensors.
+  explicit Pair(const std::string& s)
+      : Pair(s, dataPath("banet2d_fixture_" + s + ".safetensors")) {}
+  Pair(const std::string& label, const std::string& path)
+      : size(label), file(SafeTensors::fromFile(path)) {
+    const auto& shape = file.entry("left").shape;  // [1, 3, H, W]
+    height = static_cast<int>(shape[2]);
+    width = static_cast<int>(shape[3]);
+    left = toRgb8(file.floats("left"));
+    right = toRgb8(file.floats("right"));
+  }
+  ops::HostImage image(const std::vector<std::uint8_t>& rgb) const {
+    return {width, height, static_cast<std::ptrdiff_t>(width) * 3, ops::PixelFormat::kRGB8,
+            rgb.data()};
+  }
+  // The file stores integers 0..255 as float NCHW; the network input is 8-bit RGB.
+  std::vector<std::uint8_t> toRgb8(const std::vector<float>& nchw) const {
+    std::vector<std::uint8_t> rgb(static_cast<std::size_t>(height) * width * 3);
+    for (int c = 0; c < 3; ++c)
+      for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+          const float v = nchw[(static_cast<std::size_t>(c) * height + y) * width + x];
+          EXPECT_TRUE(v >= 0 && v <= 255 && v == std::floor(v)) << "input value " << v;
+          rgb[(static_cast<std::size_t>(y) * width + x) * 3 + c] = static_cast<std::uint8_t>(v);
+        }
+    return rgb;
+  }
+};
+
+inline std::vector<float> runDisparity(Banet2d& model, const Pair& p) {
+  std::vector<float> disp(static_cast<std::size_t>(p.height) * p.width);
+  model.compute(p.image(p.left), p.image(p.right), disp.data(),
+                static_cast<std::ptrdiff_t>(p.width * sizeof(float)));
+  return disp;
+}
+
+struct ErrorStats {
+  double max_abs = 0, mean_abs = 0;
+};
+inline ErrorStats errorStats(const std::vector<float>& actual, const std::vector<float>& expected) {
+  ErrorStats s;
+  for (std::size_t i = 0; i < actual.size(); ++i) {
+    const double e = std::fabs(static_cast<double>(actual[i]) - expected[i]);
+    s.max_abs = std::max(s.max_abs, std::isnan(e) ? INFINITY : e);
+    s.mean_abs += e;
+  }
+  s.mean_abs /= static_cast<double>(actual.size());
+  return s;
+}
+
+}  // namespace banet::model::test_golden
