@@ -10,6 +10,13 @@ set(_work ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(_run ${CMAKE_COMMAND} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
 set(_fixture64 ${_data}/banet2d_fixture_64x96.safetensors)
 set(_fixture70 ${_data}/banet2d_fixture_70x100.safetensors)
+# The runs compared with the fixtures' PyTorch disparity name the fixture weights: the
+# default model is the shipped one once models/banet2d.safetensors exists.
+set(_weights ${_data}/banet2d_fixture_weights.safetensors)
+set(_shipped ${CMAKE_SOURCE_DIR}/models/banet2d.safetensors)
+# A model added to or removed from models/ changes the CliDefault test below and the
+# install rule (cmake/install.cmake globs models/ at configure time): configure again.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/models)
 
 # --- unit tests of the tool's pieces (options, PFM, KITTI PNG, colour map, depth, list)
 file(GLOB _unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
@@ -121,12 +128,16 @@ banet_cli_test(CliExit.BadListLineIsInput RC 3 NEEDS cli_inputs
 
 # --- one run writing every output, then checks of each file
 banet_cli_test(CliRun.FixturePairAllOutputs RC 0 NEEDS cli_inputs GIVES cli_outputs
-  COMMAND ${_tool} --left f64_left.png --right f64_right.png --output run/disp.pfm
-          --color run/color.png --attention run/attention.png --confidence run/confidence.png
-          --focal 100 --baseline 0.25 --depth run/depth.pfm --timings
-  OUTPUT "UNTRAINED fixture weights.*96x64, disparity.*timings: total [0-9.]+ ms; features")
+  COMMAND ${_tool} --model ${_weights} --left f64_left.png --right f64_right.png
+          --output run/disp.pfm --color run/color.png --attention run/attention.png
+          --confidence run/confidence.png --focal 100 --baseline 0.25 --depth run/depth.pfm
+          --timings
+  OUTPUT "model [^ ]*banet2d_fixture_weights\\.safetensors on .*96x64, disparity.*timings: total [0-9.]+ ms; features"
+  FORBID "UNTRAINED")
+# Same weights as the PFM above: CliOutput.KittiPngIsPfmTimes256 compares the two.
 banet_cli_test(CliRun.KittiPng RC 0 NEEDS cli_inputs GIVES cli_outputs
-  COMMAND ${_tool} --quiet --left f64_left.ppm --right f64_right.ppm --output run/disp.png
+  COMMAND ${_tool} --model ${_weights} --quiet --left f64_left.ppm --right f64_right.ppm
+          --output run/disp.png
   FORBID "model .* on ")
 # The fixture's disparity comes from PyTorch in float32; docs/model.md holds the library to
 # 1e-3 px on every pixel. The PNG input is lossless, so the same bound applies here.
@@ -150,12 +161,27 @@ banet_cli_test(CliRun.HalfScale RC 0 NEEDS cli_inputs GIVES cli_scaled
 banet_cli_test(CliOutput.HalfScaleSize RC 0 NEEDS cli_scaled
   COMMAND ${_check} size run/half.pfm 50 35 1 32f)
 banet_cli_test(CliList.TwoPairsWithProgress RC 0 NEEDS cli_inputs GIVES cli_list
-  COMMAND ${_tool} --list pairs.txt
+  COMMAND ${_tool} --model ${_weights} --list pairs.txt
   OUTPUT "\\[1/2\\] .*f64_left.png -> .*list/f64.pfm: 96x64.*\\[2/2\\] .*list/f70.png: 100x70.*2 of 2 pairs done")
 banet_cli_test(CliList.FirstPairMatchesFixture RC 0 NEEDS cli_list
   COMMAND ${_check} golden ${_fixture64} list/f64.pfm 1e-3)
 banet_cli_test(CliList.SecondPairIsKittiPng RC 0 NEEDS cli_list
   COMMAND ${_check} size list/f70.png 100 70 1 16u)
+
+# --- the default model (docs/cli.md, "Default model"): the shipped one when the source tree
+# has it, else the fixture weights with the UNTRAINED warning. The installed tool's choice,
+# and its fallback once the installed model is gone: InstallTree.ConsumersBuildAndRun.
+if(EXISTS ${_shipped})
+  banet_cli_test(CliDefault.PicksShippedModel RC 0 NEEDS cli_inputs
+    COMMAND ${_tool} --left f64_left.png --right f64_right.png --output run/default.pfm
+    OUTPUT "banet_stereo: model [^ ]*/models/banet2d\\.safetensors on " FORBID "UNTRAINED")
+else()
+  banet_cli_test(CliDefault.FallsBackToFixture RC 0 NEEDS cli_inputs GIVES cli_default
+    COMMAND ${_tool} --left f64_left.png --right f64_right.png --output run/default.pfm
+    OUTPUT "UNTRAINED fixture weights\n  [^ ]*/tests/data/banet2d_fixture_weights\\.safetensors\n.*model [^ ]*/tests/data/banet2d_fixture_weights\\.safetensors on ")
+  banet_cli_test(CliOutput.FallbackMatchesFixtureDisparity RC 0 NEEDS cli_default
+    COMMAND ${_check} golden ${_fixture64} run/default.pfm 1e-3)
+endif()
 
 # --- the install tree and a consumer project built against it (label install). Not in a
 # BANET_SANITIZE build: its libbanet needs the sanitizer runtime, which an outside
@@ -166,7 +192,8 @@ if(NOT BANET_SANITIZE)
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install
             -DCONSUMER=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DPAIR=${_work}/f64
             -DCHECK=${_check} -DFIXTURE=${_fixture64} -DC_COMPILER=${CMAKE_C_COMPILER}
-            -DLIBDIR=${CMAKE_INSTALL_LIBDIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+            -DLIBDIR=${CMAKE_INSTALL_LIBDIR} -DSHIPPED=${_shipped}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
   set_tests_properties(InstallTree.ConsumersBuildAndRun PROPERTIES
     LABELS install ENVIRONMENT "${BANET_TEST_ENV}" FIXTURES_REQUIRED cli_inputs TIMEOUT 300)
 endif()

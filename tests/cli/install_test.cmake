@@ -1,9 +1,11 @@
 # The install tree end to end: `cmake --install` into a fresh prefix, the files a consumer
 # needs are there, the consumer project (tests/cli/consumer) builds against it with
 # find_package(banet), the C program also builds from banet.pc alone, and both it and the
-# installed banet_stereo run the fixture pair.
+# installed banet_stereo run the fixture pair; then the installed tool's default model: the
+# installed shipped model, else (and once that is removed) the fallback.
 #   cmake -DBUILD_DIR=... -DWORK=... -DCONSUMER=... -DPAIR=dir/f64 -DCHECK=cli_check
-#         -DFIXTURE=fixture.safetensors -DC_COMPILER=cc -DLIBDIR=lib -P install_test.cmake
+#         -DFIXTURE=fixture.safetensors -DC_COMPILER=cc -DLIBDIR=lib
+#         -DSHIPPED=<source>/models/banet2d.safetensors -P install_test.cmake
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
   list(JOIN ARGN " " shown)
@@ -30,6 +32,11 @@ file(GLOB libs ${prefix}/${LIBDIR}/libbanet.*)
 if(NOT libs)
   message(FATAL_ERROR "the install tree lacks ${LIBDIR}/libbanet.*")
 endif()
+set(shipped ${prefix}/share/banet/models/banet2d.safetensors)
+if(EXISTS ${SHIPPED} AND NOT EXISTS ${shipped})
+  message(FATAL_ERROR "the install tree lacks share/banet/models/banet2d.safetensors "
+                      "(configure again: cmake/install.cmake globs models/ at configure time)")
+endif()
 # Shared builds: the consumers find libbanet.so here (the tools carry an RPATH).
 set(ENV{LD_LIBRARY_PATH} ${prefix}/${LIBDIR})
 
@@ -53,11 +60,52 @@ run(${C_COMPILER} -std=c99 -Wall -Werror ${CONSUMER}/consumer.c -o ${WORK}/consu
     -lm)
 run(${WORK}/consumer_pc ${model} ${PAIR}_left.ppm ${PAIR}_right.ppm ${expected})
 
-# 3. The installed tool finds the installed fixture weights by itself.
-run(${prefix}/bin/banet_stereo --left ${PAIR}_left.png --right ${PAIR}_right.png
-    --output ${WORK}/installed.pfm)
-if(NOT run_output MATCHES "UNTRAINED fixture weights.*share/banet/fixture")
-  message(FATAL_ERROR "the installed banet_stereo did not use the installed fixture weights")
-endif()
+# 3. The installed tool on the installed fixture weights.
+run(${prefix}/bin/banet_stereo --model ${model} --left ${PAIR}_left.png
+    --right ${PAIR}_right.png --output ${WORK}/installed.pfm)
 run(${CHECK} golden ${FIXTURE} ${WORK}/installed.pfm 1e-3)
+
+# 4. The installed tool finds a model by itself (docs/cli.md, "Default model"). It names the
+# places it resolved through /proc/self/exe, hence the real path of the prefix.
+file(REAL_PATH ${prefix} real_prefix)
+function(run_default name expected_model)
+  run(${prefix}/bin/banet_stereo --left ${PAIR}_left.png --right ${PAIR}_right.png
+      --output ${WORK}/${name}.pfm)
+  string(FIND "${run_output}" "banet_stereo: model ${expected_model} on " at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "the installed banet_stereo did not pick ${expected_model}")
+  endif()
+  set(run_output "${run_output}" PARENT_SCOPE)
+endfunction()
+# The fallback: the installed fixture weights, with the warning, and they are the fixture's.
+function(expect_fixture_fallback)
+  set(fixture ${real_prefix}/share/banet/fixture/banet2d_fixture_weights.safetensors)
+  run_default(fallback ${fixture})
+  string(FIND "${run_output}" "UNTRAINED fixture weights\n  ${fixture}\n" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "the installed banet_stereo did not warn of the UNTRAINED fixture")
+  endif()
+  run(${CHECK} golden ${FIXTURE} ${WORK}/fallback.pfm 1e-3)
+endfunction()
+function(expect_no_warning)
+  if(run_output MATCHES "UNTRAINED")
+    message(FATAL_ERROR "the installed banet_stereo warns of the UNTRAINED fixture")
+  endif()
+endfunction()
+if(EXISTS ${shipped})
+  run_default(shipped ${real_prefix}/share/banet/models/banet2d.safetensors)
+  expect_no_warning()
+  # Only this test's own prefix loses its model.
+  file(REMOVE ${shipped})
+  if(EXISTS ${SHIPPED})
+    # The tool's next place is the source tree's models/ (compiled in), which has it: the
+    # fixture fallback is out of reach here; CliDefault.* covers it without a source model.
+    run_default(source ${SHIPPED})
+    expect_no_warning()
+  else()
+    expect_fixture_fallback()
+  endif()
+else()
+  expect_fixture_fallback()
+endif()
 message("install tree OK: ${prefix}")

@@ -9,6 +9,11 @@ set(_data ${CMAKE_CURRENT_SOURCE_DIR}/../data)
 set(_work ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(_fixture64 ${_data}/banet2d_fixture_64x96.safetensors)
 set(_fixture70 ${_data}/banet2d_fixture_70x100.safetensors)
+# The runs scored against the fixtures' PyTorch disparity name the fixture weights: the
+# default model is the shipped one once models/banet2d.safetensors exists.
+set(_weights ${_data}/banet2d_fixture_weights.safetensors)
+# tests/cli/CMakeLists.txt makes a change in models/ re-run the configure step.
+set(_shipped ${CMAKE_SOURCE_DIR}/models/banet2d.safetensors)
 
 # --- unit tests of the tool's pieces (metrics, ground truth, --scale, SGBM fill, options,
 # pair list, error map, table)
@@ -115,9 +120,10 @@ banet_eval_test(EvalExit.MissingModelIsModel RC 4 NEEDS eval_inputs
 
 # --- a list run with every output, then checks of its files
 banet_eval_test(EvalRun.ListWithEveryOutput RC 0 NEEDS eval_inputs GIVES eval_list
-  COMMAND ${_tool} --list pairs.txt --per-pair --json run/list.json --error-map run/maps
-          --sgbm-disparities 16
-  OUTPUT "UNTRAINED fixture weights.*\\[1/2\\] f64_left: EPE [0-9.]+ px, D1 .*\\(SGBM EPE.*\\[2/2\\] f70_left: .*StereoSGBM.*\nf64_left +6144 .*\nf70_left .*\nall .*\nmean ")
+  COMMAND ${_tool} --model ${_weights} --list pairs.txt --per-pair --json run/list.json
+          --error-map run/maps --sgbm-disparities 16
+  FORBID "UNTRAINED"
+  OUTPUT "model [^ ]*banet2d_fixture_weights\\.safetensors on .*\\[1/2\\] f64_left: EPE [0-9.]+ px, D1 .*\\(SGBM EPE.*\\[2/2\\] f70_left: .*StereoSGBM.*\nf64_left +6144 .*\nf70_left .*\nall .*\nmean ")
 banet_eval_test(EvalOutput.JsonHasEveryField RC 0 NEEDS eval_list
   COMMAND ${_check} json run/list.json)
 # The ground truth is the fixture's PyTorch disparity and docs/model.md holds the library
@@ -160,6 +166,26 @@ banet_eval_test(EvalOutput.Png8UnknownSkipped RC 0 NEEDS eval_png8
 # versions; a wrong --gt-scale (gt 24 px instead of 6) would give about 18 px.
 banet_eval_test(EvalOutput.SgbmFindsTheShift RC 0 NEEDS eval_png8
   COMMAND ${_check} json-range run/shift.json /totals/sgbm/pixel_weighted/epe 0 0.25)
+
+# --- the default model (docs/cli.md, "Default model"): the shipped one when the source tree
+# has it, else the fixture weights with the UNTRAINED warning (the report says which).
+if(EXISTS ${_shipped})
+  banet_eval_test(EvalDefault.PicksShippedModel RC 0 NEEDS eval_inputs GIVES eval_default
+    COMMAND ${_tool} --left f64_left.png --right f64_right.png --gt f64_gt.pfm --no-sgbm
+            --json run/default.json
+    OUTPUT "banet_eval: model [^ ]*/models/banet2d\\.safetensors on " FORBID "UNTRAINED")
+  banet_eval_test(EvalOutput.DefaultIsNotFixture RC 0 NEEDS eval_default
+    COMMAND ${_check} json-equals run/default.json /model/untrained_fixture false)
+else()
+  banet_eval_test(EvalDefault.FallsBackToFixture RC 0 NEEDS eval_inputs GIVES eval_default
+    COMMAND ${_tool} --left f64_left.png --right f64_right.png --gt f64_gt.pfm --no-sgbm
+            --json run/default.json
+    OUTPUT "UNTRAINED fixture weights\n  [^ ]*/tests/data/banet2d_fixture_weights\\.safetensors\n.*model [^ ]*/tests/data/banet2d_fixture_weights\\.safetensors on ")
+  banet_eval_test(EvalOutput.DefaultIsFixture RC 0 NEEDS eval_default
+    COMMAND ${_check} json-equals run/default.json /model/untrained_fixture true)
+  banet_eval_test(EvalOutput.FallbackGivesNoError RC 0 NEEDS eval_default
+    COMMAND ${_check} json-range run/default.json /pairs/0/banet/epe 0 1e-3)
+endif()
 
 # --- banet_eval is installed next to banet_stereo (label install)
 if(NOT BANET_SANITIZE)

@@ -6,6 +6,7 @@
 //       (Middlebury's "x 4"), 0 (unknown) where x < SHIFT
 //   eval_check json REPORT.json [sgbm|no-sgbm]         every field banet_eval writes
 //   eval_check json-range REPORT.json POINTER MIN MAX   MIN <= value <= MAX (JSON pointer)
+//   eval_check json-equals REPORT.json POINTER VALUE    value == VALUE (JSON text: true, 3)
 // Prints what it checked; exit 0 when the check holds, 1 otherwise.
 #include <cstdio>
 #include <cstdlib>
@@ -133,6 +134,15 @@ int jsonRange(const std::string& path, const std::string& pointer, double lo, do
   return 0;
 }
 
+int jsonEquals(const std::string& path, const std::string& pointer, const std::string& text) {
+  const json j = readJson(path);
+  const json& v = j.at(json::json_pointer(pointer));
+  if (v != json::parse(text))
+    return fail(path + ": " + pointer + " is " + v.dump() + ", not " + text);
+  std::printf("%s: %s = %s\n", path.c_str(), pointer.c_str(), v.dump().c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -146,6 +156,7 @@ int main(int argc, char** argv) {
       return checkFields(a[1], a.size() == 2 || a[2] != "no-sgbm");
     if (a.size() == 5 && a[0] == "json-range")
       return jsonRange(a[1], a[2], std::atof(a[3].c_str()), std::atof(a[4].c_str()));
+    if (a.size() == 4 && a[0] == "json-equals") return jsonEquals(a[1], a[2], a[3]);
   } catch (const std::exception& e) {
     return fail(e.what());
   }
