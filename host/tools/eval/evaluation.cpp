@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cstdio>
+#include <set>
+#include <utility>
 
 #include "eval/error_map.h"
 #include "eval/ground_truth.h"
@@ -25,8 +27,12 @@ MethodScore scoreOf(const cv::Mat& disparity, const cv::Mat& gt, double ms) {
   return s;
 }
 
+// Sizes the network has already run at (their kernels are built, their tensors allocated).
+using SizeSet = std::set<std::pair<int, int>>;
+
 PairScore scorePair(const EvalOptions& o, const EvalPair& p, const std::string& stem,
-                    const SgbmParameters& sgbm_parameters, stereo::StereoNet& net) {
+                    const SgbmParameters& sgbm_parameters, stereo::StereoNet& net,
+                    SizeSet& warm_sizes) {
   PairScore score;
   score.pair = p;
   score.stem = stem;
@@ -38,6 +44,10 @@ PairScore scorePair(const EvalOptions& o, const EvalPair& p, const std::string& 
   score.size = images.left.size();
   score.gt_format = gt.format;
 
+  // The first pair of each size runs once untimed: its time would otherwise be the one-off
+  // kernel builds and allocations (seconds on PoCL), not the forward pass.
+  if (warm_sizes.insert({images.left.cols, images.left.rows}).second)
+    net.compute(images, false, false);
   const auto start = Clock::now();
   const stereo::StereoResult result = net.compute(images, false, false);
   score.banet = scoreOf(result.disparity, gt_eval, msSince(start));
@@ -96,9 +106,10 @@ EvalRun evaluate(const EvalOptions& options, const std::vector<EvalPair>& pairs,
   std::vector<std::string> lefts;
   for (const EvalPair& p : pairs) lefts.push_back(p.left);
   const std::vector<std::string> stems = uniqueStems(lefts);
+  SizeSet warm_sizes;
   for (size_t i = 0; i < pairs.size(); ++i) {
     try {
-      run.pairs.push_back(scorePair(options, pairs[i], stems[i], run.info.sgbm, net));
+      run.pairs.push_back(scorePair(options, pairs[i], stems[i], run.info.sgbm, net, warm_sizes));
     } catch (const stereo::ToolError& e) {
       progress.finish();
       throw stereo::ToolError(e.code(), pairLocation(options, pairs[i]) + e.what());
