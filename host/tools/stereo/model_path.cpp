@@ -31,8 +31,8 @@ std::string executablePath(const char* argv0) {
 
 std::string untrainedFixtureWarning(const std::string& tool, const ModelChoice& choice) {
   return tool +
-         ": warning: no trained model is shipped yet (issue 5), so this runs the UNTRAINED "
-         "fixture weights\n  " +
+         ": warning: the shipped model (models/banet2d.safetensors) was not found, so this "
+         "runs the UNTRAINED fixture weights\n  " +
          choice.path +
          "\n  The disparity they produce is not meaningful: it exercises the pipeline, it "
          "does not measure the scene. Use --model PATH for real weights.\n";
