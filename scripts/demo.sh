@@ -6,8 +6,9 @@
 #   out/aloe_attention.png        the attention map A (white: the detail branch leads)
 #   out/aloe_confidence.png       confidence (white: the estimate is certain)
 #   out/aloe_disparity.pfm        the disparity itself, float pixels (half-size image)
-# Until trained weights ship (issue 5) this runs the untrained fixture weights: the
-# pictures show that the pipeline works end to end, not what the scene's depth is.
+# It runs the shipped model, models/banet2d.safetensors: trained here on synthetic pairs
+# only, on a CPU budget (docs/training.md); how it scores against OpenCV StereoSGBM on this
+# very pair is in docs/accuracy.md (scripts/accuracy.sh).
 # Usage: scripts/demo.sh [extra banet_stereo options, e.g. --device gpu]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -34,5 +35,5 @@ build/bin/banet_stereo --left "${pair[0]}" --right "${pair[1]}" --scale 0.5 \
   --attention out/aloe_attention.png --confidence out/aloe_confidence.png --timings "$@"
 echo "demo: wrote out/aloe_disparity_color.png, out/aloe_attention.png," \
   "out/aloe_confidence.png and out/aloe_disparity.pfm"
-echo "demo: these come from the UNTRAINED fixture weights until trained weights ship" \
-  "(issue 5): the pipeline is real, the disparity is not meaningful yet"
+echo "demo: model models/banet2d.safetensors (synthetic-data training on a CPU budget;" \
+  "its accuracy against OpenCV StereoSGBM: docs/accuracy.md)"

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The numbers of docs/accuracy.md: banet_eval (the shipped model and OpenCV StereoSGBM) on
+#   1. the held-out synthetic split (tools/synth_stereo.py test seeds; generated into
+#      data/synth/test/ first if missing, which needs the tools' venv: tools/setup-venv.sh),
+#   2. Middlebury Aloe at half size (Debian's opencv-doc: aloeL.jpg, aloeR.jpg, aloeGT.png,
+#      GT in full-size pixels, 0 = unknown; banet_eval halves images and GT values).
+# Writes out/accuracy/{synth_test,aloe_half}.json, the tables (*.txt) and error maps.
+# Usage: scripts/accuracy.sh [extra banet_eval options, e.g. --device gpu]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+[ -x build/bin/banet_eval ] || scripts/build.sh
+export POCL_CACHE_DIR="$PWD/build/pocl-cache"
+out=out/accuracy
+mkdir -p "$out"
+
+synth=data/synth/test/pairs.txt
+if [ ! -f "$synth" ]; then
+  [ -x .venv/bin/python ] || { echo "accuracy: $synth missing and no .venv (tools/setup-venv.sh)" >&2; exit 3; }
+  .venv/bin/python tools/synth_stereo.py --out data/synth --train 0 --test 100
+fi
+echo "accuracy: held-out synthetic split ($synth)"
+build/bin/banet_eval --list "$synth" --json "$out/synth_test.json" "$@" | tee "$out/synth_test.txt"
+
+data=/usr/share/doc/opencv-doc/examples/data
+for f in aloeL.jpg aloeR.jpg aloeGT.png; do
+  [ -f "$data/$f" ] || { echo "accuracy: $data/$f not found (apt-get install opencv-doc)" >&2; exit 3; }
+done
+echo "accuracy: Middlebury Aloe at half size"
+build/bin/banet_eval --left "$data/aloeL.jpg" --right "$data/aloeR.jpg" --gt "$data/aloeGT.png" \
+  --scale 0.5 --json "$out/aloe_half.json" --error-map "$out/maps" "$@" | tee "$out/aloe_half.txt"
