@@ -37,30 +37,11 @@ if(BANET_SANITIZE)
   endforeach()
 endif()
 
-# A test that runs COMMAND (a list) and expects exit code RC; OUTPUT: a regex that stdout +
-# stderr must match; NEEDS / GIVES: CTest fixtures.
+# banet_cli_test(NAME ...): banet_tool_test (tests/cli/tool_test.cmake) with label cli unless the
+# arguments name another LABEL.
+include(${CMAKE_CURRENT_SOURCE_DIR}/tool_test.cmake)
 function(banet_cli_test name)
-  cmake_parse_arguments(T "" "RC;OUTPUT;FORBID;LABEL" "COMMAND;NEEDS;GIVES" ${ARGN})
-  list(JOIN T_COMMAND "|" _command)
-  set(_args -DCOMMAND=${_command} -DEXPECT_RC=${T_RC} -DWORKING_DIRECTORY=${_work})
-  if(DEFINED T_OUTPUT)
-    list(APPEND _args -DEXPECT_OUTPUT=${T_OUTPUT})
-  endif()
-  if(DEFINED T_FORBID)
-    list(APPEND _args -DFORBID_OUTPUT=${T_FORBID})
-  endif()
-  if(NOT T_LABEL)
-    set(T_LABEL cli)
-  endif()
-  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} ${_args} -P
-                                ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
-  set_tests_properties(${name} PROPERTIES LABELS ${T_LABEL} ENVIRONMENT "${BANET_TEST_ENV}")
-  if(T_NEEDS)
-    set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED "${T_NEEDS}")
-  endif()
-  if(T_GIVES)
-    set_tests_properties(${name} PROPERTIES FIXTURES_SETUP "${T_GIVES}")
-  endif()
+  banet_tool_test(${name} LABEL cli ${ARGN})
 endfunction()
 
 set(_tool $<TARGET_FILE:banet_stereo>)

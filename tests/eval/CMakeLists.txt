@@ -37,27 +37,11 @@ if(BANET_SANITIZE)
   endforeach()
 endif()
 
-# A run of COMMAND (a list) expecting exit code RC; OUTPUT / FORBID: regexes stdout + stderr
-# must / must not match; NEEDS / GIVES: CTest fixtures. tests/cli/run_cli.cmake runs it.
+# banet_eval_test(NAME ...): banet_tool_test (tests/cli/tool_test.cmake) with label eval unless the
+# arguments name another LABEL.
+include(${CMAKE_CURRENT_SOURCE_DIR}/../cli/tool_test.cmake)
 function(banet_eval_test name)
-  cmake_parse_arguments(T "" "RC;OUTPUT;FORBID" "COMMAND;NEEDS;GIVES" ${ARGN})
-  list(JOIN T_COMMAND "|" _command)
-  set(_args -DCOMMAND=${_command} -DEXPECT_RC=${T_RC} -DWORKING_DIRECTORY=${_work})
-  if(DEFINED T_OUTPUT)
-    list(APPEND _args -DEXPECT_OUTPUT=${T_OUTPUT})
-  endif()
-  if(DEFINED T_FORBID)
-    list(APPEND _args -DFORBID_OUTPUT=${T_FORBID})
-  endif()
-  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} ${_args} -P
-                                ${CMAKE_CURRENT_SOURCE_DIR}/../cli/run_cli.cmake)
-  set_tests_properties(${name} PROPERTIES LABELS eval ENVIRONMENT "${BANET_TEST_ENV}")
-  if(T_NEEDS)
-    set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED "${T_NEEDS}")
-  endif()
-  if(T_GIVES)
-    set_tests_properties(${name} PROPERTIES FIXTURES_SETUP "${T_GIVES}")
-  endif()
+  banet_tool_test(${name} LABEL eval ${ARGN})
 endfunction()
 
 set(_tool $<TARGET_FILE:banet_eval>)
