@@ -71,16 +71,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const ToolError& e) {
-    std::fprintf(stderr, "banet_eval: error: %s\n", e.what());
-    return e.code();
-  } catch (const cv::Exception& e) {
-    std::fprintf(stderr, "banet_eval: error: OpenCV: %s\n", e.what());
-    return kExitInternal;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "banet_eval: error: %s\n", e.what());
-    return kExitInternal;
-  }
+  return banet::stereo::runTool("banet_eval", run, argc, argv);
 }

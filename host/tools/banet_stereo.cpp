@@ -138,16 +138,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const ToolError& e) {
-    std::fprintf(stderr, "banet_stereo: error: %s\n", e.what());
-    return e.code();
-  } catch (const cv::Exception& e) {
-    std::fprintf(stderr, "banet_stereo: error: OpenCV: %s\n", e.what());
-    return kExitInternal;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "banet_stereo: error: %s\n", e.what());
-    return kExitInternal;
-  }
+  return banet::stereo::runTool("banet_stereo", run, argc, argv);
 }

@@ -1,5 +1,9 @@
 #include "stereo/exit_codes.h"
 
+#include <cstdio>
+
+#include <opencv2/core.hpp>
+
 namespace banet::stereo {
 
 ExitCode exitCodeFor(banet_status status) {
@@ -28,6 +32,21 @@ void check(banet_status status, const std::string& what) {
   std::string text = what + ": " + banet_status_name(status);
   if (message != nullptr && message[0] != '\0') text += ": " + std::string(message);
   throw ToolError(exitCodeFor(status), text);
+}
+
+int runTool(const char* tool, int (*body)(int, char**), int argc, char** argv) {
+  try {
+    return body(argc, argv);
+  } catch (const ToolError& e) {
+    std::fprintf(stderr, "%s: error: %s\n", tool, e.what());
+    return e.code();
+  } catch (const cv::Exception& e) {
+    std::fprintf(stderr, "%s: error: OpenCV: %s\n", tool, e.what());
+    return kExitInternal;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", tool, e.what());
+    return kExitInternal;
+  }
 }
 
 }  // namespace banet::stereo

@@ -33,4 +33,8 @@ class ToolError : public std::runtime_error {
 // Throws ToolError for a failed status, with the API's message after `what`.
 void check(banet_status status, const std::string& what);
 
+// A tool's main: runs `body`, reports what it throws as "<tool>: error: ..." on stderr and
+// returns its exit code (a ToolError's own; kExitInternal for OpenCV and other exceptions).
+int runTool(const char* tool, int (*body)(int, char**), int argc, char** argv);
+
 }  // namespace banet::stereo
