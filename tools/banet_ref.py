@@ -398,6 +398,22 @@ def checkpoint_spec(include_num_batches_tracked: bool = False,
     return spec
 
 
+def load_safetensors(path: str) -> BANet2D:
+    """A BANet2D (eval mode, float32) with the weights of a safetensors model such as
+    models/banet2d.safetensors (F16 or F32). Raises ValueError naming missing or unexpected
+    keys (the BN counters and the fixed reduce_mean weight are not stored and not needed)."""
+    from safetensors.torch import load_file
+    tensors = {k: v.float() for k, v in load_file(path).items()}
+    model = BANet2D()
+    missing, unexpected = model.load_state_dict(tensors, strict=False)
+    missing = [k for k in missing if not is_num_batches_tracked(k)
+               and k != 'build_cv.reduce_mean.weight']
+    if missing or unexpected:
+        raise ValueError(f'{path}: not a BANet-2D model: missing {missing[:5]}, '
+                         f'unexpected {unexpected[:5]}')
+    return model.eval()
+
+
 def count_parameters(model: nn.Module) -> int:
     return sum(p.numel() for p in model.parameters())
 

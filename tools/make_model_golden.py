@@ -38,18 +38,6 @@ GOLDEN_SEED = synth_stereo.TEST_SEED_BASE + 500_000
 GOLDEN_H, GOLDEN_W, GOLDEN_MAX_DISP = 96, 160, 40.0
 
 
-def load_model(path: str) -> banet_ref.BANet2D:
-    from safetensors.torch import load_file
-    tensors = {k: v.float() for k, v in load_file(path).items()}
-    model = banet_ref.BANet2D()
-    missing, unexpected = model.load_state_dict(tensors, strict=False)
-    missing = [k for k in missing if not banet_ref.is_num_batches_tracked(k)
-               and k != 'build_cv.reduce_mean.weight']
-    if missing or unexpected:
-        raise SystemExit(f'error: {path}: missing {missing[:5]}, unexpected {unexpected[:5]}')
-    return model.eval()
-
-
 def main(argv: Optional[List[str]] = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split('\n\n')[0],
                                  epilog=__doc__.split('\n\n', 1)[1],
@@ -63,7 +51,10 @@ def main(argv: Optional[List[str]] = None) -> int:
                                                  synth_stereo.NaturalImages('/nonexistent'))
     to_t = lambda a: torch.from_numpy(a.astype(np.float32)).permute(2, 0, 1)[None]  # noqa
     lt, rt = to_t(left), to_t(right)
-    model = load_model(args.model)
+    try:
+        model = banet_ref.load_safetensors(args.model)
+    except (OSError, ValueError) as e:
+        raise SystemExit(f'error: {e}')
     with torch.no_grad():
         disp = banet_ref.run_padded(model, lt, rt)
         model64 = copy.deepcopy(model).double()

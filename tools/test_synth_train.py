@@ -16,6 +16,7 @@ import torch
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 
+import banet_ref  # noqa: E402
 import synth_stereo  # noqa: E402
 import train  # noqa: E402
 
@@ -128,3 +129,28 @@ def test_resume_refuses_another_schedule(tmp_path):
     assert train.main(common + ['--steps', '1']) == 0
     with pytest.raises(SystemExit, match='schedule'):
         train.main(common + ['--steps', '5'])
+
+
+def test_init_starts_from_a_model(tmp_path):
+    """--init loads a safetensors model: after one step at a negligible learning rate the
+    parameters are still that model's, not a random initialisation."""
+    _tiny_dataset(tmp_path / 'data')
+    common = ['--data', str(tmp_path / 'data'), '--steps', '1', '--batch', '1', '--crop', '64',
+              '96', '--threads', '1', '--eval-every', '1000']
+    model_path = str(tmp_path / 'a.safetensors')
+    assert train.main(common + ['--run', str(tmp_path / 'a'), '--export', model_path]) == 0
+    source = banet_ref.load_safetensors(model_path).state_dict()
+    assert train.main(common + ['--run', str(tmp_path / 'b'), '--seed', '7', '--lr', '1e-12',
+                                '--init', model_path]) == 0
+    _, tuned = _weights(tmp_path / 'b')
+    names = [n for n, _ in banet_ref.BANet2D().named_parameters()]
+    # A step of 1e-12 moves no weight measurably (float32 spacing near 0.1 is ~7e-9); BN
+    # running statistics do move (momentum 0.1) and are buffers, not parameters.
+    for n in names:
+        assert torch.allclose(tuned[n].float(), source[n].float(), atol=1e-6), n
+    # Without --init the same seed starts elsewhere: the check above is not vacuous.
+    assert train.main(common + ['--run', str(tmp_path / 'c'), '--seed', '7', '--lr',
+                                '1e-12']) == 0
+    _, random_start = _weights(tmp_path / 'c')
+    assert not torch.allclose(random_start['fnet.conv_stem.weight'].float(),
+                              source['fnet.conv_stem.weight'].float(), atol=1e-6)

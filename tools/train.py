@@ -15,6 +15,8 @@ model as safetensors through tools/convert_checkpoint.py.
     tools/train.py --data data/synth --run runs/banet2d --steps 2000
     tools/train.py --data data/synth --run runs/banet2d --steps 2000 --stop-after-minutes 60
     tools/train.py --run runs/banet2d --export models/banet2d.safetensors --export-only
+    tools/train.py --data my_pairs --run runs/finetune --steps 1000 --lr 2e-4 \
+        --init models/banet2d.safetensors
 """
 
 from __future__ import annotations
@@ -279,6 +281,10 @@ def train(args: argparse.Namespace) -> int:
         rng.setstate(state['python_rng'])
         torch.set_rng_state(state['torch_rng'])
         print(f'resumed {ckpt_path} at step {step}/{args.steps}', file=sys.stderr)
+    elif args.init:
+        init = banet_ref.load_safetensors(args.init)  # e.g. fine-tuning the shipped model
+        model.load_state_dict(init.state_dict())
+        print(f'initial weights from {args.init}', file=sys.stderr)
     if args.export_only:
         if step == 0:
             raise SystemExit(f'error: no checkpoint in {args.run} to export')
@@ -398,6 +404,10 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap.add_argument('--eval-pairs', type=int, default=20, help='held-out pairs per evaluation')
     ap.add_argument('--stop-after-minutes', type=float, default=0,
                     help='end this piece cleanly after M minutes (resume later)')
+    ap.add_argument('--init', metavar='MODEL',
+                    help='start from these weights (a safetensors model, e.g. '
+                         'models/banet2d.safetensors) instead of random ones; a resumed run '
+                         'ignores it')
     ap.add_argument('--export', help='safetensors file to write when the run is complete')
     ap.add_argument('--export-f16', action='store_true', help='export float16 weights')
     ap.add_argument('--export-only', action='store_true',
