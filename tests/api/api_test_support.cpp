@@ -8,6 +8,8 @@
 #include <iterator>
 #include <memory>
 
+#include "tests/support/fixture_image.h"
+
 namespace banet_api_test {
 
 std::string dataPath(const std::string& file) {
@@ -75,30 +77,13 @@ banet_image Pair::image(const std::vector<std::uint8_t>& rgb) const {
   return {width, height, static_cast<std::ptrdiff_t>(width) * 3, BANET_PIXEL_RGB8, rgb.data()};
 }
 
-namespace {
-
-// The fixtures store the integers 0..255 of the 8-bit input as float NCHW.
-std::vector<std::uint8_t> toRgb8(const std::vector<float>& nchw, int height, int width) {
-  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(height) * width * 3);
-  for (int c = 0; c < 3; ++c)
-    for (int y = 0; y < height; ++y)
-      for (int x = 0; x < width; ++x) {
-        const float v = nchw[(static_cast<std::size_t>(c) * height + y) * width + x];
-        EXPECT_TRUE(v >= 0 && v <= 255 && v == std::floor(v)) << "input value " << v;
-        rgb[(static_cast<std::size_t>(y) * width + x) * 3 + c] = static_cast<std::uint8_t>(v);
-      }
-  return rgb;
-}
-
-}  // namespace
-
 Fixture::Fixture(const std::string& size)
     : file(readBytes(dataPath("banet2d_fixture_" + size + ".safetensors"))) {
   const auto shape = file.shape("left");  // [1, 3, H, W]
   pair.height = static_cast<int>(shape[2]);
   pair.width = static_cast<int>(shape[3]);
-  pair.left = toRgb8(file.floats("left"), pair.height, pair.width);
-  pair.right = toRgb8(file.floats("right"), pair.height, pair.width);
+  pair.left = banet::test::fixtureRgb8(file.floats("left"), pair.height, pair.width);
+  pair.right = banet::test::fixtureRgb8(file.floats("right"), pair.height, pair.width);
   for (const auto& [k, v] : file.header.at("__metadata__").items()) metadata[k] = v;
 }
 

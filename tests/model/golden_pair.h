@@ -13,6 +13,7 @@
 
 #include "host/model/banet2d.h"
 #include "host/model/safetensors.h"
+#include "tests/support/fixture_image.h"
 
 namespace banet::model::test_golden {
 
@@ -34,24 +35,12 @@ struct Pair {
     const auto& shape = file.entry("left").shape;  // [1, 3, H, W]
     height = static_cast<int>(shape[2]);
     width = static_cast<int>(shape[3]);
-    left = toRgb8(file.floats("left"));
-    right = toRgb8(file.floats("right"));
+    left = test::fixtureRgb8(file.floats("left"), height, width);
+    right = test::fixtureRgb8(file.floats("right"), height, width);
   }
   ops::HostImage image(const std::vector<std::uint8_t>& rgb) const {
     return {width, height, static_cast<std::ptrdiff_t>(width) * 3, ops::PixelFormat::kRGB8,
             rgb.data()};
-  }
-  // The file stores integers 0..255 as float NCHW; the network input is 8-bit RGB.
-  std::vector<std::uint8_t> toRgb8(const std::vector<float>& nchw) const {
-    std::vector<std::uint8_t> rgb(static_cast<std::size_t>(height) * width * 3);
-    for (int c = 0; c < 3; ++c)
-      for (int y = 0; y < height; ++y)
-        for (int x = 0; x < width; ++x) {
-          const float v = nchw[(static_cast<std::size_t>(c) * height + y) * width + x];
-          EXPECT_TRUE(v >= 0 && v <= 255 && v == std::floor(v)) << "input value " << v;
-          rgb[(static_cast<std::size_t>(y) * width + x) * 3 + c] = static_cast<std::uint8_t>(v);
-        }
-    return rgb;
   }
 };
 
