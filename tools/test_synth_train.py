@@ -154,3 +154,23 @@ def test_init_starts_from_a_model(tmp_path):
     _, random_start = _weights(tmp_path / 'c')
     assert not torch.allclose(random_start['fnet.conv_stem.weight'].float(),
                               source['fnet.conv_stem.weight'].float(), atol=1e-6)
+
+
+def test_export_only_ignores_steps_and_warns_on_an_unfinished_run(tmp_path, capsys):
+    """--export-only writes the checkpoint's weights whatever --steps says (the schedule is
+    not used), and says so when the run had not finished."""
+    _tiny_dataset(tmp_path / 'data')
+    run = str(tmp_path / 'r')
+    assert train.main(['--data', str(tmp_path / 'data'), '--run', run, '--steps', '3', '--batch',
+                       '1', '--crop', '64', '96', '--threads', '1', '--eval-every', '1000',
+                       '--stop-after-minutes', '1e-6']) == 0
+    assert _weights(run)[0] == 1
+    capsys.readouterr()
+    model_path = str(tmp_path / 'm.safetensors')
+    assert train.main(['--run', run, '--export', model_path, '--export-only']) == 0
+    assert 'step 1 of 3' in capsys.readouterr().err
+    exported = banet_ref.load_safetensors(model_path).state_dict()
+    _, saved = _weights(run)
+    assert torch.equal(exported['fnet.conv_stem.weight'], saved['fnet.conv_stem.weight'])
+    with pytest.raises(SystemExit, match='no checkpoint'):
+        train.main(['--run', str(tmp_path / 'none'), '--export', model_path, '--export-only'])

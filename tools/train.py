@@ -251,6 +251,20 @@ def pick_device(name: str) -> torch.device:
     return torch.device(name)
 
 
+def export_checkpoint(ckpt_path: str, model: torch.nn.Module, args: argparse.Namespace) -> int:
+    """--export-only: the checkpoint's weights as they are; --steps does not matter here."""
+    if not os.path.exists(ckpt_path):
+        raise SystemExit(f'error: no checkpoint in {args.run} to export')
+    state = torch.load(ckpt_path, map_location='cpu', weights_only=False)
+    model.load_state_dict(state['model'])
+    if state['step'] < state['steps']:
+        print(f'warning: {ckpt_path} stopped at step {state["step"]} of {state["steps"]}; '
+              'exporting an unfinished run (its learning rate has not annealed)',
+              file=sys.stderr)
+    export_model(model.state_dict(), args.export, args.export_f16)
+    return 0
+
+
 def train(args: argparse.Namespace) -> int:
     device = pick_device(args.device)
     if args.threads:
@@ -268,6 +282,8 @@ def train(args: argparse.Namespace) -> int:
         optimizer, max_lr=args.lr, total_steps=args.steps, pct_start=args.warmup,
         anneal_strategy='cos', cycle_momentum=False)
     step = 0
+    if args.export_only:
+        return export_checkpoint(ckpt_path, model, args)
     if os.path.exists(ckpt_path):
         state = torch.load(ckpt_path, map_location=device, weights_only=False)
         if state['steps'] != args.steps:
@@ -285,11 +301,6 @@ def train(args: argparse.Namespace) -> int:
         init = banet_ref.load_safetensors(args.init)  # e.g. fine-tuning the shipped model
         model.load_state_dict(init.state_dict())
         print(f'initial weights from {args.init}', file=sys.stderr)
-    if args.export_only:
-        if step == 0:
-            raise SystemExit(f'error: no checkpoint in {args.run} to export')
-        export_model(model.state_dict(), args.export, args.export_f16)
-        return 0
 
     train_pairs = PairCache(read_pair_list(os.path.join(args.data, 'train', 'pairs.txt')))
     test_list = os.path.join(args.data, 'test', 'pairs.txt')
