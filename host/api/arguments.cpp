@@ -71,8 +71,7 @@ ContextOptions contextOptions(const banet_options* options) {
       throw InvalidArgument("options->precision " + std::to_string(enumValue(o.precision)) +
                             " is not a banet_precision");
   }
-  // cache_dir is reserved: there is no compiled-kernel cache of our own yet (PoCL keeps
-  // one in POCL_CACHE_DIR), and a library must not set the process environment for it.
+  if (o.cache_dir != nullptr) out.runtime.cache_dir = o.cache_dir;
   return out;
 }
 

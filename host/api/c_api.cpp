@@ -3,6 +3,7 @@
 // (host/api/context.h), so a second thread gets BANET_BUSY at once.
 #include <algorithm>
 #include <chrono>
+#include <climits>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -198,6 +199,31 @@ banet_status banet_get_timings(const banet_context* context, banet_timings* timi
     timings->total_ms = context->timings.total_ms;
     std::copy(std::begin(context->timings.stage_ms), std::end(context->timings.stage_ms),
               timings->stage_ms);
+    return BANET_OK;
+  });
+}
+
+banet_status banet_get_cache_info(const banet_context* context, banet_cache_info* info) {
+  return guarded("banet_get_cache_info", [&] {
+    banet::api::requireContext(context);
+    if (info == nullptr) throw banet::InvalidArgument("info is NULL");
+    banet::api::requireStructSize(info->struct_size, sizeof(banet_cache_info), "info");
+    const ContextLock lock(*context);
+    if (!lock.owned())
+      return fail(BANET_BUSY, std::string("banet_get_cache_info: ") + banet::api::kBusy);
+    const banet::runtime::Runtime& rt = *context->runtime;
+    const banet::runtime::BinaryCacheStats& stats = rt.binaryCacheStats();
+    const auto count = [](std::size_t n) {
+      return static_cast<int>(std::min<std::size_t>(n, INT_MAX));
+    };
+    info->enabled = rt.binaryCacheEnabled() ? 1 : 0;
+    info->programs_loaded = count(stats.loaded);
+    info->programs_compiled = count(rt.programBuilds());
+    info->files_rejected = count(stats.rejected);
+    info->files_written = count(stats.stored);
+    const std::size_t n = std::min(stats.last_problem.size(), sizeof(info->last_problem) - 1);
+    std::memcpy(info->last_problem, stats.last_problem.data(), n);
+    info->last_problem[n] = '\0';
     return BANET_OK;
   });
 }

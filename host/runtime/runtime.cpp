@@ -5,21 +5,10 @@
 
 #include "host/runtime/cl_error.h"
 #include "host/runtime/kernel_source.h"
+#include "host/runtime/program_build.h"
 
 namespace banet::runtime {
 namespace {
-
-std::string buildLog(cl_program program, cl_device_id device) {
-  size_t size = 0;
-  if (clGetProgramBuildInfo(program, device, CL_PROGRAM_BUILD_LOG, 0, nullptr, &size) != CL_SUCCESS)
-    return "(build log unavailable)";
-  std::string log(size, '\0');
-  if (clGetProgramBuildInfo(program, device, CL_PROGRAM_BUILD_LOG, size, log.data(), nullptr) !=
-      CL_SUCCESS)
-    return "(build log unavailable)";
-  while (!log.empty() && (log.back() == '\0' || log.back() == '\n')) log.pop_back();
-  return log;
-}
 
 std::string envOr(const std::string& value, const char* env) {
   if (!value.empty()) return value;
@@ -29,7 +18,8 @@ std::string envOr(const std::string& value, const char* env) {
 
 }  // namespace
 
-Runtime::Runtime(const RuntimeOptions& options) : options_(options) {
+Runtime::Runtime(const RuntimeOptions& options)
+    : options_(options), binary_cache_(options.cache_dir) {
   options_.kernel_dir = envOr(options.kernel_dir, "BANET_KERNEL_DIR");
   // Neither ocl-icd nor PoCL 3.1 set up platforms, devices and their first context
   // thread-safely (two threads creating their first Runtimes at once: one found no
@@ -63,20 +53,48 @@ cl_program Runtime::program(const std::string& family, const std::string& option
   auto it = programs_.find(key);
   if (it != programs_.end()) return it->second.get();
 
-  const char* text = src.text.c_str();
-  const size_t length = src.text.size();
-  cl_int err = CL_SUCCESS;
-  ProgramHandle program(clCreateProgramWithSource(context_.get(), 1, &text, &length, &err));
-  BANET_CL_CHECK(err);
   const std::string full_options = "-cl-std=CL1.2 " + options;
-  err = clBuildProgram(program.get(), 1, &device_.device, full_options.c_str(), nullptr, nullptr);
-  if (err != CL_SUCCESS)
-    throw ClError(err, "clBuildProgram(" + family + ".cl, \"" + full_options + "\")",
-                  buildLog(program.get(), device_.device));
-  ++program_builds_;
+  ProgramHandle program;
+  std::string cache_key;
+  if (binary_cache_.enabled()) {
+    cache_key = binaryCacheKey(device_, family, src.hash, full_options);
+    program = programFromCache(cache_key, full_options);
+  }
+  if (!program) {
+    program = buildFromSource(context_.get(), device_.device, family, src.text, full_options);
+    ++program_builds_;
+    if (binary_cache_.enabled()) storeInCache(cache_key, program.get());
+  }
   cl_program raw = program.get();
   programs_.emplace(key, std::move(program));
   return raw;
+}
+
+ProgramHandle Runtime::programFromCache(const std::string& key, const std::string& options) {
+  std::string problem;
+  const auto binary = binary_cache_.load(key, problem);
+  ProgramHandle program;
+  if (binary) {
+    program = buildFromBinary(context_.get(), device_.device, *binary, options, problem);
+    if (!problem.empty()) problem = binary_cache_.pathFor(key) + " rejected: " + problem;
+  }
+  if (program) {
+    ++cache_stats_.loaded;
+  } else if (!problem.empty()) {
+    ++cache_stats_.rejected;
+    cache_stats_.last_problem = problem;
+  }
+  return program;
+}
+
+void Runtime::storeInCache(const std::string& key, cl_program program) {
+  std::string problem;
+  const std::vector<unsigned char> binary = programBinary(program, problem);
+  if (!binary.empty() && binary_cache_.store(key, binary, problem)) {
+    ++cache_stats_.stored;
+    return;
+  }
+  cache_stats_.last_problem = problem;
 }
 
 Kernel Runtime::kernel(const std::string& family, const std::string& name,

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "host/runtime/binary_cache.h"
 #include "host/runtime/buffer.h"
 #include "host/runtime/cl_handle.h"
 #include "host/runtime/device.h"
@@ -21,6 +22,15 @@ struct RuntimeOptions {
   bool profiling = false;  // CL_QUEUE_PROFILING_ENABLE and a record of every launch
   std::string kernel_dir;  // development override of the embedded kernels; empty = env
                            // BANET_KERNEL_DIR, then the embedded copies
+  std::string cache_dir;   // program binaries are kept here across runs; empty = none
+};
+
+// What the on-disk binary cache did for this Runtime's programs.
+struct BinaryCacheStats {
+  std::size_t loaded = 0;    // programs built from a cached binary
+  std::size_t rejected = 0;  // cache files found but unusable, rebuilt from source
+  std::size_t stored = 0;    // binaries written after a source build
+  std::string last_problem;  // why the last file was rejected or not written; "" if none
 };
 
 // Work sizes of up to three dimensions.
@@ -53,12 +63,16 @@ class Runtime {
   // The layout and precision a model on this device should use by default.
   KernelConfig defaultConfig() const;
 
-  // Built program for (family, options), from the in-process cache when possible.
-  // Build failures throw ClError carrying the build log.
+  // Built program for (family, options): from the in-process cache when possible, else
+  // from the binary cache (cache_dir), else from source. Source build failures throw
+  // ClError carrying the build log; binary-cache trouble never fails, it is counted.
   cl_program program(const std::string& family, const std::string& options);
   Kernel kernel(const std::string& family, const std::string& name, const KernelConfig& config,
                 const std::string& extra_options = {});
+  // Programs compiled from source (cache misses included).
   std::size_t programBuilds() const { return program_builds_; }
+  const BinaryCacheStats& binaryCacheStats() const { return cache_stats_; }
+  bool binaryCacheEnabled() const { return binary_cache_.enabled(); }
 
   Buffer allocate(std::size_t bytes);  // zero-filled
   void write(const Buffer& dst, const void* src, std::size_t bytes, std::size_t offset = 0);
@@ -75,6 +89,9 @@ class Runtime {
   std::uint64_t allocatedBytes() const { return allocated_bytes_; }
 
  private:
+  ProgramHandle programFromCache(const std::string& key, const std::string& options);
+  void storeInCache(const std::string& key, cl_program program);
+
   struct PendingLaunch {
     LaunchRecord record;
     EventHandle event;
@@ -85,6 +102,8 @@ class Runtime {
   QueueHandle queue_;
   std::map<std::pair<std::uint64_t, std::string>, ProgramHandle> programs_;
   std::size_t program_builds_ = 0;
+  BinaryCache binary_cache_;
+  BinaryCacheStats cache_stats_;
   std::vector<PendingLaunch> pending_;
   std::uint64_t allocated_bytes_ = 0;
 };

@@ -53,6 +53,7 @@ int run(int argc, char** argv) {
   Options net_options;
   net_options.device = o.device;
   net_options.precision = o.precision;
+  net_options.cache_dir = o.cache_dir;
   StereoNet net(model.path, net_options);
   info.model = model.path;
   info.untrained_fixture = model.untrained_fixture;
@@ -60,6 +61,7 @@ int run(int argc, char** argv) {
   if (!o.quiet)
     std::fprintf(stderr, "banet_eval: model %s on %s, %zu pair(s)\n", model.path.c_str(),
                  info.device.c_str(), pairs.size());
+  printCacheReport("banet_eval", net, o.cache_dir, o.quiet);
 
   Progress progress(static_cast<int>(pairs.size()), Progress::styleFor(stderr, o.quiet));
   const EvalRun result = evaluate(o, pairs, net, info, progress);

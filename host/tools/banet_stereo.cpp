@@ -130,6 +130,7 @@ int run(int argc, char** argv) {
   if (!o.quiet)
     std::fprintf(stderr, "banet_stereo: model %s on %s\n", model.c_str(),
                  net.deviceDescription().c_str());
+  printCacheReport("banet_stereo", net, o.cache_dir, o.quiet);
   if (!jobs.empty()) return runList(o, net, jobs);
   runSingle(o, net);
   return kExitOk;

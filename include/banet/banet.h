@@ -75,9 +75,13 @@ typedef struct banet_options {
   int platform_index; /* BANET_DEVICE_EXPLICIT only */
   int device_index;   /* BANET_DEVICE_EXPLICIT only */
   banet_precision precision;
-  const char* cache_dir; /* reserved for a compiled-kernel cache; unused so far (PoCL
-                            keeps its own in POCL_CACHE_DIR); NULL: none */
-  int profiling;         /* nonzero: record per-stage timings (banet_get_timings) */
+  /* Directory for compiled kernels, so that later banet_create calls skip the compiler
+     (seconds on mobile drivers). Created when missing; a file per program, keyed by
+     library, device, driver, source and options; stale or corrupt files are rebuilt and
+     replaced. A cache that cannot be used never fails banet_create: see
+     banet_get_cache_info. NULL or "": no cache. */
+  const char* cache_dir;
+  int profiling; /* nonzero: record per-stage timings (banet_get_timings) */
 } banet_options;
 
 typedef enum banet_pixel_format {
@@ -142,6 +146,18 @@ typedef struct banet_device_info {
   int fp16_compute; /* cl_khr_fp16 */
 } banet_device_info;
 
+/* What the kernel cache (banet_options.cache_dir) did while banet_create built the
+   context's programs. */
+typedef struct banet_cache_info {
+  size_t struct_size;     /* sizeof(banet_cache_info); set by the caller */
+  int enabled;            /* a cache_dir was given */
+  int programs_loaded;    /* built from cached binaries */
+  int programs_compiled;  /* compiled from source: no cache, a miss, or a rejected file */
+  int files_rejected;     /* found but unusable (corrupt, another driver); replaced */
+  int files_written;      /* binaries stored after compiling */
+  char last_problem[512]; /* why the last file was rejected or not written; "" if none */
+} banet_cache_info;
+
 typedef struct banet_context banet_context;
 
 /* Fills defaults: auto device, fp32, no cache directory, no profiling. */
@@ -165,6 +181,7 @@ BANET_API void banet_destroy(banet_context* context);
 
 BANET_API banet_status banet_get_device_info(const banet_context* context, banet_device_info* info);
 BANET_API banet_status banet_get_timings(const banet_context* context, banet_timings* timings);
+BANET_API banet_status banet_get_cache_info(const banet_context* context, banet_cache_info* info);
 
 /* Message of the last failed call on this thread ("" if none); valid until the next call
    on this thread. */

@@ -122,6 +122,13 @@ class Context {
     return info;
   }
 
+  banet_cache_info cacheInfo() const {
+    banet_cache_info info{};
+    info.struct_size = sizeof(info);
+    check(banet_get_cache_info(context_, &info));
+    return info;
+  }
+
   banet_context* get() const noexcept { return context_; }
   // Gives up ownership: the caller must banet_destroy() the result.
   banet_context* release() noexcept { return std::exchange(context_, nullptr); }

@@ -115,6 +115,23 @@ banet_cli_test(CliRun.FixturePairAllOutputs RC 0 NEEDS cli_inputs GIVES cli_outp
           --timings
   OUTPUT "model [^ ]*banet2d_fixture_weights\\.safetensors on .*96x64, disparity.*timings: total [0-9.]+ ms; features"
   FORBID "UNTRAINED")
+# --cache-dir: an empty cache is filled, the next run loads every program from it and
+# compiles none; a cache that cannot be created warns and the run still succeeds.
+banet_cli_test(CliCache.Clear RC 0 GIVES cli_cache_empty COMMAND ${CMAKE_COMMAND} -E rm -rf kcache)
+banet_cli_test(CliCache.FirstRunCompilesAndStores RC 0 NEEDS cli_inputs cli_cache_empty
+  GIVES cli_cache_full
+  COMMAND ${_tool} --model ${_weights} --left f64_left.png --right f64_right.png
+          --output cache/first.pfm --cache-dir kcache
+  OUTPUT "kernel cache kcache: 0 program\\(s\\) loaded, [1-9][0-9]* compiled\n" FORBID "warning")
+banet_cli_test(CliCache.SecondRunLoadsEverything RC 0 NEEDS cli_inputs cli_cache_full
+  COMMAND ${_tool} --model ${_weights} --left f64_left.png --right f64_right.png
+          --output cache/second.pfm --cache-dir kcache
+  OUTPUT "kernel cache kcache: [1-9][0-9]* program\\(s\\) loaded, 0 compiled\n" FORBID "warning")
+banet_cli_test(CliCache.UnusableDirWarnsAndRuns RC 0 NEEDS cli_inputs
+  COMMAND ${_tool} --model ${_weights} --quiet --left f64_left.png --right f64_right.png
+          --output cache/blocked.pfm --cache-dir f64_left.png/kcache
+  OUTPUT "banet_stereo: warning: kernel cache: cache directory f64_left.png/kcache cannot be created")
+
 # Same weights as the PFM above: CliOutput.KittiPngIsPfmTimes256 compares the two.
 banet_cli_test(CliRun.KittiPng RC 0 NEEDS cli_inputs GIVES cli_outputs
   COMMAND ${_tool} --model ${_weights} --quiet --left f64_left.ppm --right f64_right.ppm

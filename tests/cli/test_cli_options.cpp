@@ -102,9 +102,10 @@ TEST(CliOptions, DisparityFormatByExtension) {
 TEST(CliOptions, UsageListsEveryOption) {
   const std::string usage = usageText();
   for (const char* option :
-       {"--model", "--left", "--right", "--list", "--scale", "--output", "--color", "--color-range",
-        "--attention", "--confidence", "--depth", "--focal", "--baseline", "--device",
-        "--precision", "--timings", "--quiet", "--help", "--version"})
+       {"--model",     "--left",    "--right",       "--list",      "--scale",
+        "--output",    "--color",   "--color-range", "--attention", "--confidence",
+        "--depth",     "--focal",   "--baseline",    "--device",    "--precision",
+        "--cache-dir", "--timings", "--quiet",       "--help",      "--version"})
     EXPECT_NE(usage.find(option), std::string::npos) << option;
 }
 

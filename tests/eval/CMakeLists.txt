@@ -131,6 +131,11 @@ banet_eval_test(EvalRun.NoSgbm RC 0 NEEDS eval_inputs GIVES eval_no_sgbm
   COMMAND ${_tool} --list pairs.txt --no-sgbm --json run/no_sgbm.json FORBID "SGBM")
 banet_eval_test(EvalOutput.NoSgbmJsonFieldsAreNull RC 0 NEEDS eval_no_sgbm
   COMMAND ${_check} json run/no_sgbm.json no-sgbm)
+# --cache-dir reaches the library (tests/cli: CliCache.* check loading and storing).
+banet_eval_test(EvalRun.CacheDirIsUsed RC 0 NEEDS eval_inputs
+  COMMAND ${_tool} --left f70_left.png --right f70_right.png
+          --gt f70_gt.pfm --no-sgbm --cache-dir run/kcache
+  OUTPUT "banet_eval: kernel cache run/kcache: [0-9]+ program\\(s\\) loaded, [0-9]+ compiled")
 banet_eval_test(EvalRun.HalfScale RC 0 NEEDS eval_inputs GIVES eval_half
   COMMAND ${_tool} --scale 0.5 --left f70_left.png --right f70_right.png --gt f70_gt.pfm
           --no-sgbm --json run/half.json --error-map run/half)

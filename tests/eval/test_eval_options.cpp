@@ -70,11 +70,27 @@ TEST(EvalOptions, HelpSkipsTheCombinationCheck) {
   EXPECT_EQ(parse({"--help"}).error, "");
   EXPECT_TRUE(parse({"-h"}).options.help);
   const std::string usage = evalUsageText();
-  for (const char* option : {"--list",      "--left",      "--right",     "--gt",
-                             "--gt-format", "--gt-scale",  "--scale",     "--model",
-                             "--device",    "--precision", "--no-sgbm",   "--sgbm-disparities",
-                             "--per-pair",  "--json",      "--error-map", "--quiet",
-                             "--help",      "--version",   "example",     "exit codes"})
+  for (const char* option : {"--list",
+                             "--left",
+                             "--right",
+                             "--gt",
+                             "--gt-format",
+                             "--gt-scale",
+                             "--scale",
+                             "--model",
+                             "--device",
+                             "--precision",
+                             "--cache-dir",
+                             "--no-sgbm",
+                             "--sgbm-disparities",
+                             "--per-pair",
+                             "--json",
+                             "--error-map",
+                             "--quiet",
+                             "--help",
+                             "--version",
+                             "example",
+                             "exit codes"})
     EXPECT_NE(usage.find(option), std::string::npos) << option;
 }
 

@@ -53,6 +53,7 @@ EvalParseResult parseEvalArguments(int argc, const char* const* argv) {
       {"--right", path(&o.right)},
       {"--gt", path(&o.gt)},
       {"--model", path(&o.model)},
+      {"--cache-dir", path(&o.cache_dir)},
       {"--json", path(&o.json)},
       {"--error-map", path(&o.error_map)},
       {"--gt-format",
@@ -132,10 +133,12 @@ inputs
                           INTER_AREA, ground truth INTER_NEAREST with values x F
 
 model and device
-  --model PATH            BANet-2D safetensors (default: the shipped model; until trained
-                          weights ship, the untrained fixture weights, with a warning)
+  --model PATH            BANet-2D safetensors (default: the shipped model,
+                          models/banet2d.safetensors)
   --device SPEC           auto (default), cpu, gpu or PLATFORM:DEVICE (banet_devices)
   --precision fp32|fp16   fp16: half-precision tensors and weights (GPU mode)
+  --cache-dir DIR         keep compiled kernels in DIR (created if missing), so later
+                          runs skip the OpenCL compiler; safe to delete
 
 baseline
   --no-sgbm               skip the OpenCV StereoSGBM column

@@ -19,6 +19,7 @@ struct EvalOptions {
   std::string model;      // empty: the default model (stereo/model_path.h)
   stereo::DeviceSpec device;
   banet_precision precision = BANET_PRECISION_FP32;
+  std::string cache_dir;       // --cache-dir: compiled kernels kept across runs
   bool sgbm = true;            // the OpenCV StereoSGBM baseline column
   int sgbm_disparities = 192;  // StereoSGBM's numDisparities (a multiple of 16)
   std::string json;            // the JSON report, if given

@@ -107,6 +107,7 @@ ParseResult parseArguments(int argc, const char* const* argv) {
       {"--attention", path(&o.attention)},
       {"--confidence", path(&o.confidence)},
       {"--depth", path(&o.depth)},
+      {"--cache-dir", path(&o.cache_dir)},
       {"--focal", positive(&o.focal)},
       {"--baseline", positive(&o.baseline)},
       {"--scale",
@@ -176,11 +177,13 @@ outputs (at least one; parent folders are created)
   --baseline B               stereo baseline (metres; depth comes out in its unit)
 
 model and device
-  --model PATH               BANet-2D safetensors (default: the shipped model; until
-                             trained weights ship, the untrained fixture weights)
+  --model PATH               BANet-2D safetensors (default: the shipped model,
+                             models/banet2d.safetensors)
   --device SPEC              auto (default: BANET_DEVICE, else first GPU, else CPU), cpu,
                              gpu or PLATFORM:DEVICE as banet_devices lists them
   --precision fp32|fp16      fp16: half-precision tensors and weights (GPU mode)
+  --cache-dir DIR            keep compiled kernels in DIR (created if missing), so later
+                             runs skip the OpenCL compiler; safe to delete
 
 other
   --timings                  per-stage device times of each pair on stderr

@@ -30,6 +30,7 @@ struct Options {
   double scale = 1.0;
   DeviceSpec device;
   banet_precision precision = BANET_PRECISION_FP32;
+  std::string cache_dir;  // compiled kernels kept across runs (banet_options.cache_dir)
   bool timings = false;
   bool quiet = false;
   bool help = false;

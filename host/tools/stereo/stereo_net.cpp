@@ -24,6 +24,7 @@ StereoNet::StereoNet(const std::string& model_path, const Options& options) {
   api.device_index = options.device.device;
   api.precision = options.precision;
   api.profiling = options.timings ? 1 : 0;
+  api.cache_dir = options.cache_dir.c_str();  // "" is no cache
   banet_context* context = nullptr;
   check(banet_create(model_path.c_str(), &api, &context), "cannot load " + model_path);
   context_.reset(context);
@@ -48,6 +49,29 @@ StereoResult StereoNet::compute(const StereoPair& pair, bool confidence, bool at
   const banet_image right = toBanetImage(pair.right);
   check(banet_compute(context_.get(), &left, &right, &outputs), "stereo computation failed");
   return result;
+}
+
+std::string StereoNet::cacheReport(std::string* problem) const {
+  banet_cache_info info{};
+  info.struct_size = sizeof(info);
+  check(banet_get_cache_info(context_.get(), &info), "cannot query the kernel cache");
+  if (problem != nullptr) *problem = info.last_problem;
+  if (info.enabled == 0) return {};
+  return std::to_string(info.programs_loaded) + " program(s) loaded, " +
+         std::to_string(info.programs_compiled) + " compiled" +
+         (info.files_rejected > 0 ? ", " + std::to_string(info.files_rejected) + " rejected"
+                                  : std::string());
+}
+
+void printCacheReport(const char* tool, const StereoNet& net, const std::string& cache_dir,
+                      bool quiet) {
+  if (cache_dir.empty()) return;
+  std::string problem;
+  const std::string report = net.cacheReport(&problem);
+  if (!quiet)
+    std::fprintf(stderr, "%s: kernel cache %s: %s\n", tool, cache_dir.c_str(), report.c_str());
+  if (!problem.empty())
+    std::fprintf(stderr, "%s: warning: kernel cache: %s\n", tool, problem.c_str());
 }
 
 std::string StereoNet::deviceDescription() const {

@@ -26,6 +26,9 @@ class StereoNet {
 
   StereoResult compute(const StereoPair& pair, bool confidence, bool attention);
 
+  // "3 program(s) loaded, 8 compiled" when a cache_dir is in use, else ""; *problem gets
+  // why the cache could not be used fully ("" if it could).
+  std::string cacheReport(std::string* problem) const;
   // "NAME (VENDOR, VERSION)" of the context's device.
   std::string deviceDescription() const;
   // "total 123.4 ms; features 50.1 ms, ..." of the last compute (stages with profiling).
@@ -37,5 +40,10 @@ class StereoNet {
   };
   std::unique_ptr<banet_context, Destroy> context_;
 };
+
+// After loading with a --cache-dir: "TOOL: kernel cache DIR: ..." unless quiet, and a
+// warning (always) when the cache could not be used fully.
+void printCacheReport(const char* tool, const StereoNet& net, const std::string& cache_dir,
+                      bool quiet);
 
 }  // namespace banet::stereo
