@@ -30,8 +30,10 @@ double timeMs(const std::function<void()>& f) {
 
 // The second process of the warm start-up: the same phases, one line of JSON.
 int startupProbe(const BenchOptions& options) {
+  const std::string pocl_dir = options.fresh_pocl_cache ? useFreshPoclCache() : std::string();
   const Session s = startSession(options, options.sizes.front());
   std::printf("%s\n", phaseJson(s.startup).c_str());
+  if (!pocl_dir.empty()) removeTempDir(pocl_dir);
   return 0;
 }
 
@@ -61,11 +63,21 @@ int runBench(const BenchOptions& options) {
 
   StartupResult& st = result.startup;
   st.pocl_cache_dir = useFreshPoclCache();
-  std::fprintf(stderr, "start-up with an empty PoCL cache (%s)...\n", st.pocl_cache_dir.c_str());
-  Session s = startSession(options, options.sizes.front());
+  st.kernel_cache_dir = freshTempDir("kernels");
+  std::fprintf(stderr, "start-up with an empty PoCL cache (%s) and kernel cache (%s)...\n",
+               st.pocl_cache_dir.c_str(), st.kernel_cache_dir.c_str());
+  BenchOptions cold_options = options;
+  cold_options.kernel_cache_dir = st.kernel_cache_dir;
+  Session s = startSession(cold_options, options.sizes.front());
   st.cold = s.startup;
-  std::fprintf(stderr, "start-up in a second process on the filled cache...\n");
-  st.warm_measured = runWarmProbe(options, options.sizes.front(), st.warm, st.warm_error);
+  const auto first = options.sizes.front();
+  const std::string kernel_cache = "--kernel-cache " + shellQuote(st.kernel_cache_dir);
+  std::fprintf(stderr, "start-up in a second process on the filled PoCL cache...\n");
+  st.warm = runStartupProbe(options, first, "");
+  std::fprintf(stderr, "... in a third on an empty PoCL cache and the filled kernel cache...\n");
+  st.kernel_cache = runStartupProbe(options, first, "--fresh-pocl-cache " + kernel_cache);
+  std::fprintf(stderr, "... in a fourth on both filled caches...\n");
+  st.both_caches = runStartupProbe(options, first, kernel_cache);
   {
     std::unique_ptr<model::SafeTensors> weights;
     st.weights_read_ms = timeMs([&] {
@@ -89,7 +101,8 @@ int runBench(const BenchOptions& options) {
   }
   std::fprintf(stderr, "peak FMA and bandwidth again...\n");
   result.peak = betterOf(before, measurePeak(peak_rt));
-  removePoclCache(st.pocl_cache_dir);
+  removeTempDir(st.pocl_cache_dir);
+  removeTempDir(st.kernel_cache_dir);
 
   printTable(stdout, result);
   if (!options.json_path.empty()) {

@@ -57,6 +57,7 @@ Session startSession(const BenchOptions& options, std::pair<int, int> first_size
   runtime::RuntimeOptions ro;
   ro.device = options.device;
   ro.profiling = true;
+  ro.cache_dir = options.kernel_cache_dir;
   s.rt = std::make_unique<runtime::Runtime>(ro);
   s.startup.runtime_ms = msSince(t0);
 
@@ -76,6 +77,7 @@ Session startSession(const BenchOptions& options, std::pair<int, int> first_size
   s.size = first_size;
   s.size_bytes = s.rt->allocatedBytes() - before_tensors;
   s.startup.program_builds = s.rt->programBuilds();
+  s.startup.programs_loaded = s.rt->binaryCacheStats().loaded;
   s.rt->takeLaunchRecords();
   return s;
 }

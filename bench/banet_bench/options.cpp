@@ -51,6 +51,10 @@ BenchOptions parseOptions(int argc, char** argv) {
       o.startup_probe = true;
       continue;
     }
+    if (a == "--fresh-pocl-cache") {
+      o.fresh_pocl_cache = true;
+      continue;
+    }
     if (i + 1 >= argc)
       throw std::invalid_argument("unknown argument or missing value: '" + a + "'");
     const std::string v = argv[++i];
@@ -68,6 +72,8 @@ BenchOptions parseOptions(int argc, char** argv) {
       o.plot_path = v;
     } else if (a == "--device") {
       o.device = v;
+    } else if (a == "--kernel-cache") {
+      o.kernel_cache_dir = v;
     } else {
       throw std::invalid_argument("unknown argument '" + a + "'");
     }
@@ -84,8 +90,9 @@ void printUsage() {
       "(upload, every launch, one wait, read-back; median/min/max over --runs), every kernel\n"
       "launch from profiling events (time, MACs, estimated bytes, GFLOP/s, GB/s, %% of the\n"
       "peaks this run measures with its own FMA and copy/triad kernels), the six stages,\n"
-      "start-up (program builds with an empty PoCL cache and, in a second process, a warm\n"
-      "one; model load) and device memory. Table on stdout; --json writes everything;\n"
+      "start-up (program builds with empty caches; in second processes, on PoCL's warm disk\n"
+      "cache and on BANet-CL's own kernel cache alone; model load) and device memory. Table on "
+      "stdout; --json writes everything;\n"
       "--plot draws the stage and kernel breakdown (PNG, needs OpenCV at build time).\n"
       "Defaults: --model tests/data/banet2d_fixture_weights.safetensors, sizes 512x512,\n"
       "960x544 and 1248x384, --warmup 1 --runs 3. --device: a Runtime device spec (as\n"

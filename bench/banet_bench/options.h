@@ -14,9 +14,11 @@ struct BenchOptions {
   int runs = 3;
   std::string json_path;
   std::string plot_path;
-  std::string device;          // Runtime device spec; empty = BANET_DEVICE, then auto
-  bool startup_probe = false;  // internal: the second process of the warm start-up
-  bool peak_only = false;      // measure and print the device peaks, nothing else
+  std::string device;             // Runtime device spec; empty = BANET_DEVICE, then auto
+  bool startup_probe = false;     // internal: the second process of the warm start-up
+  std::string kernel_cache_dir;   // Runtime cache_dir (BANet-CL's program binary cache)
+  bool fresh_pocl_cache = false;  // internal (probe): start on an empty POCL_CACHE_DIR
+  bool peak_only = false;         // measure and print the device peaks, nothing else
   bool help = false;
 };
 

@@ -24,7 +24,27 @@ json phase(const StartupPhase& p) {
           {"load_ms", p.load_ms},
           {"first_compute_ms", p.first_compute_ms},
           {"total_ms", p.total_ms()},
-          {"program_builds", p.program_builds}};
+          {"program_builds", p.program_builds},
+          {"programs_loaded", p.programs_loaded}};
+}
+
+json probed(const ProbedPhase& p) {
+  return p.measured ? phase(p.phase) : json(nullptr);
+}
+
+void printPhase(std::FILE* out, const char* label, const StartupPhase& p) {
+  std::fprintf(out,
+               "start-up, %s: runtime %.0f ms + load %.0f ms + first compute %.0f ms; %zu "
+               "program(s) compiled, %zu loaded from the kernel cache\n",
+               label, p.runtime_ms, p.load_ms, p.first_compute_ms, p.program_builds,
+               p.programs_loaded);
+}
+
+void printProbed(std::FILE* out, const char* label, const ProbedPhase& p) {
+  if (p.measured)
+    printPhase(out, label, p.phase);
+  else
+    std::fprintf(out, "start-up, %s: not measured (%s)\n", label, p.error.c_str());
 }
 
 std::string sizeText(const std::size_t (&r)[3], std::size_t dims) {
@@ -51,10 +71,15 @@ json toJson(const BenchResult& b) {
                {"stream_bytes", b.peak.stream_bytes}};
   j["startup"] = {{"pocl_cache_dir", st.pocl_cache_dir},
                   {"cold", phase(st.cold)},
-                  {"warm", st.warm_measured ? phase(st.warm) : json(nullptr)},
-                  {"warm_error", st.warm_error},
+                  {"warm", probed(st.warm)},
+                  {"warm_error", st.warm.error},
+                  {"kernel_cache_dir", st.kernel_cache_dir},
+                  {"kernel_cache", probed(st.kernel_cache)},
+                  {"kernel_cache_error", st.kernel_cache.error},
+                  {"both_caches", probed(st.both_caches)},
+                  {"both_caches_error", st.both_caches.error},
                   {"program_build_ms_estimate",
-                   st.warm_measured ? st.cold.total_ms() - st.warm.total_ms() : 0.0},
+                   st.warm.measured ? st.cold.total_ms() - st.warm.phase.total_ms() : 0.0},
                   {"weights_read_ms", st.weights_read_ms},
                   {"model_load_ms", st.reload_ms}};
   j["sizes"] = json::array();
@@ -113,18 +138,10 @@ void printTable(std::FILE* out, const BenchResult& b, std::size_t top) {
                b.model.c_str());
   std::fprintf(out, "peak: FMA %.1f GFLOP/s (float%d), copy %.1f GB/s, triad %.1f GB/s\n",
                b.peak.fma_gflops, b.peak.fma_vector_width, b.peak.copy_gbps, b.peak.triad_gbps);
-  std::fprintf(out,
-               "start-up, empty PoCL cache: runtime %.0f ms + load %.0f ms + first compute %.0f "
-               "ms, %zu program builds\n",
-               st.cold.runtime_ms, st.cold.load_ms, st.cold.first_compute_ms,
-               st.cold.program_builds);
-  if (st.warm_measured)
-    std::fprintf(out,
-                 "start-up, warm cache (2nd process): runtime %.0f ms + load %.0f ms + first "
-                 "compute %.0f ms\n",
-                 st.warm.runtime_ms, st.warm.load_ms, st.warm.first_compute_ms);
-  else
-    std::fprintf(out, "start-up, warm cache: not measured (%s)\n", st.warm_error.c_str());
+  printPhase(out, "empty caches (this process)", st.cold);
+  printProbed(out, "warm PoCL cache (2nd process)", st.warm);
+  printProbed(out, "kernel cache only (3rd process, empty PoCL cache)", st.kernel_cache);
+  printProbed(out, "both caches (4th process)", st.both_caches);
   std::fprintf(out,
                "model load (programs cached in-process): %.0f ms (weights file read %.0f ms)\n",
                st.reload_ms, st.weights_read_ms);

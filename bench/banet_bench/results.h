@@ -25,15 +25,26 @@ struct StartupPhase {
   double load_ms = 0;
   double first_compute_ms = 0;
   std::size_t program_builds = 0;
+  std::size_t programs_loaded = 0;  // from BANet-CL's kernel cache (cache_dir)
   double total_ms() const { return runtime_ms + load_ms + first_compute_ms; }
+};
+
+// A start-up measured in a child process (startup.h); error says why it gave no numbers.
+struct ProbedPhase {
+  StartupPhase phase;
+  bool measured = false;
+  std::string error;
 };
 
 struct StartupResult {
   std::string pocl_cache_dir;
-  StartupPhase cold;  // this process, empty POCL_CACHE_DIR
-  StartupPhase warm;  // a second process on the cache the first one filled
-  bool warm_measured = false;
-  std::string warm_error;      // why the second process gave no numbers
+  std::string kernel_cache_dir;
+  StartupPhase cold;  // this process, empty POCL_CACHE_DIR and kernel cache (filling both)
+  ProbedPhase warm;   // a second process on the PoCL cache the first one filled
+  // A third process on an empty POCL_CACHE_DIR with the filled kernel cache: what
+  // BANet-CL's cache alone saves, as on a driver that keeps no cache of its own.
+  ProbedPhase kernel_cache;
+  ProbedPhase both_caches;     // a fourth on both: a second run of an application on PoCL
   double weights_read_ms = 0;  // SafeTensors::fromFile alone
   double reload_ms = 0;        // a second load() in the same Runtime: every program cached
 };

@@ -32,7 +32,9 @@ void require(const json& j, const std::string& where, const std::vector<std::str
 }
 
 void checkPhase(const json& j, const std::string& where) {
-  require(j, where, {"runtime_ms", "load_ms", "first_compute_ms", "total_ms", "program_builds"});
+  require(j, where,
+          {"runtime_ms", "load_ms", "first_compute_ms", "total_ms", "program_builds",
+           "programs_loaded"});
 }
 
 }  // namespace
@@ -56,9 +58,17 @@ int main(int argc, char** argv) {
            "stream_bytes"});
   require(j["startup"], "startup",
           {"program_build_ms_estimate", "weights_read_ms", "model_load_ms"},
-          {"pocl_cache_dir", "warm_error"});
+          {"pocl_cache_dir", "warm_error", "kernel_cache_dir", "kernel_cache_error",
+           "both_caches_error"});
   checkPhase(j["startup"]["cold"], "startup.cold");
   checkPhase(j["startup"]["warm"], "startup.warm");
+  checkPhase(j["startup"]["kernel_cache"], "startup.kernel_cache");
+  checkPhase(j["startup"]["both_caches"], "startup.both_caches");
+  // The third process must have found every program the first one built in the cache.
+  const json& kc = j["startup"]["kernel_cache"];
+  if (kc.is_object() && (kc["program_builds"] != 0 ||
+                         kc["programs_loaded"] != j["startup"]["cold"]["program_builds"]))
+    fail("startup.kernel_cache built programs or did not load all of them");
   for (const char* section : {"network", "macs", "memory", "stages", "kernels"})
     if (!j.contains(section) || !j[section].is_object()) fail(std::string(section) + " missing");
   if (failures) return 1;
