@@ -51,10 +51,11 @@ TEST(ShippedModel, DisparityMatchesPyTorch) {
 }
 
 // Against the pair's ground truth (pixels with 0 < gt < 192, as in training): the shipped
-// model scores 11.8 px on this pair (make_model_golden.py prints it), the untrained fixture
-// weights 28.2 px. The limit sits between the two: it fails for random or broken weights
-// and leaves room for the run-to-run spread of a retrained model of the same budget.
-constexpr double kShippedEpeLimitPx = 16.0;
+// model scores 6.1 px on this pair (make_model_golden.py prints it), the untrained fixture
+// weights 28.2 px, the first shipped model (2 400 steps) 11.8 px. The limit sits between
+// the shipped and the first: it fails for random or broken weights and for a regression to
+// the shorter schedule, and leaves room for the run-to-run spread of a retrained model.
+constexpr double kShippedEpeLimitPx = 10.0;
 
 TEST(ShippedModel, IsTrained) {
   const Pair& p = goldenPair();
