@@ -116,17 +116,21 @@ banet_cli_test(CliRun.FixturePairAllOutputs RC 0 NEEDS cli_inputs GIVES cli_outp
   OUTPUT "model [^ ]*banet2d_fixture_weights\\.safetensors on .*96x64, disparity.*timings: total [0-9.]+ ms; features"
   FORBID "UNTRAINED")
 # --cache-dir: an empty cache is filled, the next run loads every program from it and
-# compiles none; a cache that cannot be created warns and the run still succeeds.
+# compiles none; a cache that cannot be created warns and the run still succeeds. FORBID
+# names the tool's own warnings: PoCL's compiler prints "N warnings generated." on a cold
+# POCL_CACHE_DIR (fresh CI).
 banet_cli_test(CliCache.Clear RC 0 GIVES cli_cache_empty COMMAND ${CMAKE_COMMAND} -E rm -rf kcache)
 banet_cli_test(CliCache.FirstRunCompilesAndStores RC 0 NEEDS cli_inputs cli_cache_empty
   GIVES cli_cache_full
   COMMAND ${_tool} --model ${_weights} --left f64_left.png --right f64_right.png
           --output cache/first.pfm --cache-dir kcache
-  OUTPUT "kernel cache kcache: 0 program\\(s\\) loaded, [1-9][0-9]* compiled\n" FORBID "warning")
+  OUTPUT "kernel cache kcache: 0 program\\(s\\) loaded, [1-9][0-9]* compiled\n"
+  FORBID "banet_stereo: warning")
 banet_cli_test(CliCache.SecondRunLoadsEverything RC 0 NEEDS cli_inputs cli_cache_full
   COMMAND ${_tool} --model ${_weights} --left f64_left.png --right f64_right.png
           --output cache/second.pfm --cache-dir kcache
-  OUTPUT "kernel cache kcache: [1-9][0-9]* program\\(s\\) loaded, 0 compiled\n" FORBID "warning")
+  OUTPUT "kernel cache kcache: [1-9][0-9]* program\\(s\\) loaded, 0 compiled\n"
+  FORBID "banet_stereo: warning")
 banet_cli_test(CliCache.UnusableDirWarnsAndRuns RC 0 NEEDS cli_inputs
   COMMAND ${_tool} --model ${_weights} --quiet --left f64_left.png --right f64_right.png
           --output cache/blocked.pfm --cache-dir f64_left.png/kcache
