@@ -25,8 +25,8 @@ std::string hex64(std::uint64_t v) {
   return buf;
 }
 
-std::uint64_t fnv1a64(const std::vector<unsigned char>& bytes) {
-  return runtime::fnv1a64(std::string(bytes.begin(), bytes.end()));
+std::uint64_t checksum(const std::vector<unsigned char>& bytes) {
+  return fnv1a64(bytes.data(), bytes.size());
 }
 
 template <typename T>
@@ -55,7 +55,7 @@ std::string binaryCacheKey(const DeviceInfo& device, const std::string& family,
 BinaryCache::BinaryCache(std::string dir) : dir_(std::move(dir)) {}
 
 std::string BinaryCache::pathFor(const std::string& key) const {
-  return (fs::path(dir_) / (hex64(runtime::fnv1a64(key)) + ".clbin")).string();
+  return (fs::path(dir_) / (hex64(fnv1a64(key)) + ".clbin")).string();
 }
 
 std::optional<std::vector<unsigned char>> BinaryCache::load(const std::string& key,
@@ -80,11 +80,11 @@ std::optional<std::vector<unsigned char>> BinaryCache::load(const std::string& k
   if (!get(in, size) || size == 0 || size > (std::uint64_t{1} << 31))
     return reject("bad binary size");
   std::vector<unsigned char> binary(static_cast<std::size_t>(size));
-  std::uint64_t checksum = 0;
+  std::uint64_t stored_checksum = 0;
   if (!in.read(reinterpret_cast<char*>(binary.data()), static_cast<std::streamsize>(size)) ||
-      !get(in, checksum))
+      !get(in, stored_checksum))
     return reject("truncated binary");
-  if (checksum != fnv1a64(binary)) return reject("checksum mismatch");
+  if (stored_checksum != checksum(binary)) return reject("checksum mismatch");
   return binary;
 }
 
@@ -110,7 +110,7 @@ bool BinaryCache::store(const std::string& key, const std::vector<unsigned char>
     put(out, static_cast<std::uint64_t>(binary.size()));
     out.write(reinterpret_cast<const char*>(binary.data()),
               static_cast<std::streamsize>(binary.size()));
-    put(out, fnv1a64(binary));
+    put(out, checksum(binary));
     out.close();
     if (!out) {
       fs::remove(tmp, ec);

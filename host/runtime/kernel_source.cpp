@@ -27,13 +27,18 @@ std::string fileText(const std::string& dir, const std::string& file) {
 
 }  // namespace
 
-std::uint64_t fnv1a64(const std::string& text) {
+std::uint64_t fnv1a64(const void* data, std::size_t size) {
+  const auto* bytes = static_cast<const unsigned char*>(data);
   std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : text) {
-    h ^= c;
+  for (std::size_t i = 0; i < size; ++i) {
+    h ^= bytes[i];
     h *= 1099511628211ull;
   }
   return h;
+}
+
+std::uint64_t fnv1a64(const std::string& text) {
+  return fnv1a64(text.data(), text.size());
 }
 
 std::vector<std::string> kernelFamilies() {

@@ -1,6 +1,7 @@
 // Program sources by kernel family: common.clh + <family>.cl, with a content hash.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -22,5 +23,6 @@ std::vector<std::string> kernelFamilies();
 KernelSource loadKernelSource(const std::string& family, const std::string& override_dir = {});
 
 std::uint64_t fnv1a64(const std::string& text);
+std::uint64_t fnv1a64(const void* data, std::size_t size);  // the same over raw bytes
 
 }  // namespace banet::runtime
