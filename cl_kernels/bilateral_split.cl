@@ -10,19 +10,18 @@
 #endif
 
 // cv: channels×h×w; attention: 1×h×w; detail, smooth: channels×h×w.
-__kernel void bilateral_split(__global const FLT* cv, __global const FLT* attention, int channels,
-                              int h, int w, __global FLT* detail, __global FLT* smooth) {
+__kernel void bilateral_split(TENSOR_IN(cv), TENSOR_IN(attention), int channels,
+                              TENSOR_OUT(detail), TENSOR_OUT(smooth)) {
   const int x0 = (int)get_global_id(0) * TW;
   const int y = (int)get_global_id(1);
   const int b = (int)get_global_id(2);
-  if (x0 >= w || y >= h || b * CB >= channels) return;
+  if (x0 >= cv_w || y >= cv_h || b * CB >= channels) return;
 
-  for (int p = 0; p < TW && x0 + p < w; ++p) {
+  for (int p = 0; p < TW && x0 + p < cv_w; ++p) {
     const int x = x0 + p;
-    const ACC a = LOAD(attention, blockIndex(0, y, x, h, w) * CB);
-    const size_t block = blockIndex(b, y, x, h, w);
-    const ACCV v = LOADV(cv, block);
-    STOREV(a * v, detail, block);
-    STOREV((1 - a) * v, smooth, block);
+    const ACC a = READ_CHANNEL(attention, 0, y, x);
+    const ACCV v = READ_BLOCK(cv, b, y, x);
+    WRITE_BLOCK(detail, b, y, x, RNDV(a * v));
+    WRITE_BLOCK(smooth, b, y, x, RNDV((1 - a) * v));
   }
 }

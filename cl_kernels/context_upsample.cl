@@ -7,59 +7,60 @@
 // Work-item: the 4×4 full-resolution pixels of one coarse pixel (i, j), which share its 3×3
 // neighbourhood, loaded once. They are done two rows at a time as the 8 lanes of a float8
 // (lane r*4 + p is pixel (4i + 2q + r, 4j + p)), so each exp of the max-subtracted softmax
-// serves 8 pixels.
+// serves 8 pixels. fp32 in every precision mode; logits are capped at ±LOGIT_CAP (the
+// largest finite half) so an fp16 overflow upstream cannot turn the softmax into NaN.
 // NDRange: (w, h), the coarse size.
 #define FACTOR 4
 #define TAPS 9
-#define ACC8 BANET_CAT(ACC, 8)
-
-// Element offset of channel k at full-resolution pixel (y, x).
-inline size_t channelOffset(int k, int y, int x, int full_h, int full_w) {
-  return blockIndex(k / CB, y, x, full_h, full_w) * CB + k % CB;
-}
+#define LOGIT_CAP 65504.0f
 
 // Channel k of the 8 pixels (y + r, x + p), r < 2, p < 4, in lane order r*4 + p.
-inline ACC8 loadPixelPairRows(__global const FLT* t, int k, int y, int x, int full_h, int full_w) {
-  const size_t a = channelOffset(k, y, x, full_h, full_w);
-  const size_t b = a + (size_t)full_w * CB;  // next row
-  return (ACC8)(LOAD(t, a), LOAD(t, a + CB), LOAD(t, a + 2 * CB), LOAD(t, a + 3 * CB), LOAD(t, b),
-                LOAD(t, b + CB), LOAD(t, b + 2 * CB), LOAD(t, b + 3 * CB));
-}
+#define LOAD_PAIR_ROWS(t, k, y, x)                                                         \
+  ((float8)(READ_CHANNEL_F32(t, k, y, x), READ_CHANNEL_F32(t, k, y, x + 1),                \
+            READ_CHANNEL_F32(t, k, y, x + 2), READ_CHANNEL_F32(t, k, y, x + 3),            \
+            READ_CHANNEL_F32(t, k, y + 1, x), READ_CHANNEL_F32(t, k, y + 1, x + 1),        \
+            READ_CHANNEL_F32(t, k, y + 1, x + 2), READ_CHANNEL_F32(t, k, y + 1, x + 3)))
 
 // disparity: 1×h×w; logits: 9×(4h)×(4w); out: 1×(4h)×(4w).
-__kernel void context_upsample(__global const FLT* disparity, int h, int w,
-                               __global const FLT* logits, __global FLT* out) {
+__kernel void context_upsample(TENSOR_IN(disparity), TENSOR_IN(logits), TENSOR_OUT(out)) {
   const int j = (int)get_global_id(0);
   const int i = (int)get_global_id(1);
+  const int h = disparity_h, w = disparity_w;
   if (j >= w || i >= h) return;
-  const int full_h = FACTOR * h, full_w = FACTOR * w;
 
-  ACC coarse[TAPS];
+  float coarse[TAPS];
+#pragma unroll
   for (int k = 0; k < TAPS; ++k) {
     const int cy = i + k / 3 - 1, cx = j + k % 3 - 1;
     const bool inside = cy >= 0 && cy < h && cx >= 0 && cx < w;
-    coarse[k] = inside ? LOAD(disparity, blockIndex(0, cy, cx, h, w) * CB) : 0;
+    coarse[k] = inside ? READ_CHANNEL_F32(disparity, 0, clamp(cy, 0, h - 1), clamp(cx, 0, w - 1))
+                       : 0.0f;
   }
 
   const int x = FACTOR * j;
   for (int y = FACTOR * i; y < FACTOR * i + FACTOR; y += 2) {
-    ACC8 logit[TAPS];
-    ACC8 lmax = (ACC8)(-INFINITY);
+    float8 logit[TAPS];
+    float8 lmax = (float8)(-INFINITY);
 #pragma unroll
     for (int k = 0; k < TAPS; ++k) {
-      logit[k] = loadPixelPairRows(logits, k, y, x, full_h, full_w);
+      logit[k] = clamp(LOAD_PAIR_ROWS(logits, k, y, x), -LOGIT_CAP, LOGIT_CAP);
       lmax = fmax(lmax, logit[k]);
     }
-    ACC8 sum = (ACC8)(0), weighted = (ACC8)(0);
+    float8 sum = (float8)(0), weighted = (float8)(0);
 #pragma unroll
     for (int k = 0; k < TAPS; ++k) {
-      const ACC8 e = exp(logit[k] - lmax);
+      const float8 e = exp(logit[k] - lmax);
       sum += e;
-      weighted = fma(e, (ACC8)(coarse[k]), weighted);
+      weighted = MAD_F32(e, (float8)(coarse[k]), weighted);
     }
-    ACC disp[8];
-    vstore8((ACC8)(FACTOR)*weighted / sum, 0, disp);
-    for (int lane = 0; lane < 8; ++lane)
-      STORE(disp[lane], out, channelOffset(0, y + lane / 4, x + lane % 4, full_h, full_w));
+    const float8 disp = (float8)(FACTOR)*weighted / sum;
+    WRITE_CHANNEL0_F32(out, y, x, disp.s0);
+    WRITE_CHANNEL0_F32(out, y, x + 1, disp.s1);
+    WRITE_CHANNEL0_F32(out, y, x + 2, disp.s2);
+    WRITE_CHANNEL0_F32(out, y, x + 3, disp.s3);
+    WRITE_CHANNEL0_F32(out, y + 1, x, disp.s4);
+    WRITE_CHANNEL0_F32(out, y + 1, x + 1, disp.s5);
+    WRITE_CHANNEL0_F32(out, y + 1, x + 2, disp.s6);
+    WRITE_CHANNEL0_F32(out, y + 1, x + 3, disp.s7);
   }
 }

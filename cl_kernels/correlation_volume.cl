@@ -5,8 +5,8 @@
 // Work-item: one block of CB consecutive disparities × TW consecutive pixels of a row, one
 // pixel at a time. The register tile is CB vectors of CB lanes, acc[l] for disparity
 // ob*CB + l with the channel lanes of the blocked layout: the loop over channel blocks then
-// needs only whole-block loads (L·m once, R at x − d for each l, contiguous in memory) and
-// one FMA per (disparity, block). A pairwise transpose-and-add turns the tile into the
+// needs only whole-block reads (L·m once, R at x − d for each l) and one multiply-add per
+// (disparity, block). A pairwise transpose-and-add turns the tile into the
 // output block (lane l = Σ lanes of acc[l]). Lanes with x − d < 0 are skipped (they stay 0).
 // NDRange: (ceil(w / TW), h, ceil(disparities / CB)).
 #ifndef TW
@@ -50,13 +50,14 @@ inline ACCV sumEachVector(const ACCV v[CB]) {
 }
 
 // left, right: channels×h×w; mean_weight: [channels padded to CB, zeros]; out: disparities×h×w.
-__kernel void correlation_volume(__global const FLT* left, __global const FLT* right, int channels,
-                                 int h, int w, __global const FLT* mean_weight, __global FLT* out,
+__kernel void correlation_volume(TENSOR_IN(left), TENSOR_IN(right), int channels,
+                                 __global const FLT* mean_weight, TENSOR_OUT(out),
                                  int disparities) {
   const int x0 = (int)get_global_id(0) * TW;
   const int y = (int)get_global_id(1);
   const int ob = (int)get_global_id(2);
-  if (x0 >= w || y >= h || ob * CB >= disparities) return;
+  const int w = out_w;
+  if (x0 >= w || y >= out_h || ob * CB >= disparities) return;
 
   const int blocks = (channels + CB - 1) / CB;
   for (int p = 0; p < TW && x0 + p < w; ++p) {
@@ -67,15 +68,13 @@ __kernel void correlation_volume(__global const FLT* left, __global const FLT* r
     for (int l = 0; l < CB; ++l) acc[l] = (ACCV)(0);
 
     for (int b = 0; b < blocks; ++b) {
-      const ACCV weighted_left = LOADV(left, blockIndex(b, y, x, h, w)) * LOADV(mean_weight, b);
-      const size_t right_block = blockIndex(b, y, first_column, h, w);
-      // Disparity ob*CB + l reads column first_column − l: one base, constant offsets (the
-      // base is only dereferenced where that column is >= 0).
+      const ACCV weighted_left = RNDV(READ_BLOCK(left, b, y, x) * LOADV(mean_weight, b));
+      // Disparity ob*CB + l reads column first_column − l (only where that column is >= 0).
 #pragma unroll
       for (int l = 0; l < CB; ++l)
         if (first_column - l >= 0)
-          acc[l] = fma(weighted_left, LOADV(right, right_block - l), acc[l]);
+          acc[l] = MADV(weighted_left, READ_BLOCK(right, b, y, first_column - l), acc[l]);
     }
-    storeBlock(sumEachVector(acc), out, ob, disparities, 0, y, x, h, w);
+    storeBlock(sumEachVector(acc), TENSOR(out), ob, disparities, 0, y, x);
   }
 }

@@ -8,18 +8,16 @@
 #define TW 8
 #endif
 
-__kernel void crop_plane(__global const FLT* in, int in_h, int in_w, int channel,
-                         __global float* out, int width, int height, int pad_left, int pad_top) {
+__kernel void crop_plane(TENSOR_IN(in), int channel, __global float* out, int width, int height,
+                         int pad_left, int pad_top) {
   const int x0 = (int)get_global_id(0) * TW;
   const int y = (int)get_global_id(1);
   if (x0 >= width || y >= height) return;
 
-  const size_t src =
-      blockIndex(channel / CB, y + pad_top, pad_left, in_h, in_w) * CB + channel % CB;
   const size_t dst = (size_t)y * width;
   for (int p = 0; p < TW; ++p) {
     const int x = x0 + p;
     if (x >= width) break;
-    out[dst + x] = LOAD(in, src + (size_t)x * CB);
+    out[dst + x] = READ_CHANNEL_F32(in, channel, y + pad_top, x + pad_left);
   }
 }

@@ -8,7 +8,9 @@
 // registers as BLOCKS vectors of CB lanes (D is a build option, so the loops over blocks
 // unroll): one pass for the maximum, then e = exp(C − max) in fp32 (max-subtracted, so fp16
 // storage or large logits cannot overflow), Σ e and Σ d·e, and the confidence mass from the
-// same e. Padding lanes (level ≥ D) are −∞, so e = 0 there.
+// same e. Padding lanes (level ≥ D) are −∞, so e = 0 there. The whole op is fp32 in every
+// precision mode (F32V), and costs are capped at ±COST_CAP first, so an fp16 cost that
+// overflowed to ±inf upstream still gives a finite softmax instead of NaN.
 // NDRange: (ceil(w / TW), h).
 #ifndef TW
 #define TW 4
@@ -16,75 +18,76 @@
 #ifndef DISPARITIES
 #error "DISPARITIES (the channel count D) must be defined"
 #endif
+#ifndef HAS_CONFIDENCE
+#define HAS_CONFIDENCE 0
+#endif
 #define BLOCKS ((DISPARITIES + CB - 1) / CB)
+// The largest finite half: fp16 costs are at most this, fp32 ones of a sane net far less.
+#define COST_CAP 65504.0f
 
-inline ACC horizontalMax(ACCV v) {
-  ACC lanes[CB];
-  BANET_CAT(vstore, CB)(v, 0, lanes);
-  ACC m = lanes[0];
-  for (int l = 1; l < CB; ++l) m = fmax(m, lanes[l]);
+inline float horizontalMax(F32V v) {
+  float m = v.s0;
+#pragma unroll
+  for (int l = 1; l < CB; ++l) m = fmax(m, laneOfF32(v, l));
   return m;
 }
 
-inline ACC horizontalSum(ACCV v) {
-  ACC lanes[CB];
-  BANET_CAT(vstore, CB)(v, 0, lanes);
-  ACC s = 0;
-  for (int l = 0; l < CB; ++l) s += lanes[l];
+inline float horizontalSum(F32V v) {
+  float s = 0;
+#pragma unroll
+  for (int l = 0; l < CB; ++l) s += laneOfF32(v, l);
   return s;
 }
 
 // The disparity level of each lane of block b: (b*CB, b*CB + 1, ..., b*CB + CB − 1).
-inline ACCV blockLevels(int b) {
-  ACC lanes[CB];
-  for (int l = 0; l < CB; ++l) lanes[l] = b * CB + l;
-  return BANET_CAT(vload, CB)(0, lanes);
+inline F32V blockLevels(int b) {
+  return (F32V)(b * CB) + BANET_CAT(convert_float, CB)(LANE_IDS);
 }
 
-// agg0, agg1: D×h×w; attention, disparity, confidence: 1×h×w (confidence may be NULL: not
-// computed).
-__kernel void disparity_regression(__global const FLT* agg0, __global const FLT* agg1,
-                                   __global const FLT* attention, int h, int w,
-                                   __global FLT* disparity, __global FLT* confidence) {
+// agg0, agg1: D×h×w; attention, disparity, confidence: 1×h×w (confidence is written only
+// with HAS_CONFIDENCE).
+__kernel void disparity_regression(TENSOR_IN(agg0), TENSOR_IN(agg1), TENSOR_IN(attention),
+                                   TENSOR_OUT(disparity), TENSOR_OUT(confidence)) {
   const int x0 = (int)get_global_id(0) * TW;
   const int y = (int)get_global_id(1);
-  if (x0 >= w || y >= h) return;
+  const int w = disparity_w;
+  if (x0 >= w || y >= disparity_h) return;
 
   for (int p = 0; p < TW && x0 + p < w; ++p) {
     const int x = x0 + p;
-    const size_t pixel = blockIndex(0, y, x, h, w);
-    const ACC a = LOAD(attention, pixel * CB);
+    const float a = READ_CHANNEL_F32(attention, 0, y, x);
 
-    ACCV cost[BLOCKS];
-    ACCV vmax = (ACCV)(-INFINITY);
+    F32V cost[BLOCKS];
+    F32V vmax = (F32V)(-INFINITY);
 #pragma unroll
     for (int b = 0; b < BLOCKS; ++b) {
-      const size_t block = blockIndex(b, y, x, h, w);
-      const ACCV c = a * LOADV(agg0, block) + (1 - a) * LOADV(agg1, block);
-      cost[b] = select((ACCV)(-INFINITY), c, blockLevels(b) < (ACCV)(DISPARITIES));
+      const F32V c0 = clamp(READ_BLOCK_F32(agg0, b, y, x), -COST_CAP, COST_CAP);
+      const F32V c1 = clamp(READ_BLOCK_F32(agg1, b, y, x), -COST_CAP, COST_CAP);
+      const F32V c = a * c0 + (1 - a) * c1;
+      cost[b] = select((F32V)(-INFINITY), c, blockLevels(b) < (F32V)(DISPARITIES));
       vmax = fmax(vmax, cost[b]);
     }
-    const ACC cmax = horizontalMax(vmax);
+    const float cmax = horizontalMax(vmax);
 
-    ACCV vsum = (ACCV)(0), vmoment = (ACCV)(0);
+    F32V vsum = (F32V)(0), vmoment = (F32V)(0);
 #pragma unroll
     for (int b = 0; b < BLOCKS; ++b) {
-      cost[b] = exp(cost[b] - (ACCV)(cmax));  // now e, the unnormalised probability
+      cost[b] = exp(cost[b] - (F32V)(cmax));  // now e, the unnormalised probability
       vsum += cost[b];
-      vmoment = fma(cost[b], blockLevels(b), vmoment);
+      vmoment = MAD_F32(cost[b], blockLevels(b), vmoment);
     }
-    const ACC sum = horizontalSum(vsum);
-    const ACC d0 = horizontalSum(vmoment) / sum;
-    STORE(d0, disparity, pixel * CB);
+    const float sum = horizontalSum(vsum);
+    const float d0 = horizontalSum(vmoment) / sum;
+    WRITE_CHANNEL0_F32(disparity, y, x, d0);
 
-    if (confidence) {
-      ACCV vmass = (ACCV)(0);
+#if HAS_CONFIDENCE
+    F32V vmass = (F32V)(0);
 #pragma unroll
-      for (int b = 0; b < BLOCKS; ++b) {
-        const ACCV distance = fabs(blockLevels(b) - (ACCV)(d0));
-        vmass += select((ACCV)(0), cost[b], distance <= (ACCV)(1));
-      }
-      STORE(horizontalSum(vmass) / sum, confidence, pixel * CB);
+    for (int b = 0; b < BLOCKS; ++b) {
+      const F32V distance = fabs(blockLevels(b) - (F32V)(d0));
+      vmass += select((F32V)(0), cost[b], distance <= (F32V)(1));
     }
+    WRITE_CHANNEL0_F32(confidence, y, x, horizontalSum(vmass) / sum);
+#endif
   }
 }

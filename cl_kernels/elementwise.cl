@@ -1,27 +1,28 @@
 // Elementwise binary ops on two tensors of one shape: out = act(a ⊙ b) or act(a + b)
-// (guided excitation x ⊙ G; the hourglass merge ReLU(a + b)). out may be a or b (in place).
+// (guided excitation x ⊙ G; the hourglass merge ReLU(a + b)), ACT a build macro. With
+// buffer storage out may be a or b (in place); images cannot be read and written by one
+// kernel, so the host refuses aliasing there.
 // Host: host/ops/elementwise.cpp. Test: tests/ops/test_elementwise.cpp.
 //
-// Same shape means the same blocked layout, so the tensors are flat arrays of n blocks.
-// Work-item: TB consecutive blocks (CB lanes each) in registers. Padding lanes are
+// Work-item: one channel block × TB consecutive pixels of a row. Padding lanes are
 // computed like the others: 0·0 and act(0 + 0) stay 0 for the activations the host allows.
-// NDRange: (ceil(n / TB)).
+// NDRange: (ceil(w / TB), h, blocks).
 #ifndef TB
 #define TB 4
 #endif
 
-__kernel void elementwise_mul(__global const FLT* a, __global const FLT* b, __global FLT* out,
-                              int n, int act) {
-  const size_t i0 = get_global_id(0) * TB;
-  if (i0 >= (size_t)n) return;
-  for (size_t i = i0; i < min(i0 + TB, (size_t)n); ++i)
-    STOREV(activate(LOADV(a, i) * LOADV(b, i), act), out, i);
-}
+#define ELEMENTWISE_KERNEL(name, OP)                                                     \
+  __kernel void name(TENSOR_IN(a), TENSOR_IN(b), TENSOR_OUT(out)) {                    \
+    const int x0 = (int)get_global_id(0) * TB;                                         \
+    const int y = (int)get_global_id(1);                                               \
+    const int blk = (int)get_global_id(2);                                             \
+    if (x0 >= out_w || y >= out_h) return;                                             \
+    for (int x = x0; x < min(x0 + TB, out_w); ++x)                                     \
+      WRITE_BLOCK(out, blk, y, x,                                                      \
+                  activate(RNDV(OP(READ_BLOCK(a, blk, y, x), READ_BLOCK(b, blk, y, x))))); \
+  }
 
-__kernel void elementwise_add(__global const FLT* a, __global const FLT* b, __global FLT* out,
-                              int n, int act) {
-  const size_t i0 = get_global_id(0) * TB;
-  if (i0 >= (size_t)n) return;
-  for (size_t i = i0; i < min(i0 + TB, (size_t)n); ++i)
-    STOREV(activate(LOADV(a, i) + LOADV(b, i), act), out, i);
-}
+#define MUL_OP(u, v) ((u) * (v))
+#define ADD_OP(u, v) ((u) + (v))
+ELEMENTWISE_KERNEL(elementwise_mul, MUL_OP)
+ELEMENTWISE_KERNEL(elementwise_add, ADD_OP)

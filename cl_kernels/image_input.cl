@@ -12,8 +12,7 @@
 
 // src: src_h rows of src_w * bpp bytes, tightly packed.
 __kernel void image_to_tensor(__global const uchar* src, int src_w, int src_h, int bpp, int r_off,
-                              int g_off, int b_off, __global FLT* out, int out_h, int out_w,
-                              int pad_left, int pad_top) {
+                              int g_off, int b_off, TENSOR_OUT(out), int pad_left, int pad_top) {
   const int x0 = (int)get_global_id(0) * TW;
   const int oy = (int)get_global_id(1);
   if (x0 >= out_w || oy >= out_h) return;
@@ -29,6 +28,6 @@ __kernel void image_to_tensor(__global const uchar* src, int src_w, int src_h, i
     v.s0 = px[r_off];
     v.s1 = px[g_off];
     v.s2 = px[b_off];
-    STOREV(v, out, blockIndex(0, oy, ox, out_h, out_w));
+    WRITE_BLOCK(out, 0, oy, ox, v);
   }
 }

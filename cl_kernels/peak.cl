@@ -3,8 +3,8 @@
 //
 // peak_fma: a work-item runs 8 independent multiply-add chains of PEAK_VEC lanes for
 // `iterations` steps (8 chains hide the FMA latency; the host tries several widths and
-// keeps the fastest), unrolled. fma() as the network's kernels use it: mad() without
-// -cl-mad-enable becomes a separate multiply and add on PoCL (measured: half the rate).
+// keeps the fastest), unrolled. MAD_RAW as the network's kernels use it (common.clh): fma()
+// where the device's FMA is native, else mad() (fma() is emulated in software on llvmpipe).
 // x·a + b with a < 1 converges, so values stay normal. The sum is
 // stored whole so the compiler cannot drop a chain or a lane. NDRange: (n work-items).
 // peak_copy / peak_triad: streams of float4, one element per work-item. NDRange: (n4).
@@ -28,14 +28,14 @@ __kernel void peak_fma(__global VT* out, int iterations, float a, float b) {
   const VT va = (VT)(a), vb = (VT)(b);
 #pragma unroll 16
   for (int i = 0; i < iterations; ++i) {
-    x0 = fma(x0, va, vb);
-    x1 = fma(x1, va, vb);
-    x2 = fma(x2, va, vb);
-    x3 = fma(x3, va, vb);
-    x4 = fma(x4, va, vb);
-    x5 = fma(x5, va, vb);
-    x6 = fma(x6, va, vb);
-    x7 = fma(x7, va, vb);
+    x0 = MAD_RAW(x0, va, vb);
+    x1 = MAD_RAW(x1, va, vb);
+    x2 = MAD_RAW(x2, va, vb);
+    x3 = MAD_RAW(x3, va, vb);
+    x4 = MAD_RAW(x4, va, vb);
+    x5 = MAD_RAW(x5, va, vb);
+    x6 = MAD_RAW(x6, va, vb);
+    x7 = MAD_RAW(x7, va, vb);
   }
   const VT s = ((x0 + x1) + (x2 + x3)) + ((x4 + x5) + (x6 + x7));
   out[gid] = s;

@@ -1,6 +1,6 @@
 // Bilinear resize with PyTorch F.interpolate(mode='bilinear', align_corners=False)
-// semantics, any output size (up or down), + optional residual, output at a channel offset
-// of a larger tensor.
+// semantics, any output size (up or down), + optional residual (HAS_RESIDUAL), output at a
+// channel offset of a larger tensor.
 // Host: host/ops/resize_bilinear.cpp. Test: tests/ops/test_resize_bilinear.cpp.
 //
 // Per axis: src = (dst + 0.5)·scale − 0.5 clamped below at 0, scale = in / out (float, as
@@ -12,10 +12,13 @@
 #define TW 4
 #endif
 
-// residual: tensor of channels×out_h×out_w or NULL.
-__kernel void resize_bilinear(__global const FLT* in, int in_h, int in_w,
-                              __global const FLT* residual, __global FLT* out, int out_c_offset,
-                              int out_h, int out_w, int channels, float scale_y, float scale_x) {
+#ifndef HAS_RESIDUAL
+#define HAS_RESIDUAL 0
+#endif
+
+// residual: tensor of channels×out_h×out_w (read only with HAS_RESIDUAL).
+__kernel void resize_bilinear(TENSOR_IN(in), TENSOR_IN(residual), TENSOR_OUT(out),
+                              int out_c_offset, int channels, float scale_y, float scale_x) {
   const int x0 = (int)get_global_id(0) * TW;
   const int oy = (int)get_global_id(1);
   const int b = (int)get_global_id(2);
@@ -26,8 +29,6 @@ __kernel void resize_bilinear(__global const FLT* in, int in_h, int in_w,
   const int y0 = min((int)sy, in_h - 1);
   const int y1 = min(y0 + 1, in_h - 1);
   const ACC ly = sy - (float)y0;
-  const size_t row0 = blockIndex(b, y0, 0, in_h, in_w);
-  const size_t row1 = blockIndex(b, y1, 0, in_h, in_w);
 
   for (int p = 0; p < TW; ++p) {
     const int ox = x0 + p;
@@ -36,10 +37,13 @@ __kernel void resize_bilinear(__global const FLT* in, int in_h, int in_w,
     const int xa = min((int)sx, in_w - 1);
     const int xb = min(xa + 1, in_w - 1);
     const ACC lx = sx - (float)xa;
-    const ACCV top = (1 - lx) * LOADV(in, row0 + xa) + lx * LOADV(in, row0 + xb);
-    const ACCV bottom = (1 - lx) * LOADV(in, row1 + xa) + lx * LOADV(in, row1 + xb);
-    ACCV v = (1 - ly) * top + ly * bottom;
-    if (residual) v += LOADV(residual, blockIndex(b, oy, ox, out_h, out_w));
-    storeBlock(v, out, b, channels, out_c_offset, oy, ox, out_h, out_w);
+    const ACCV top = RNDV((1 - lx) * READ_BLOCK(in, b, y0, xa) + lx * READ_BLOCK(in, b, y0, xb));
+    const ACCV bottom =
+        RNDV((1 - lx) * READ_BLOCK(in, b, y1, xa) + lx * READ_BLOCK(in, b, y1, xb));
+    ACCV v = RNDV((1 - ly) * top + ly * bottom);
+#if HAS_RESIDUAL
+    v = RNDV(v + READ_BLOCK(residual, b, oy, ox));
+#endif
+    storeBlock(v, TENSOR(out), b, channels, out_c_offset, oy, ox);
   }
 }

@@ -30,7 +30,7 @@ PeakResult measurePeak(runtime::Runtime& rt) {
   const int iterations = 1024;
   runtime::Buffer out = rt.allocate(items * 16 * sizeof(float));
   for (int vec : {1, 4, 8, 16}) {
-    runtime::Kernel k = rt.kernel("peak", "peak_fma", config, "-DPEAK_VEC=" + std::to_string(vec));
+    runtime::Kernel k = rt.kernel("peak", "peak_fma", config, KernelDefines{{"PEAK_VEC", vec}});
     k.setArgs(out, iterations, 0.999f, 0.001f);
     rt.launch(k, runtime::Range(items), runtime::Range(local));  // compiles lazily on some drivers
     rt.takeLaunchRecords();

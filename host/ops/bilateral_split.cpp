@@ -9,8 +9,8 @@ BilateralSplit::BilateralSplit(runtime::Runtime& rt, const BilateralSplitDesc& d
                                const KernelConfig& config)
     : rt_(rt), desc_(desc), config_(config) {
   require(desc.channels > 0, "bilateral_split", "channel count must be positive");
-  kernel_ =
-      rt.kernel("bilateral_split", "bilateral_split", config, "-DTW=" + std::to_string(kTileWidth));
+  kernel_ = rt.kernel("bilateral_split", "bilateral_split", config,
+                      KernelDefines{{"TW", tileWidth(rt.resolve(config), kTileWidth)}});
 }
 
 void BilateralSplit::enqueue(const DeviceTensor& cv, const DeviceTensor& attention,
@@ -26,11 +26,10 @@ void BilateralSplit::enqueue(const DeviceTensor& cv, const DeviceTensor& attenti
     require(out->shape() == own, op,
             "output has shape " + out->shape().str() + ", expected " + own.str());
   }
-  require(detail.buffer().get() != smooth.buffer().get(), op,
-          "the two outputs must be distinct tensors");
-  kernel_.setArgs(cv.buffer(), attention.buffer(), own.c, own.h, own.w, detail.buffer(),
-                  smooth.buffer());
-  const std::size_t tiles = static_cast<std::size_t>(ceilDiv(own.w, kTileWidth));
+  require(detail.mem() != smooth.mem(), op, "the two outputs must be distinct tensors");
+  kernel_.setArgs(cv.arg(), attention.arg(), own.c, detail.arg(), smooth.arg());
+  const std::size_t tiles =
+      static_cast<std::size_t>(ceilDiv(own.w, tileWidth(kernel_.config(), kTileWidth)));
   rt_.launch(kernel_,
              runtime::Range(tiles, static_cast<std::size_t>(own.h),
                             static_cast<std::size_t>(ceilDiv(own.c, config_.cb))),

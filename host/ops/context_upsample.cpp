@@ -22,7 +22,7 @@ void ContextUpsample::enqueue(const DeviceTensor& disparity, const DeviceTensor&
   requireOutput(out, {}, own, op, config_, {&disparity, &logits});
   require(out.shape() == own, op,
           "output has shape " + out.shape().str() + ", expected " + own.str());
-  kernel_.setArgs(disparity.buffer(), coarse.h, coarse.w, logits.buffer(), out.buffer());
+  kernel_.setArgs(disparity.arg(), logits.arg(), out.arg());
   // One work-item per coarse pixel (its 4×4 full-resolution pixels).
   const auto columns = static_cast<std::size_t>(coarse.w);
   const auto rows = static_cast<std::size_t>(coarse.h);

@@ -2,7 +2,7 @@
 
 namespace banet::ops {
 namespace {
-constexpr int kTileWidth = 4;  // TW in cl_kernels/conv2d.cl
+constexpr int kCpuTileWidth = 4;  // TW in cl_kernels/conv2d.cl for CPU-class tiles
 }
 
 std::vector<float> packConvWeight(const std::vector<float>& w, int cout, int cin, int k, int cb) {
@@ -23,7 +23,10 @@ std::vector<float> packConvWeight(const std::vector<float>& w, int cout, int cin
 
 Conv2d::Conv2d(runtime::Runtime& rt, const Conv2dDesc& desc, const std::vector<float>& weight,
                const std::vector<float>& bias, const KernelConfig& config)
-    : rt_(rt), desc_(desc), config_(config) {
+    : rt_(rt),
+      desc_(desc),
+      config_(config),
+      tile_width_(tileWidth(rt.resolve(config), kCpuTileWidth)) {
   const std::string op = "conv2d";
   require(desc.cin > 0 && desc.cout > 0, op, "channel counts must be positive");
   require(desc.ksize == 1 || desc.ksize == 3 || desc.ksize == 5, op,
@@ -34,10 +37,20 @@ Conv2d::Conv2d(runtime::Runtime& rt, const Conv2dDesc& desc, const std::vector<f
       static_cast<std::size_t>(desc.cout) * desc.cin * desc.ksize * desc.ksize;
   requireWeightCount(op, weight.size(), expected, "cout x cin x k x k");
   requireBiasCount(op, bias.size(), desc.cout);
-  kernel_ = rt.kernel("conv2d", "conv2d", config, "-DTW=" + std::to_string(kTileWidth));
   weight_ =
       uploadValues(rt, packConvWeight(weight, desc.cout, desc.cin, desc.ksize, config.cb), config);
-  if (!bias.empty()) bias_ = uploadValues(rt, padChannels(bias, desc.cout, config.cb), config);
+  bias_ = uploadValues(rt, biasOrZeros(bias, desc.cout, config.cb), config);
+  (void)kernel(false);  // build errors surface at construction
+}
+
+const runtime::Kernel& Conv2d::kernel(bool residual) const {
+  runtime::Kernel& k = kernels_[residual ? 1 : 0];
+  if (!k) {
+    KernelDefines defines = epilogueDefines(desc_.act, residual);
+    defines.set("KSIZE", desc_.ksize).set("STRIDE", desc_.stride).set("TW", tile_width_);
+    k = rt_.kernel("conv2d", "conv2d", config_, defines);
+  }
+  return k;
 }
 
 Shape Conv2d::outputShape(const Shape& in) const {
@@ -50,12 +63,11 @@ void Conv2d::enqueue(const DeviceTensor& in, DeviceTensor& out, const Epilogue& 
   const std::string op = "conv2d";
   const Shape own = outputShape(in.shape());
   requireEpilogueArgs(op, in, desc_.cin, own, out, epi, config_);
-  const runtime::Buffer& residual = residualBuffer(epi);
-  kernel_.setArgs(in.buffer(), in.shape().c, in.shape().h, in.shape().w, weight_, bias_, residual,
-                  out.buffer(), epi.channel_offset, own.h, own.w, desc_.cout, desc_.ksize,
-                  desc_.stride, static_cast<int>(desc_.act));
-  const std::size_t tiles = static_cast<std::size_t>(ceilDiv(own.w, kTileWidth));
-  rt_.launch(kernel_,
+  const runtime::Kernel& k = kernel(epi.residual != nullptr);
+  k.setArgs(in.arg(), in.shape().c, weight_, bias_, residualArg(epi, in), out.arg(),
+            epi.channel_offset, desc_.cout);
+  const std::size_t tiles = static_cast<std::size_t>(ceilDiv(own.w, tile_width_));
+  rt_.launch(k,
              runtime::Range(tiles, static_cast<std::size_t>(own.h),
                             static_cast<std::size_t>(ceilDiv(own.c, config_.cb))),
              localSize3d(tiles, static_cast<std::size_t>(own.h)), label);

@@ -30,10 +30,13 @@ class Conv2d {
                const std::string& label = "conv2d") const;
 
  private:
+  const runtime::Kernel& kernel(bool residual) const;
+
   runtime::Runtime& rt_;
   Conv2dDesc desc_;
   KernelConfig config_;
-  runtime::Kernel kernel_;
+  int tile_width_;
+  mutable runtime::Kernel kernels_[2];  // without / with residual, built on first use
   runtime::Buffer weight_;
   runtime::Buffer bias_;
 };

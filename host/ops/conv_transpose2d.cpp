@@ -25,7 +25,10 @@ std::vector<float> packConvTransposeWeight(const std::vector<float>& w, int cin,
 ConvTranspose2d::ConvTranspose2d(runtime::Runtime& rt, const ConvTranspose2dDesc& desc,
                                  const std::vector<float>& weight, const std::vector<float>& bias,
                                  const KernelConfig& config)
-    : rt_(rt), desc_(desc), config_(config) {
+    : rt_(rt),
+      desc_(desc),
+      config_(config),
+      tile_width_(tileWidth(rt.resolve(config), kTileWidth)) {
   const std::string op = "conv_transpose2d";
   require(desc.cin > 0 && desc.cout > 0, op, "channel counts must be positive");
   require(desc.ksize == 3 || desc.ksize == 4, op,
@@ -34,11 +37,20 @@ ConvTranspose2d::ConvTranspose2d(runtime::Runtime& rt, const ConvTranspose2dDesc
       static_cast<std::size_t>(desc.cin) * desc.cout * desc.ksize * desc.ksize;
   requireWeightCount(op, weight.size(), expected, "cin x cout x k x k");
   requireBiasCount(op, bias.size(), desc.cout);
-  kernel_ = rt.kernel("conv_transpose2d", "conv_transpose2d", config,
-                      "-DTW=" + std::to_string(kTileWidth));
   weight_ = uploadValues(
       rt, packConvTransposeWeight(weight, desc.cin, desc.cout, desc.ksize, config.cb), config);
-  if (!bias.empty()) bias_ = uploadValues(rt, padChannels(bias, desc.cout, config.cb), config);
+  bias_ = uploadValues(rt, biasOrZeros(bias, desc.cout, config.cb), config);
+  (void)kernel(false);  // build errors surface at construction
+}
+
+const runtime::Kernel& ConvTranspose2d::kernel(bool residual) const {
+  runtime::Kernel& k = kernels_[residual ? 1 : 0];
+  if (!k) {
+    KernelDefines defines = epilogueDefines(desc_.act, residual);
+    defines.set("KSIZE", desc_.ksize).set("TW", tile_width_);
+    k = rt_.kernel("conv_transpose2d", "conv_transpose2d", config_, defines);
+  }
+  return k;
 }
 
 Shape ConvTranspose2d::outputShape(const Shape& in) const {
@@ -51,13 +63,13 @@ void ConvTranspose2d::enqueue(const DeviceTensor& in, DeviceTensor& out, const E
   const std::string op = "conv_transpose2d";
   const Shape own = outputShape(in.shape());
   requireEpilogueArgs(op, in, desc_.cin, own, out, epi, config_);
-  const runtime::Buffer& residual = residualBuffer(epi);
-  kernel_.setArgs(in.buffer(), in.shape().c, in.shape().h, in.shape().w, weight_, bias_, residual,
-                  out.buffer(), epi.channel_offset, desc_.cout, desc_.ksize,
-                  static_cast<int>(desc_.act));
+  const runtime::Kernel& k = kernel(epi.residual != nullptr);
+  k.setArgs(in.arg(), in.shape().c, weight_, bias_, residualArg(epi, in), out.arg(),
+            epi.channel_offset, desc_.cout);
   // Per parity class an output row has in_w pixels, tiled by TW.
-  const std::size_t items_x = static_cast<std::size_t>(kStride) * ceilDiv(in.shape().w, kTileWidth);
-  rt_.launch(kernel_,
+  const std::size_t items_x =
+      static_cast<std::size_t>(kStride) * ceilDiv(in.shape().w, tile_width_);
+  rt_.launch(k,
              runtime::Range(items_x, static_cast<std::size_t>(own.h),
                             static_cast<std::size_t>(ceilDiv(own.c, config_.cb))),
              localSize3d(items_x, static_cast<std::size_t>(own.h)), label);

@@ -34,10 +34,13 @@ class ConvTranspose2d {
                const std::string& label = "conv_transpose2d") const;
 
  private:
+  const runtime::Kernel& kernel(bool residual) const;
+
   runtime::Runtime& rt_;
   ConvTranspose2dDesc desc_;
   KernelConfig config_;
-  runtime::Kernel kernel_;
+  int tile_width_;
+  mutable runtime::Kernel kernels_[2];  // without / with residual, built on first use
   runtime::Buffer weight_;
   runtime::Buffer bias_;
 };

@@ -16,7 +16,7 @@ CorrelationVolume::CorrelationVolume(runtime::Runtime& rt, const CorrelationVolu
           "mean weight has " + std::to_string(mean_weight.size()) + " values, expected " +
               std::to_string(desc.channels) + " (1 x C x 1 x 1)");
   kernel_ = rt.kernel("correlation_volume", "correlation_volume", config,
-                      "-DTW=" + std::to_string(kTileWidth));
+                      KernelDefines{{"TW", tileWidth(rt.resolve(config), kTileWidth)}});
   // Padded to whole blocks: the kernel loads the weights a block at a time.
   mean_weight_ = uploadValues(rt, padChannels(mean_weight, desc.channels, config.cb), config);
 }
@@ -36,9 +36,10 @@ void CorrelationVolume::enqueue(const DeviceTensor& left, const DeviceTensor& ri
   requireOutput(out, {}, own, op, config_, {&left, &right});
   require(out.shape() == own, op,
           "output has shape " + out.shape().str() + ", expected " + own.str());
-  kernel_.setArgs(left.buffer(), right.buffer(), desc_.channels, in.h, in.w, mean_weight_,
-                  out.buffer(), desc_.disparities);
-  const std::size_t tiles = static_cast<std::size_t>(ceilDiv(in.w, kTileWidth));
+  kernel_.setArgs(left.arg(), right.arg(), desc_.channels, mean_weight_, out.arg(),
+                  desc_.disparities);
+  const std::size_t tiles =
+      static_cast<std::size_t>(ceilDiv(in.w, tileWidth(kernel_.config(), kTileWidth)));
   rt_.launch(kernel_,
              runtime::Range(tiles, static_cast<std::size_t>(in.h),
                             static_cast<std::size_t>(ceilDiv(own.c, config_.cb))),

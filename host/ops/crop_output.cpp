@@ -12,7 +12,8 @@ const std::string kOp = "crop_output";
 
 CropOutput::CropOutput(runtime::Runtime& rt, const KernelConfig& config)
     : rt_(rt), config_(config) {
-  kernel_ = rt.kernel("crop_output", "crop_plane", config, "-DTW=" + std::to_string(kTileWidth));
+  kernel_ = rt.kernel("crop_output", "crop_plane", config,
+                      KernelDefines{{"TW", tileWidth(rt.resolve(config), kTileWidth)}});
 }
 
 void CropOutput::enqueue(const DeviceTensor& padded, int width, int height, int channel,
@@ -32,9 +33,9 @@ void CropOutput::enqueue(const DeviceTensor& padded, int width, int height, int 
   if (!plane_ || plane_.bytes() < bytes) plane_ = rt_.allocate(bytes);
   width_ = width;
   height_ = height;
-  kernel_.setArgs(padded.buffer(), padded.shape().h, padded.shape().w, channel, plane_, width,
-                  height, pad.left, pad.top);
-  const std::size_t tiles = static_cast<std::size_t>(ceilDiv(width, kTileWidth));
+  kernel_.setArgs(padded.arg(), channel, plane_, width, height, pad.left, pad.top);
+  const std::size_t tiles =
+      static_cast<std::size_t>(ceilDiv(width, tileWidth(kernel_.config(), kTileWidth)));
   const std::size_t rows = static_cast<std::size_t>(height);
   rt_.launch(kernel_, runtime::Range(tiles, rows),
              runtime::Range(std::min<std::size_t>(tiles, 16), std::min<std::size_t>(rows, 4)),

@@ -22,7 +22,8 @@ DepthwiseConv3x3::DepthwiseConv3x3(runtime::Runtime& rt, const DepthwiseConvDesc
     : rt_(rt),
       desc_(desc),
       config_(config),
-      tile_width_(tile_width == 0 ? kDefaultTileWidth : tile_width) {
+      tile_width_(tile_width != 0 ? tile_width
+                                  : ops::tileWidth(rt.resolve(config), kDefaultTileWidth)) {
   const std::string op = "depthwise_conv3x3";
   require(desc.channels > 0, op, "channel count must be positive");
   require(desc.stride == 1 || desc.stride == 2, op,
@@ -32,10 +33,19 @@ DepthwiseConv3x3::DepthwiseConv3x3(runtime::Runtime& rt, const DepthwiseConvDesc
   const std::size_t expected = static_cast<std::size_t>(desc.channels) * 9;
   requireWeightCount(op, weight.size(), expected, "channels x 1 x 3 x 3");
   requireBiasCount(op, bias.size(), desc.channels);
-  kernel_ = rt.kernel("depthwise_conv", "depthwise_conv3x3", config,
-                      "-DTW=" + std::to_string(tile_width_));
   weight_ = uploadValues(rt, packDepthwiseWeight(weight, desc.channels, config.cb), config);
-  if (!bias.empty()) bias_ = uploadValues(rt, padChannels(bias, desc.channels, config.cb), config);
+  bias_ = uploadValues(rt, biasOrZeros(bias, desc.channels, config.cb), config);
+  (void)kernel(false);  // build errors surface at construction
+}
+
+const runtime::Kernel& DepthwiseConv3x3::kernel(bool residual) const {
+  runtime::Kernel& k = kernels_[residual ? 1 : 0];
+  if (!k) {
+    KernelDefines defines = epilogueDefines(desc_.act, residual);
+    defines.set("STRIDE", desc_.stride).set("TW", tile_width_);
+    k = rt_.kernel("depthwise_conv", "depthwise_conv3x3", config_, defines);
+  }
+  return k;
 }
 
 Shape DepthwiseConv3x3::outputShape(const Shape& in) const {
@@ -47,12 +57,11 @@ void DepthwiseConv3x3::enqueue(const DeviceTensor& in, DeviceTensor& out, const 
   const std::string op = "depthwise_conv3x3";
   const Shape own = outputShape(in.shape());
   requireEpilogueArgs(op, in, desc_.channels, own, out, epi, config_);
-  const runtime::Buffer& residual = residualBuffer(epi);
-  kernel_.setArgs(in.buffer(), in.shape().h, in.shape().w, weight_, bias_, residual, out.buffer(),
-                  epi.channel_offset, own.h, own.w, desc_.channels, desc_.stride,
-                  static_cast<int>(desc_.act));
+  const runtime::Kernel& k = kernel(epi.residual != nullptr);
+  k.setArgs(in.arg(), weight_, bias_, residualArg(epi, in), out.arg(), epi.channel_offset,
+            desc_.channels);
   const std::size_t tiles = static_cast<std::size_t>(ceilDiv(own.w, tile_width_));
-  rt_.launch(kernel_,
+  rt_.launch(k,
              runtime::Range(tiles, static_cast<std::size_t>(own.h),
                             static_cast<std::size_t>(ceilDiv(own.c, config_.cb))),
              runtime::Range(kLocalTiles, 1, 1), label);

@@ -32,11 +32,13 @@ class DepthwiseConv3x3 {
                const std::string& label = "depthwise_conv3x3") const;
 
  private:
+  const runtime::Kernel& kernel(bool residual) const;
+
   runtime::Runtime& rt_;
   DepthwiseConvDesc desc_;
   KernelConfig config_;
   int tile_width_;
-  runtime::Kernel kernel_;
+  mutable runtime::Kernel kernels_[2];  // without / with residual, built on first use
   runtime::Buffer weight_;
   runtime::Buffer bias_;
 };

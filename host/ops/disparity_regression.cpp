@@ -10,9 +10,14 @@ DisparityRegression::DisparityRegression(runtime::Runtime& rt, const DisparityRe
     : rt_(rt), desc_(desc), config_(config) {
   require(desc.disparities > 0, "disparity_regression", "disparity count must be positive");
   // D is a build option: the kernel keeps a pixel's D costs in registers.
-  kernel_ = rt.kernel(
-      "disparity_regression", "disparity_regression", config,
-      "-DTW=" + std::to_string(kTileWidth) + " -DDISPARITIES=" + std::to_string(desc.disparities));
+  kernel_ = rt.kernel("disparity_regression", "disparity_regression", config,
+                      {{"TW", tileWidth(rt.resolve(config), kTileWidth)},
+                       {"DISPARITIES", desc.disparities},
+                       {"HAS_CONFIDENCE", 0}});
+  with_confidence_ = rt.kernel("disparity_regression", "disparity_regression", config,
+                               {{"TW", tileWidth(rt.resolve(config), kTileWidth)},
+                                {"DISPARITIES", desc.disparities},
+                                {"HAS_CONFIDENCE", 1}});
 }
 
 Shape DisparityRegression::outputShape(const Shape& in) const {
@@ -37,10 +42,14 @@ void DisparityRegression::enqueue(const DeviceTensor& agg0, const DeviceTensor& 
     require(confidence->shape() == own, op,
             "confidence output has shape " + confidence->shape().str() + ", expected " + own.str());
   }
-  kernel_.setArgs(agg0.buffer(), agg1.buffer(), attention.buffer(), own.h, own.w,
-                  disparity.buffer(), optionalBuffer(confidence));
-  const std::size_t tiles = static_cast<std::size_t>(ceilDiv(own.w, kTileWidth));
-  rt_.launch(kernel_, runtime::Range(tiles, static_cast<std::size_t>(own.h), 1),
+  // Without confidence the kernel is built with HAS_CONFIDENCE=0 and never writes it; an
+  // image argument cannot be NULL, so the disparity stands in.
+  const runtime::Kernel& k = confidence != nullptr ? with_confidence_ : kernel_;
+  k.setArgs(agg0.arg(), agg1.arg(), attention.arg(), disparity.arg(),
+            (confidence != nullptr ? *confidence : disparity).arg());
+  const std::size_t tiles =
+      static_cast<std::size_t>(ceilDiv(own.w, tileWidth(k.config(), kTileWidth)));
+  rt_.launch(k, runtime::Range(tiles, static_cast<std::size_t>(own.h), 1),
              localSize3d(tiles, static_cast<std::size_t>(own.h)), label);
 }
 

@@ -31,7 +31,8 @@ class DisparityRegression {
   runtime::Runtime& rt_;
   DisparityRegressionDesc desc_;
   KernelConfig config_;
-  runtime::Kernel kernel_;
+  runtime::Kernel kernel_;           // disparity only
+  runtime::Kernel with_confidence_;  // disparity and confidence
 };
 
 }  // namespace banet::ops

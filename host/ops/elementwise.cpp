@@ -5,8 +5,7 @@
 
 namespace banet::ops {
 namespace {
-constexpr int kTileBlocks = 4;      // TB in cl_kernels/elementwise.cl
-constexpr std::size_t kGroup = 64;  // work-items per group: each does only TB blocks
+constexpr int kTileBlocks = 4;  // TB in cl_kernels/elementwise.cl
 }  // namespace
 
 const char* elementwiseKindName(ElementwiseKind kind) {
@@ -33,7 +32,9 @@ Elementwise::Elementwise(runtime::Runtime& rt, const ElementwiseDesc& desc,
               activationName(desc.act));
   const char* name =
       desc.kind == ElementwiseKind::kMultiply ? "elementwise_mul" : "elementwise_add";
-  kernel_ = rt.kernel("elementwise", name, config, "-DTB=" + std::to_string(kTileBlocks));
+  kernel_ = rt.kernel(
+      "elementwise", name, config,
+      {{"ACT", static_cast<long>(desc.act)}, {"TB", tileWidth(rt.resolve(config), kTileBlocks)}});
 }
 
 void Elementwise::enqueue(const DeviceTensor& a, const DeviceTensor& b, DeviceTensor& out,
@@ -42,15 +43,18 @@ void Elementwise::enqueue(const DeviceTensor& a, const DeviceTensor& b, DeviceTe
   requireTensor(a, op, "input a", a.shape(), config_);
   requireTensor(b, op, "input b", a.shape(), config_);
   requireTensor(out, op, "output", a.shape(), config_);
-  // Aliasing is allowed: one shape means one layout, so out == a or out == b is element-
-  // for-element in place. (Tensors are move-only, so buffers never partially overlap.)
-  const std::size_t blocks = a.paddedElements() / static_cast<std::size_t>(config_.cb);
-  require(blocks <= static_cast<std::size_t>(std::numeric_limits<int>::max()), op,
-          "tensor " + a.shape().str() + " has more blocks than an int counts");
-  kernel_.setArgs(a.buffer(), b.buffer(), out.buffer(), static_cast<int>(blocks),
-                  static_cast<int>(desc_.act));
-  const std::size_t items = (blocks + kTileBlocks - 1) / kTileBlocks;
-  rt_.launch(kernel_, runtime::Range(items), runtime::Range(std::min(items, kGroup)), label);
+  // With buffers aliasing is allowed: one shape means one layout, so out == a or out == b
+  // is element-for-element in place (tensors are move-only, so buffers never partially
+  // overlap). An image cannot be both read and written by one kernel.
+  if (config_.storage == Storage::kImage)
+    require(out.mem() != a.mem() && out.mem() != b.mem(), op,
+            "with image storage the output must not alias an input");
+  kernel_.setArgs(a.arg(), b.arg(), out.arg());
+  const int tb = tileWidth(kernel_.config(), kTileBlocks);
+  const auto tiles = static_cast<std::size_t>(ceilDiv(a.shape().w, tb));
+  const auto rows = static_cast<std::size_t>(a.shape().h);
+  rt_.launch(kernel_, runtime::Range(tiles, rows, static_cast<std::size_t>(a.blocks())),
+             localSize3d(tiles, rows), label);
 }
 
 }  // namespace banet::ops

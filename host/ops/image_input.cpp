@@ -73,8 +73,8 @@ ImagePadding imagePadding(int width, int height) {
 
 ImageInput::ImageInput(runtime::Runtime& rt, const KernelConfig& config)
     : rt_(rt), config_(config) {
-  kernel_ =
-      rt.kernel("image_input", "image_to_tensor", config, "-DTW=" + std::to_string(kTileWidth));
+  kernel_ = rt.kernel("image_input", "image_to_tensor", config,
+                      KernelDefines{{"TW", tileWidth(rt.resolve(config), kTileWidth)}});
 }
 
 Shape ImageInput::outputShape(int width, int height) const {
@@ -110,8 +110,9 @@ void ImageInput::enqueue(const HostImage& image, DeviceTensor& out, const std::s
   }
 
   kernel_.setArgs(staging_, image.width, image.height, bpp, offsets.r, offsets.g, offsets.b,
-                  out.buffer(), own.h, own.w, pad.left, pad.top);
-  const std::size_t tiles = static_cast<std::size_t>(ceilDiv(own.w, kTileWidth));
+                  out.arg(), pad.left, pad.top);
+  const std::size_t tiles =
+      static_cast<std::size_t>(ceilDiv(own.w, tileWidth(kernel_.config(), kTileWidth)));
   const std::size_t rows = static_cast<std::size_t>(own.h);
   rt_.launch(kernel_, runtime::Range(tiles, rows),
              runtime::Range(std::min<std::size_t>(tiles, 16), std::min<std::size_t>(rows, 4)),

@@ -30,7 +30,7 @@ void requireTensor(const DeviceTensor& t, const std::string& op, const std::stri
   require(static_cast<bool>(t), op, role + " tensor is not allocated");
   require(t.shape() == expected, op,
           role + " has shape " + t.shape().str() + ", expected " + expected.str());
-  require(t.config() == config, op,
+  require(t.config().sameFormat(config), op,
           role + " is in layout " + t.config().name() + ", the op was built for " + config.name());
 }
 
@@ -38,7 +38,7 @@ void requireOutput(const DeviceTensor& out, const Epilogue& epi, const Shape& ow
                    const std::string& op, const KernelConfig& config,
                    std::initializer_list<const DeviceTensor*> inputs) {
   require(static_cast<bool>(out), op, "output tensor is not allocated");
-  require(out.config() == config, op,
+  require(out.config().sameFormat(config), op,
           "output is in layout " + out.config().name() + ", the op was built for " + config.name());
   require(out.shape().h == own.h && out.shape().w == own.w, op,
           "output is " + out.shape().str() + ", expected " + std::to_string(own.h) + "x" +
@@ -46,10 +46,18 @@ void requireOutput(const DeviceTensor& out, const Epilogue& epi, const Shape& ow
   require(epi.channel_offset >= 0 && epi.channel_offset + own.c <= out.shape().c, op,
           std::to_string(own.c) + " channels at offset " + std::to_string(epi.channel_offset) +
               " do not fit an output of " + std::to_string(out.shape().c) + " channels");
+  if (config.storage == Storage::kImage) {
+    // A texel is written whole (cl_kernels/common.clh, storeBlock).
+    require(epi.channel_offset % 4 == 0, op,
+            "with image storage the channel offset must be a multiple of 4, got " +
+                std::to_string(epi.channel_offset));
+    require(own.c % 4 == 0 || epi.channel_offset + own.c == out.shape().c, op,
+            "with image storage a partial texel (" + std::to_string(own.c) +
+                " channels) must end the output tensor");
+  }
   if (epi.residual != nullptr) requireTensor(*epi.residual, op, "residual", own, config);
   for (const DeviceTensor* in : inputs)
-    require(in == nullptr || !*in || in->buffer().get() != out.buffer().get(), op,
-            "output must not alias an input");
+    require(in == nullptr || !*in || in->mem() != out.mem(), op, "output must not alias an input");
 }
 
 void requireWeightCount(const std::string& op, std::size_t got, std::size_t expected,
@@ -64,13 +72,23 @@ void requireBiasCount(const std::string& op, std::size_t got, int channels) {
           "bias has " + std::to_string(got) + " values, expected " + std::to_string(channels));
 }
 
-const runtime::Buffer& optionalBuffer(const DeviceTensor* tensor) {
-  static const runtime::Buffer kNull;  // immutable: an empty handle
-  return tensor != nullptr ? tensor->buffer() : kNull;
+runtime::TensorArg residualArg(const Epilogue& epi, const DeviceTensor& in) {
+  return (epi.residual != nullptr ? *epi.residual : in).arg();
 }
 
-const runtime::Buffer& residualBuffer(const Epilogue& epi) {
-  return optionalBuffer(epi.residual);
+KernelDefines epilogueDefines(Activation act, bool residual) {
+  return {{"ACT", static_cast<long>(act)}, {"HAS_RESIDUAL", residual ? 1 : 0}};
+}
+
+std::vector<float> biasOrZeros(const std::vector<float>& bias, int channels, int cb) {
+  if (bias.empty()) return std::vector<float>(static_cast<std::size_t>(ceilDiv(channels, cb)) * cb);
+  return padChannels(bias, channels, cb);
+}
+
+int tileWidth(const KernelConfig& config, int cpu_width) {
+  // GPU-class: one or two pixels per work-item, so a layer has enough work-items to fill
+  // the device; CPU-class: the op's measured register tile.
+  return config.tiles == TileClass::kGpu ? std::min(cpu_width, 2) : cpu_width;
 }
 
 void requireEpilogueArgs(const std::string& op, const DeviceTensor& in, int cin, const Shape& own,
@@ -91,8 +109,9 @@ std::vector<float> padChannels(const std::vector<float>& v, int channels, int cb
 }
 
 runtime::Range localSize3d(std::size_t /*x*/, std::size_t /*y*/) {
-  // Fixed, not fitted to the shape: PoCL compiles a kernel again for every new local
-  // size, and the idle work-items of a partial group return at once.
+  // CPU-class: fixed, not fitted to the shape: PoCL compiles a kernel again for every new
+  // local size, and the idle work-items of a partial group return at once. GPU-class
+  // launches get theirs from the device (runtime/launch_size.h).
   return runtime::Range(4, 4, 1);
 }
 

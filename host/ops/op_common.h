@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "host/ops/activation.h"
 #include "host/runtime/runtime.h"
 #include "host/tensor/tensor.h"
 
@@ -40,10 +41,18 @@ void requireWeightCount(const std::string& op, std::size_t got, std::size_t expe
                         const std::string& layout);
 void requireBiasCount(const std::string& op, std::size_t got, int channels);
 
-// The residual's buffer, or a null buffer (a NULL kernel argument) when there is none.
-const runtime::Buffer& residualBuffer(const Epilogue& epi);
-// A tensor's buffer, or a null buffer for an optional tensor that is absent.
-const runtime::Buffer& optionalBuffer(const DeviceTensor* tensor);
+// The residual as a kernel argument. Without one the kernel is built with HAS_RESIDUAL=0
+// and never reads it, but an image argument cannot be NULL, so `in` stands in.
+runtime::TensorArg residualArg(const Epilogue& epi, const DeviceTensor& in);
+
+// ACT and HAS_RESIDUAL of a conv-like op's program (compile-time specialisation).
+KernelDefines epilogueDefines(Activation act, bool residual);
+
+// A bias padded to whole blocks, or zeros when there is none (kernels always add one).
+std::vector<float> biasOrZeros(const std::vector<float>& bias, int channels, int cb);
+
+// Output pixels per work-item: `cpu_width` for CPU-class tiles, at most 2 for GPU-class.
+int tileWidth(const KernelConfig& config, int cpu_width);
 
 // Output size of a k×k window with stride s and zero padding k/2 (PyTorch's formula).
 int convOutSize(int in, int k, int stride);
@@ -51,8 +60,8 @@ int convOutSize(int in, int k, int stride);
 // Pads a per-channel vector to whole blocks with zeros (empty stays empty).
 std::vector<float> padChannels(const std::vector<float>& v, int channels, int cb);
 
-// Work-group size for a 3-D launch whose dims are (x tiles, rows, blocks): small groups,
-// because each work-item already runs a long reduction.
+// CPU-class work-group for a 3-D launch whose dims are (x tiles, rows, blocks): small
+// groups, because each work-item already runs a long reduction.
 runtime::Range localSize3d(std::size_t x, std::size_t y);
 
 }  // namespace banet::ops

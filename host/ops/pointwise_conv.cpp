@@ -5,7 +5,9 @@ namespace {
 constexpr std::size_t kLocalTiles = 16;  // work-items per work-group along the pixels
 }
 
-PointwiseTile defaultPointwiseTile(int cb) {
+PointwiseTile defaultPointwiseTile(const KernelConfig& resolved) {
+  if (resolved.tiles == TileClass::kGpu) return {2, 1};
+  const int cb = resolved.cb;
   // Measured with bench_pointwise on a 2-core AVX2 CPU (PoCL). cb 4/8: 4 pixels x 2 blocks,
   // 8 accumulators + 2 weights + 1 broadcast of 16 ymm registers; 2x4 is as fast but wastes
   // more blocks when cout/cb is not a multiple of 4. cb 16: a float16 takes two registers,
@@ -36,7 +38,7 @@ PointwiseConv::PointwiseConv(runtime::Runtime& rt, const PointwiseConvDesc& desc
     : rt_(rt), desc_(desc), config_(config), tile_(tile) {
   const std::string op = "pointwise_conv";
   require(desc.cin > 0 && desc.cout > 0, op, "channel counts must be positive");
-  if (tile_.width == 0 && tile_.out_blocks == 0) tile_ = defaultPointwiseTile(config.cb);
+  if (tile_.width == 0 && tile_.out_blocks == 0) tile_ = defaultPointwiseTile(rt.resolve(config));
   require(tile_.width >= 1 && tile_.width <= 16 && tile_.out_blocks >= 1 && tile_.out_blocks <= 4,
           op,
           "tile must be 1..16 pixels x 1..4 blocks, got " + std::to_string(tile_.width) + "x" +
@@ -44,12 +46,20 @@ PointwiseConv::PointwiseConv(runtime::Runtime& rt, const PointwiseConvDesc& desc
   const std::size_t expected = static_cast<std::size_t>(desc.cout) * desc.cin;
   requireWeightCount(op, weight.size(), expected, "cout x cin x 1 x 1");
   requireBiasCount(op, bias.size(), desc.cout);
-  kernel_ = rt.kernel(
-      "pointwise_conv", "pointwise_conv", config,
-      "-DTW=" + std::to_string(tile_.width) + " -DOB=" + std::to_string(tile_.out_blocks));
   weight_ = uploadValues(
       rt, packPointwiseWeight(weight, desc.cout, desc.cin, config.cb, tile_.out_blocks), config);
-  if (!bias.empty()) bias_ = uploadValues(rt, padChannels(bias, desc.cout, config.cb), config);
+  bias_ = uploadValues(rt, biasOrZeros(bias, desc.cout, config.cb), config);
+  (void)kernel(false);  // build errors surface at construction
+}
+
+const runtime::Kernel& PointwiseConv::kernel(bool residual) const {
+  runtime::Kernel& k = kernels_[residual ? 1 : 0];
+  if (!k) {
+    KernelDefines defines = epilogueDefines(desc_.act, residual);
+    defines.set("TW", tile_.width).set("OB", tile_.out_blocks);
+    k = rt_.kernel("pointwise_conv", "pointwise_conv", config_, defines);
+  }
+  return k;
 }
 
 void PointwiseConv::enqueue(const DeviceTensor& in, DeviceTensor& out, const Epilogue& epi,
@@ -57,16 +67,16 @@ void PointwiseConv::enqueue(const DeviceTensor& in, DeviceTensor& out, const Epi
   const std::string op = "pointwise_conv";
   const Shape own = outputShape(in.shape());
   requireEpilogueArgs(op, in, desc_.cin, own, out, epi, config_);
-  const runtime::Buffer& residual = residualBuffer(epi);
   const int hw = own.h * own.w;
-  kernel_.setArgs(in.buffer(), in.shape().c, hw, weight_, bias_, residual, out.buffer(),
-                  epi.channel_offset, desc_.cout, static_cast<int>(desc_.act));
+  const runtime::Kernel& k = kernel(epi.residual != nullptr);
+  k.setArgs(in.arg(), in.shape().c, weight_, bias_, residualArg(epi, in), out.arg(),
+            epi.channel_offset, desc_.cout);
   const std::size_t tiles = static_cast<std::size_t>(ceilDiv(hw, tile_.width));
   const std::size_t groups =
       static_cast<std::size_t>(ceilDiv(ceilDiv(desc_.cout, config_.cb), tile_.out_blocks));
   // Work-items of a work-group share their weights (kept in cache) and walk neighbouring
   // pixels. A fixed local size: PoCL compiles once per (kernel, local size), not per shape.
-  rt_.launch(kernel_, runtime::Range(tiles, groups), runtime::Range(kLocalTiles, 1), label);
+  rt_.launch(k, runtime::Range(tiles, groups), runtime::Range(kLocalTiles, 1), label);
 }
 
 }  // namespace banet::ops

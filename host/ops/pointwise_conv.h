@@ -21,13 +21,14 @@ struct PointwiseTile {
   int out_blocks = 0;  // OB, 1..4
 };
 
-// The tile measured fastest for a channel block (see bench/bench_pointwise.cpp).
-PointwiseTile defaultPointwiseTile(int cb);
+// The tile measured fastest for a channel block (see bench/bench_pointwise.cpp) on CPUs;
+// GPU-class configs take 2 pixels × 1 block (many work-items, few registers each).
+PointwiseTile defaultPointwiseTile(const KernelConfig& resolved);
 
 class PointwiseConv {
  public:
   // weight: PyTorch layout [cout][cin][1][1]; bias: [cout] or empty for none.
-  // A tile with zero fields takes defaultPointwiseTile(config.cb).
+  // A tile with zero fields takes defaultPointwiseTile(config).
   PointwiseConv(runtime::Runtime& rt, const PointwiseConvDesc& desc,
                 const std::vector<float>& weight, const std::vector<float>& bias,
                 const KernelConfig& config, PointwiseTile tile = {});
@@ -40,11 +41,13 @@ class PointwiseConv {
                const std::string& label = "pointwise_conv") const;
 
  private:
+  const runtime::Kernel& kernel(bool residual) const;
+
   runtime::Runtime& rt_;
   PointwiseConvDesc desc_;
   KernelConfig config_;
   PointwiseTile tile_;
-  runtime::Kernel kernel_;
+  mutable runtime::Kernel kernels_[2];  // without / with residual, built on first use
   runtime::Buffer weight_;
   runtime::Buffer bias_;
 };

@@ -11,8 +11,11 @@ ResizeBilinear::ResizeBilinear(runtime::Runtime& rt, const ResizeBilinearDesc& d
   require(desc.out_h > 0 && desc.out_w > 0, "resize_bilinear",
           "output size must be positive, got " + std::to_string(desc.out_h) + "x" +
               std::to_string(desc.out_w));
+  const int tw = tileWidth(rt.resolve(config), kTileWidth);
   kernel_ =
-      rt.kernel("resize_bilinear", "resize_bilinear", config, "-DTW=" + std::to_string(kTileWidth));
+      rt.kernel("resize_bilinear", "resize_bilinear", config, {{"TW", tw}, {"HAS_RESIDUAL", 0}});
+  with_residual_ =
+      rt.kernel("resize_bilinear", "resize_bilinear", config, {{"TW", tw}, {"HAS_RESIDUAL", 1}});
 }
 
 Shape ResizeBilinear::outputShape(const Shape& in) const {
@@ -24,14 +27,14 @@ void ResizeBilinear::enqueue(const DeviceTensor& in, DeviceTensor& out, const Ep
   const std::string op = "resize_bilinear";
   const Shape own = outputShape(in.shape());
   requireEpilogueArgs(op, in, in.shape().c, own, out, epi, config_);
-  const runtime::Buffer& residual = residualBuffer(epi);
   // PyTorch's scale for a given output size (no scale_factor): in / out, in float.
   const float scale_y = static_cast<float>(in.shape().h) / static_cast<float>(own.h);
   const float scale_x = static_cast<float>(in.shape().w) / static_cast<float>(own.w);
-  kernel_.setArgs(in.buffer(), in.shape().h, in.shape().w, residual, out.buffer(),
-                  epi.channel_offset, own.h, own.w, own.c, scale_y, scale_x);
-  const std::size_t tiles = static_cast<std::size_t>(ceilDiv(own.w, kTileWidth));
-  rt_.launch(kernel_,
+  const runtime::Kernel& k = epi.residual != nullptr ? with_residual_ : kernel_;
+  k.setArgs(in.arg(), residualArg(epi, in), out.arg(), epi.channel_offset, own.c, scale_y, scale_x);
+  const std::size_t tiles =
+      static_cast<std::size_t>(ceilDiv(own.w, tileWidth(k.config(), kTileWidth)));
+  rt_.launch(k,
              runtime::Range(tiles, static_cast<std::size_t>(own.h),
                             static_cast<std::size_t>(ceilDiv(own.c, config_.cb))),
              localSize3d(tiles, static_cast<std::size_t>(own.h)), label);

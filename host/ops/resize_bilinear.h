@@ -29,7 +29,8 @@ class ResizeBilinear {
   runtime::Runtime& rt_;
   ResizeBilinearDesc desc_;
   KernelConfig config_;
-  runtime::Kernel kernel_;
+  runtime::Kernel kernel_;  // without residual
+  runtime::Kernel with_residual_;
 };
 
 }  // namespace banet::ops

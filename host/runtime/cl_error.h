@@ -26,6 +26,13 @@ class DeviceNotFound : public Error {
   using Error::Error;
 };
 
+// The device lacks a capability the requested configuration needs (the message names it,
+// e.g. the cl_khr_fp16 extension for fp16 arithmetic).
+class Unsupported : public Error {
+ public:
+  using Error::Error;
+};
+
 class ClError : public Error {
  public:
   ClError(cl_int code, std::string call, std::string build_log = {});

@@ -61,6 +61,8 @@ DeviceInfo queryDevice(cl_platform_id p, cl_device_id d, int pi, int di) {
     info.image2d_max_height = deviceValue<size_t>(d, CL_DEVICE_IMAGE2D_MAX_HEIGHT);
   }
   info.fp16_compute = info.hasExtension("cl_khr_fp16");
+  info.fma_native =
+      (deviceValue<cl_device_fp_config>(d, CL_DEVICE_SINGLE_FP_CONFIG) & CL_FP_FMA) != 0;
   return info;
 }
 
@@ -177,6 +179,8 @@ std::string describeDevice(const DeviceInfo& d) {
   else
     os << "not supported\n";
   os << "  fp16 compute:      " << (d.fp16_compute ? "yes (cl_khr_fp16)" : "no") << "\n"
+     << "  native fma:        " << (d.fma_native ? "yes (kernels use fma)" : "no (kernels use mad)")
+     << "\n"
      << "  fp16 storage:      yes (vload_half/vstore_half are core OpenCL 1.2)\n"
      << "  extensions:        " << d.extensions << "\n";
   return os.str();

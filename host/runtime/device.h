@@ -32,6 +32,7 @@ struct DeviceInfo {
   std::size_t image2d_max_width = 0;
   std::size_t image2d_max_height = 0;
   bool fp16_compute = false;  // cl_khr_fp16: half arithmetic in kernels
+  bool fma_native = false;    // CL_FP_FMA in CL_DEVICE_SINGLE_FP_CONFIG: fma() is hardware
   std::string extensions;
 
   bool isGpu() const { return (type & CL_DEVICE_TYPE_GPU) != 0; }

@@ -1,10 +1,13 @@
 #include "host/runtime/runtime.h"
 
+#include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <mutex>
 
 #include "host/runtime/cl_error.h"
 #include "host/runtime/kernel_source.h"
+#include "host/runtime/launch_size.h"
 #include "host/runtime/program_build.h"
 
 namespace banet::runtime {
@@ -18,9 +21,15 @@ std::string envOr(const std::string& value, const char* env) {
 
 }  // namespace
 
+const char* timingSourceName(TimingSource s) {
+  return s == TimingSource::kDevice ? "device" : s == TimingSource::kHost ? "host" : "n/a";
+}
+
 Runtime::Runtime(const RuntimeOptions& options)
     : options_(options), binary_cache_(options.cache_dir) {
   options_.kernel_dir = envOr(options.kernel_dir, "BANET_KERNEL_DIR");
+  options_.config = envOr(options.config, "BANET_CONFIG");
+  (void)parseConfigSpec(options_.config, {});  // a bad spec fails here, not at first use
   // Neither ocl-icd nor PoCL 3.1 set up platforms, devices and their first context
   // thread-safely (two threads creating their first Runtimes at once: one found no
   // platform, or PoCL returned a NULL device string). Creation is serialised; everything
@@ -41,10 +50,33 @@ Runtime::Runtime(const RuntimeOptions& options)
 
 KernelConfig Runtime::defaultConfig() const {
   KernelConfig config;
-  // GPUs: one RGBA texel per block. CPUs: 16, measured fastest for the whole network
-  // even on AVX2 (bench_layout, docs/layout.md).
-  config.cb = device_.isGpu() ? 4 : 16;
-  return config;
+  cl_device_local_mem_type local_type = CL_GLOBAL;
+  BANET_CL_CHECK(clGetDeviceInfo(device_.device, CL_DEVICE_LOCAL_MEM_TYPE, sizeof(local_type),
+                                 &local_type, nullptr));
+  // GPU-like: a GPU, or any device with dedicated local memory. There one RGBA texel per
+  // block, in images where the device has them (MNN and TFLite GPU use images on Adreno).
+  // CPUs: CB 16, measured fastest for the whole network even on AVX2 (docs/layout.md).
+  const bool gpu_like = device_.isGpu() || local_type == CL_LOCAL;
+  config.tiles = gpu_like ? TileClass::kGpu : TileClass::kCpu;
+  config.cb = gpu_like ? 4 : 16;
+  config.storage = gpu_like && device_.image_support ? Storage::kImage : Storage::kBuffer;
+  config.muladd = device_.fma_native ? MulAdd::kFma : MulAdd::kMad;
+  return parseConfigSpec(options_.config, config);
+}
+
+KernelConfig Runtime::resolve(const KernelConfig& config) const {
+  KernelConfig c = config;
+  c.validate();
+  if (c.muladd == MulAdd::kAuto) c.muladd = device_.fma_native ? MulAdd::kFma : MulAdd::kMad;
+  if (c.tiles == TileClass::kAuto)
+    c.tiles = defaultConfig().tiles == TileClass::kGpu ? TileClass::kGpu : TileClass::kCpu;
+  if (c.precision == Precision::kF16 && !c.fp16_emulated && !device_.fp16_compute)
+    throw Unsupported("fp16 arithmetic needs the cl_khr_fp16 extension, which " + device_.name +
+                      " (" + device_.platform_name + ") does not have; use fp16-storage or fp32");
+  if (c.storage == Storage::kImage && !device_.image_support)
+    throw Unsupported("image storage needs image support, which " + device_.name + " (" +
+                      device_.platform_name + ") does not have; use buffer storage");
+  return c;
 }
 
 cl_program Runtime::program(const std::string& family, const std::string& options) {
@@ -98,14 +130,28 @@ void Runtime::storeInCache(const std::string& key, cl_program program) {
 }
 
 Kernel Runtime::kernel(const std::string& family, const std::string& name,
-                       const KernelConfig& config, const std::string& extra_options) {
-  std::string options = config.buildOptions();
-  if (!extra_options.empty()) options += " " + extra_options;
-  cl_program prog = program(family, options);
-  cl_int err = CL_SUCCESS;
-  KernelHandle handle(clCreateKernel(prog, name.c_str(), &err));
-  if (err != CL_SUCCESS) throw ClError(err, "clCreateKernel(" + family + ".cl, " + name + ")");
-  return Kernel(std::move(handle), name);
+                       const KernelConfig& config, const KernelDefines& defines) {
+  const KernelConfig resolved = resolve(config);
+  cl_program prog = program(family, kernelBuildOptions(resolved, defines));
+  std::string variant;
+  for (const auto& [key, value] : defines.values())
+    variant += (variant.empty() ? "" : " ") + key + "=" + std::to_string(value);
+  const auto key = std::make_pair(prog, name);
+  auto it = kernels_.find(key);
+  if (it == kernels_.end()) {
+    cl_int err = CL_SUCCESS;
+    KernelHandle handle(clCreateKernel(prog, name.c_str(), &err));
+    if (err != CL_SUCCESS) throw ClError(err, "clCreateKernel(" + family + ".cl, " + name + ")");
+    KernelLimits limits;
+    BANET_CL_CHECK(clGetKernelWorkGroupInfo(handle.get(), device_.device, CL_KERNEL_WORK_GROUP_SIZE,
+                                            sizeof(limits.max_work_group), &limits.max_work_group,
+                                            nullptr));
+    BANET_CL_CHECK(clGetKernelWorkGroupInfo(
+        handle.get(), device_.device, CL_KERNEL_PREFERRED_WORK_GROUP_SIZE_MULTIPLE,
+        sizeof(limits.preferred_multiple), &limits.preferred_multiple, nullptr));
+    it = kernels_.emplace(key, KernelEntry{std::move(handle), limits}).first;
+  }
+  return Kernel(it->second.handle.get(), name, variant, resolved, it->second.limits);
 }
 
 Buffer Runtime::allocate(std::size_t bytes) {
@@ -120,6 +166,52 @@ Buffer Runtime::allocate(std::size_t bytes) {
   fillZero(buffer);
   allocated_bytes_ += bytes;
   return buffer;
+}
+
+Buffer Runtime::allocateImage(std::size_t width, std::size_t height, bool half) {
+  if (!device_.image_support)
+    throw Unsupported("image storage needs image support, which " + device_.name + " lacks");
+  if (width == 0 || height == 0 || width > device_.image2d_max_width ||
+      height > device_.image2d_max_height)
+    throw InvalidArgument("image of " + std::to_string(width) + " x " + std::to_string(height) +
+                          " texels is outside the device's image2d limit of " +
+                          std::to_string(device_.image2d_max_width) + " x " +
+                          std::to_string(device_.image2d_max_height) +
+                          " (use buffer storage for this size)");
+  const cl_image_format format{CL_RGBA,
+                               static_cast<cl_channel_type>(half ? CL_HALF_FLOAT : CL_FLOAT)};
+  cl_image_desc desc{};
+  desc.image_type = CL_MEM_OBJECT_IMAGE2D;
+  desc.image_width = width;
+  desc.image_height = height;
+  cl_int err = CL_SUCCESS;
+  MemHandle mem(clCreateImage(context_.get(), CL_MEM_READ_WRITE, &format, &desc, nullptr, &err));
+  const std::size_t bytes = width * height * 4 * (half ? 2 : 4);
+  if (err != CL_SUCCESS)
+    throw ClError(err, "clCreateImage(" + std::to_string(width) + " x " + std::to_string(height) +
+                           (half ? " half" : " float") + " RGBA)");
+  Buffer image(std::move(mem), bytes);
+  const cl_float4 zero{{0.0f, 0.0f, 0.0f, 0.0f}};
+  const std::size_t origin[3] = {0, 0, 0}, region[3] = {width, height, 1};
+  BANET_CL_CHECK(
+      clEnqueueFillImage(queue_.get(), image.get(), &zero, origin, region, 0, nullptr, nullptr));
+  allocated_bytes_ += bytes;
+  return image;
+}
+
+void Runtime::writeImage(const Buffer& image, std::size_t width, std::size_t height,
+                         const void* src) {
+  if (src == nullptr) throw InvalidArgument("image write from a null host pointer");
+  const std::size_t origin[3] = {0, 0, 0}, region[3] = {width, height, 1};
+  BANET_CL_CHECK(clEnqueueWriteImage(queue_.get(), image.get(), CL_TRUE, origin, region, 0, 0, src,
+                                     0, nullptr, nullptr));
+}
+
+void Runtime::readImage(const Buffer& image, std::size_t width, std::size_t height, void* dst) {
+  if (dst == nullptr) throw InvalidArgument("image read into a null host pointer");
+  const std::size_t origin[3] = {0, 0, 0}, region[3] = {width, height, 1};
+  BANET_CL_CHECK(clEnqueueReadImage(queue_.get(), image.get(), CL_TRUE, origin, region, 0, 0, dst,
+                                    0, nullptr, nullptr));
 }
 
 void Runtime::fillZero(const Buffer& buffer) {
@@ -148,19 +240,33 @@ void Runtime::read(const Buffer& src, void* dst, std::size_t bytes, std::size_t 
                                      nullptr, nullptr));
 }
 
-void Runtime::launch(const Kernel& kernel, Range global, Range local, const std::string& label) {
-  if (global.dims != local.dims) throw InvalidArgument("global and local ranks differ");
-  for (std::size_t i = 0; i < global.dims; ++i) {
-    if (local.size[i] == 0) throw InvalidArgument("local size of zero");
+void Runtime::launch(const Kernel& kernel, Range global, Range cpu_local,
+                     const std::string& label) {
+  if (global.dims != cpu_local.dims) throw InvalidArgument("global and local ranks differ");
+  for (std::size_t i = 0; i < global.dims; ++i)
+    if (cpu_local.size[i] == 0) throw InvalidArgument("local size of zero");
+  const Range local = chooseLocalSize(device_, kernel, global, cpu_local);
+  for (std::size_t i = 0; i < global.dims; ++i)
     global.size[i] = (global.size[i] + local.size[i] - 1) / local.size[i] * local.size[i];
-  }
-  cl_event event = nullptr;
   const bool record = options_.profiling;
-  const cl_int err =
-      clEnqueueNDRangeKernel(queue_.get(), kernel.get(), static_cast<cl_uint>(global.dims), nullptr,
-                             global.size, local.size, 0, nullptr, record ? &event : nullptr);
+  const bool by_host = record && host_timing_;
+  cl_event event = nullptr;
+  if (by_host) finish();  // time this launch alone
+  const auto start = std::chrono::steady_clock::now();
+  const cl_int err = clEnqueueNDRangeKernel(
+      queue_.get(), kernel.get(), static_cast<cl_uint>(global.dims), nullptr, global.size,
+      local.size, 0, nullptr, record && !by_host ? &event : nullptr);
   if (err != CL_SUCCESS) throw ClError(err, "clEnqueueNDRangeKernel(" + kernel.name() + ")");
-  if (record) pending_.push_back({{kernel.name(), label, global, local, 0.0}, EventHandle(event)});
+  if (!record) return;
+  LaunchRecord r{kernel.name(), label, kernel.variant(),   kernel.config(), global,
+                 local,         NAN,   TimingSource::kNone};
+  if (by_host) {
+    finish();
+    r.milliseconds =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    r.source = TimingSource::kHost;
+  }
+  pending_.push_back({std::move(r), EventHandle(event)});
 }
 
 void Runtime::finish() {
@@ -170,14 +276,28 @@ void Runtime::finish() {
 std::vector<LaunchRecord> Runtime::takeLaunchRecords() {
   finish();
   std::vector<LaunchRecord> out;
+  bool plausible = true;
+  cl_ulong previous_end = 0;
   for (auto& p : pending_) {
-    cl_ulong start = 0, end = 0;
-    BANET_CL_CHECK(clGetEventProfilingInfo(p.event.get(), CL_PROFILING_COMMAND_START, sizeof(start),
-                                           &start, nullptr));
-    BANET_CL_CHECK(clGetEventProfilingInfo(p.event.get(), CL_PROFILING_COMMAND_END, sizeof(end),
-                                           &end, nullptr));
-    p.record.milliseconds = static_cast<double>(end - start) * 1e-6;
+    if (p.event) {
+      cl_ulong start = 0, end = 0;
+      BANET_CL_CHECK(clGetEventProfilingInfo(p.event.get(), CL_PROFILING_COMMAND_START,
+                                             sizeof(start), &start, nullptr));
+      BANET_CL_CHECK(clGetEventProfilingInfo(p.event.get(), CL_PROFILING_COMMAND_END, sizeof(end),
+                                             &end, nullptr));
+      // An in-order queue runs launches one after another: each has a length, and none
+      // starts before the previous one ended.
+      if (end <= start || start < previous_end) plausible = false;
+      previous_end = end;
+      p.record.milliseconds = static_cast<double>(end - start) * 1e-6;
+      p.record.source = TimingSource::kDevice;
+    }
     out.push_back(p.record);
+  }
+  if (!plausible) {
+    for (auto& r : out)
+      if (r.source == TimingSource::kDevice) r.milliseconds = NAN, r.source = TimingSource::kNone;
+    host_timing_ = true;
   }
   pending_.clear();
   return out;

@@ -23,6 +23,8 @@ struct RuntimeOptions {
   std::string kernel_dir;  // development override of the embedded kernels; empty = env
                            // BANET_KERNEL_DIR, then the embedded copies
   std::string cache_dir;   // program binaries are kept here across runs; empty = none
+  std::string config;      // parseConfigSpec() overrides of defaultConfig(); empty = env
+                           // BANET_CONFIG, then none (e.g. "gpu", "cb=4,storage=image")
 };
 
 // What the on-disk binary cache did for this Runtime's programs.
@@ -42,13 +44,21 @@ struct Range {
   Range(std::size_t x, std::size_t y, std::size_t z) : dims(3), size{x, y, z} {}
 };
 
-// One kernel launch as measured by profiling events.
+// Where a launch's time came from: the device's profiling events, the host clock around a
+// waited-for launch (when the driver's timestamps are implausible), or nowhere.
+enum class TimingSource { kDevice, kHost, kNone };
+const char* timingSourceName(TimingSource s);  // "device", "host", "n/a"
+
+// One kernel launch as measured (profiling only).
 struct LaunchRecord {
   std::string kernel;
-  std::string label;  // the caller's name for it (e.g. the layer)
+  std::string label;    // the caller's name for it (e.g. the layer)
+  std::string variant;  // the kernel's specialisation macros
+  KernelConfig config;  // the resolved config it was built for
   Range global{1};
   Range local{1};
-  double milliseconds = 0;
+  double milliseconds = 0;  // NaN when source is kNone
+  TimingSource source = TimingSource::kNone;
 };
 
 class Runtime {
@@ -60,32 +70,53 @@ class Runtime {
   const DeviceInfo& device() const { return device_; }
   cl_context context() const { return context_.get(); }
   cl_command_queue queue() const { return queue_.get(); }
-  // The layout and precision a model on this device should use by default.
+  // The configuration `auto` picks from the device's capabilities: GPU-class tiles where
+  // the device is a GPU or has dedicated local memory, there CB 4 and image storage when
+  // images are supported, else CB 16 buffers; fma where FMA is native, else mad; fp32.
+  // Then RuntimeOptions::config / env BANET_CONFIG overrides (parseConfigSpec).
   KernelConfig defaultConfig() const;
+  // `config` with every kAuto filled in for this device. Throws Unsupported for what the
+  // device cannot run (fp16 arithmetic without cl_khr_fp16, images without image support).
+  KernelConfig resolve(const KernelConfig& config) const;
 
   // Built program for (family, options): from the in-process cache when possible, else
   // from the binary cache (cache_dir), else from source. Source build failures throw
   // ClError carrying the build log; binary-cache trouble never fails, it is counted.
   cl_program program(const std::string& family, const std::string& options);
+  // The kernel `name` of `family` built for `config` (resolved here) and the op's
+  // specialisation `defines`; one cl_kernel per (program, name), shared by its callers.
   Kernel kernel(const std::string& family, const std::string& name, const KernelConfig& config,
-                const std::string& extra_options = {});
+                const KernelDefines& defines = {});
+  // Kernel objects created so far (one per program and kernel name).
+  std::size_t kernelObjects() const { return kernels_.size(); }
   // Programs compiled from source (cache misses included).
   std::size_t programBuilds() const { return program_builds_; }
   const BinaryCacheStats& binaryCacheStats() const { return cache_stats_; }
   bool binaryCacheEnabled() const { return binary_cache_.enabled(); }
 
   Buffer allocate(std::size_t bytes);  // zero-filled
+  // An RGBA image2d of CL_FLOAT or CL_HALF_FLOAT texels, zero-filled; its bytes() are
+  // width·height·4·(4 or 2). Throws InvalidArgument past the device's image limits.
+  Buffer allocateImage(std::size_t width, std::size_t height, bool half);
+  // Whole-image transfers of tightly packed texels (row after row).
+  void writeImage(const Buffer& image, std::size_t width, std::size_t height, const void* src);
+  void readImage(const Buffer& image, std::size_t width, std::size_t height, void* dst);
   void write(const Buffer& dst, const void* src, std::size_t bytes, std::size_t offset = 0);
   void read(const Buffer& src, void* dst, std::size_t bytes, std::size_t offset = 0);
   void fillZero(const Buffer& buffer);
 
-  // Enqueues without waiting. The global size is rounded up to a multiple of local,
-  // so kernels must guard their ids.
-  void launch(const Kernel& kernel, Range global, Range local, const std::string& label = {});
+  // Enqueues without waiting. `cpu_local` is the op's work-group for CPU-class kernels;
+  // the local size used is chooseLocalSize()'s (launch_size.h). The global size is rounded
+  // up to a multiple of it, so kernels must guard their ids.
+  void launch(const Kernel& kernel, Range global, Range cpu_local, const std::string& label = {});
   void finish();
 
-  // Launch records since the last call (profiling only); waits for the queue first.
+  // Launch records since the last call (profiling only); waits for the queue first. Device
+  // timestamps that are implausible (zero-length, or overlapping on this in-order queue, as
+  // rusticl's fixed 0/1/2/3 ns) are discarded (source kNone) and later launches are timed
+  // on the host instead (each one waited for).
   std::vector<LaunchRecord> takeLaunchRecords();
+  bool hostTiming() const { return host_timing_; }
   std::uint64_t allocatedBytes() const { return allocated_bytes_; }
 
  private:
@@ -94,13 +125,19 @@ class Runtime {
 
   struct PendingLaunch {
     LaunchRecord record;
-    EventHandle event;
+    EventHandle event;  // null when the launch was timed on the host
   };
   RuntimeOptions options_;
   DeviceInfo device_;
   ContextHandle context_;
   QueueHandle queue_;
   std::map<std::pair<std::uint64_t, std::string>, ProgramHandle> programs_;
+  struct KernelEntry {
+    KernelHandle handle;
+    KernelLimits limits;
+  };
+  std::map<std::pair<cl_program, std::string>, KernelEntry> kernels_;
+  bool host_timing_ = false;
   std::size_t program_builds_ = 0;
   BinaryCache binary_cache_;
   BinaryCacheStats cache_stats_;

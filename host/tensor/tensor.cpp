@@ -15,8 +15,12 @@ DeviceTensor::DeviceTensor(runtime::Runtime& rt, Shape shape, const KernelConfig
     : shape_(shape), config_(config) {
   if (shape.c <= 0 || shape.h <= 0 || shape.w <= 0)
     throw InvalidArgument("tensor shape " + shape.str() + " has a non-positive dimension");
-  (void)config.buildOptions();  // validates cb
-  buffer_ = rt.allocate(paddedElements() * config.storageBytes());
+  config.validate();
+  if (isImage())
+    memory_ =
+        rt.allocateImage(imageWidth(), static_cast<std::size_t>(shape.h), config.halfStorage());
+  else
+    memory_ = rt.allocate(paddedElements() * config.storageBytes());
 }
 
 std::size_t DeviceTensor::paddedElements() const {
@@ -47,6 +51,33 @@ std::vector<float> unpackBlocked(const std::vector<float>& blocked, const Shape&
       for (int x = 0; x < s.w; ++x)
         out[(static_cast<std::size_t>(c) * s.h + y) * s.w + x] =
             blocked[((static_cast<std::size_t>(c / cb) * s.h + y) * s.w + x) * cb + c % cb];
+  return out;
+}
+
+std::vector<float> packImage(const std::vector<float>& nchw, const Shape& s) {
+  if (nchw.size() != s.elements())
+    throw InvalidArgument("packImage: " + std::to_string(nchw.size()) + " values for shape " +
+                          s.str());
+  const std::size_t row = static_cast<std::size_t>(ceilDiv(s.c, 4)) * s.w * 4;
+  std::vector<float> out(row * s.h, 0.0f);
+  for (int c = 0; c < s.c; ++c)
+    for (int y = 0; y < s.h; ++y)
+      for (int x = 0; x < s.w; ++x)
+        out[y * row + (static_cast<std::size_t>(c / 4) * s.w + x) * 4 + c % 4] =
+            nchw[(static_cast<std::size_t>(c) * s.h + y) * s.w + x];
+  return out;
+}
+
+std::vector<float> unpackImage(const std::vector<float>& texels, const Shape& s) {
+  const std::size_t row = static_cast<std::size_t>(ceilDiv(s.c, 4)) * s.w * 4;
+  if (texels.size() != row * s.h)
+    throw InvalidArgument("unpackImage: size does not match shape " + s.str());
+  std::vector<float> out(s.elements());
+  for (int c = 0; c < s.c; ++c)
+    for (int y = 0; y < s.h; ++y)
+      for (int x = 0; x < s.w; ++x)
+        out[(static_cast<std::size_t>(c) * s.h + y) * s.w + x] =
+            texels[y * row + (static_cast<std::size_t>(c / 4) * s.w + x) * 4 + c % 4];
   return out;
 }
 
@@ -83,22 +114,33 @@ std::vector<float> fromStorage(const std::vector<unsigned char>& bytes, Precisio
 
 void upload(runtime::Runtime& rt, const std::vector<float>& nchw, DeviceTensor& tensor) {
   if (!tensor) throw InvalidArgument("upload into an unallocated tensor");
-  const auto bytes =
-      toStorage(packBlocked(nchw, tensor.shape(), tensor.config().cb), tensor.config().storage);
-  rt.write(tensor.buffer(), bytes.data(), bytes.size());
+  const Precision precision = tensor.config().precision;
+  if (tensor.isImage()) {
+    const auto bytes = toStorage(packImage(nchw, tensor.shape()), precision);
+    rt.writeImage(tensor.memory(), tensor.imageWidth(), static_cast<std::size_t>(tensor.shape().h),
+                  bytes.data());
+    return;
+  }
+  const auto bytes = toStorage(packBlocked(nchw, tensor.shape(), tensor.config().cb), precision);
+  rt.write(tensor.memory(), bytes.data(), bytes.size());
 }
 
 std::vector<float> download(runtime::Runtime& rt, const DeviceTensor& tensor) {
   if (!tensor) throw InvalidArgument("download from an unallocated tensor");
-  std::vector<unsigned char> bytes(tensor.buffer().bytes());
-  rt.read(tensor.buffer(), bytes.data(), bytes.size());
-  return unpackBlocked(fromStorage(bytes, tensor.config().storage), tensor.shape(),
-                       tensor.config().cb);
+  const Precision precision = tensor.config().precision;
+  std::vector<unsigned char> bytes(tensor.bytes());
+  if (tensor.isImage()) {
+    rt.readImage(tensor.memory(), tensor.imageWidth(), static_cast<std::size_t>(tensor.shape().h),
+                 bytes.data());
+    return unpackImage(fromStorage(bytes, precision), tensor.shape());
+  }
+  rt.read(tensor.memory(), bytes.data(), bytes.size());
+  return unpackBlocked(fromStorage(bytes, precision), tensor.shape(), tensor.config().cb);
 }
 
 runtime::Buffer uploadValues(runtime::Runtime& rt, const std::vector<float>& values,
                              const KernelConfig& config) {
-  const auto bytes = toStorage(values, config.storage);
+  const auto bytes = toStorage(values, config.precision);
   runtime::Buffer buffer = rt.allocate(bytes.size());
   rt.write(buffer, bytes.data(), bytes.size());
   return buffer;

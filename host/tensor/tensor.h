@@ -1,6 +1,8 @@
-// Device tensors (C, H, W), batch 1, in the channel-blocked layout [C/cb][H][W][cb].
-// Channels are padded to a whole block; padding lanes hold zeros, and every kernel keeps
-// them zero, so a reader may load whole blocks.
+// Device tensors (C, H, W), batch 1, channel-blocked: a buffer [C/cb][H][W][cb], or (image
+// storage, cb = 4) an RGBA image2d of ceil(C/4)·W × H texels whose texel (b·W + x, y) holds
+// channels 4b..4b+3 of pixel (y, x). Channels are padded to a whole block; padding lanes
+// hold zeros, and every kernel keeps them zero, so a reader may load whole blocks. Ops see
+// a tensor only as a kernel argument (arg()): which storage it has is the kernels' business.
 #pragma once
 
 #include <cstddef>
@@ -36,18 +38,29 @@ class DeviceTensor {
   int blocks() const { return ceilDiv(shape_.c, config_.cb); }
   // Elements including the zero padding lanes.
   std::size_t paddedElements() const;
-  const runtime::Buffer& buffer() const { return buffer_; }
-  explicit operator bool() const { return static_cast<bool>(buffer_); }
+  std::size_t bytes() const { return memory_.bytes(); }
+  bool isImage() const { return config_.storage == Storage::kImage; }
+  // The memory object (a buffer or an image), for aliasing checks and transfers.
+  cl_mem mem() const { return memory_.get(); }
+  const runtime::Buffer& memory() const { return memory_; }
+  // TENSOR_IN / TENSOR_OUT of cl_kernels/common.clh: the memory object, height, width.
+  runtime::TensorArg arg() const { return {memory_.get(), shape_.h, shape_.w}; }
+  // Image size in texels: ceil(C/4)·W × H.
+  std::size_t imageWidth() const { return static_cast<std::size_t>(blocks()) * shape_.w; }
+  explicit operator bool() const { return static_cast<bool>(memory_); }
 
  private:
   Shape shape_;
   KernelConfig config_;
-  runtime::Buffer buffer_;
+  runtime::Buffer memory_;
 };
 
-// Host-side layout conversion: plain NCHW floats <-> the blocked layout, in fp32.
+// Host-side layout conversion: plain NCHW floats <-> the blocked buffer layout, in fp32.
 std::vector<float> packBlocked(const std::vector<float>& nchw, const Shape& shape, int cb);
 std::vector<float> unpackBlocked(const std::vector<float>& blocked, const Shape& shape, int cb);
+// The same for the image layout: texel rows [H][ceil(C/4)·W][4].
+std::vector<float> packImage(const std::vector<float>& nchw, const Shape& shape);
+std::vector<float> unpackImage(const std::vector<float>& texels, const Shape& shape);
 
 // Upload/download in NCHW order, converting layout and storage precision.
 void upload(runtime::Runtime& rt, const std::vector<float>& nchw, DeviceTensor& tensor);

@@ -36,19 +36,19 @@ TEST_P(BilateralSplitTest, MatchesNaiveReference) {
   auto& rt = testRuntime();
   const Shape shape{c.channels, c.h, c.w};
   const Shape map{1, c.h, c.w};
-  const auto cv = roundToStorage(randomValues(shape.elements(), 1), config.storage);
+  const auto cv = roundToStorage(randomValues(shape.elements(), 1), config.precision);
   // A is a sigmoid output in [0, 1].
   const auto attention =
-      roundToStorage(randomValues(map.elements(), 2, 0.0f, 1.0f), config.storage);
+      roundToStorage(randomValues(map.elements(), 2, 0.0f, 1.0f), config.precision);
   ops::BilateralSplit split(rt, {c.channels}, config);
 
   // Pre-filled outputs, so a pixel or block the kernel skips would show.
   DeviceTensor dcv = makeTensor(rt, shape, config, cv);
   DeviceTensor da = makeTensor(rt, map, config, attention);
   DeviceTensor detail = makeTensor(
-      rt, shape, config, roundToStorage(randomValues(shape.elements(), 3), config.storage));
+      rt, shape, config, roundToStorage(randomValues(shape.elements(), 3), config.precision));
   DeviceTensor smooth = makeTensor(
-      rt, shape, config, roundToStorage(randomValues(shape.elements(), 4), config.storage));
+      rt, shape, config, roundToStorage(randomValues(shape.elements(), 4), config.precision));
   split.enqueue(dcv, da, detail, smooth);
 
   const auto expected = ref::bilateralSplit(cv, shape, attention);

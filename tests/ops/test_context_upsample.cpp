@@ -42,16 +42,16 @@ TEST_P(ContextUpsampleTest, MatchesNaiveReference) {
   const Shape logit_shape{ops::ContextUpsample::kTaps, full.h, full.w};
   constexpr float kMaxLevel = 47.0f;  // d0 of BANet lies in [0, D − 1]
   const auto d0 =
-      roundToStorage(randomValues(coarse.elements(), 1, 0.0f, kMaxLevel), config.storage);
+      roundToStorage(randomValues(coarse.elements(), 1, 0.0f, kMaxLevel), config.precision);
   const float s = c.logit_scale;
   const auto logits =
-      roundToStorage(randomValues(logit_shape.elements(), 2, -s, s), config.storage);
+      roundToStorage(randomValues(logit_shape.elements(), 2, -s, s), config.precision);
 
   DeviceTensor dd0 = makeTensor(rt, coarse, config, d0);
   DeviceTensor dlogits = makeTensor(rt, logit_shape, config, logits);
   // Pre-filled, so a pixel the kernel skips would show.
   DeviceTensor out = makeTensor(rt, full, config,
-                                roundToStorage(randomValues(full.elements(), 3), config.storage));
+                                roundToStorage(randomValues(full.elements(), 3), config.precision));
   upsample.enqueue(dd0, dlogits, out);
 
   const auto expected = ref::contextUpsample(d0, coarse, logits);

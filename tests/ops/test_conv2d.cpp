@@ -44,11 +44,11 @@ TEST_P(Conv2dTest, MatchesNaiveReference) {
   const auto& [config, c] = GetParam();
   auto& rt = testRuntime();
   const Shape in_shape{c.cin, c.h, c.w};
-  const auto in = roundToStorage(randomValues(in_shape.elements(), 1), config.storage);
+  const auto in = roundToStorage(randomValues(in_shape.elements(), 1), config.precision);
   const auto weight = roundToStorage(
-      randomValues(static_cast<std::size_t>(c.cout) * c.cin * c.k * c.k, 2), config.storage);
+      randomValues(static_cast<std::size_t>(c.cout) * c.cin * c.k * c.k, 2), config.precision);
   const auto bias =
-      c.bias ? roundToStorage(randomValues(c.cout, 3), config.storage) : std::vector<float>{};
+      c.bias ? roundToStorage(randomValues(c.cout, 3), config.precision) : std::vector<float>{};
   ops::Conv2d conv(rt, {c.cin, c.cout, c.k, c.stride, c.act}, weight, bias, config);
   const Shape own = conv.outputShape(in_shape);
   EpilogueCheck check(rt, config, own, c.residual, c.channel_offset, c.out_channels);

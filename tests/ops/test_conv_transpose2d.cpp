@@ -51,11 +51,11 @@ TEST_P(ConvTranspose2dTest, MatchesScatterReference) {
   const auto& [config, c] = GetParam();
   auto& rt = testRuntime();
   const Shape in_shape{c.cin, c.h, c.w};
-  const auto in = roundToStorage(randomValues(in_shape.elements(), 11), config.storage);
+  const auto in = roundToStorage(randomValues(in_shape.elements(), 11), config.precision);
   const auto weight = roundToStorage(
-      randomValues(static_cast<std::size_t>(c.cin) * c.cout * c.k * c.k, 12), config.storage);
+      randomValues(static_cast<std::size_t>(c.cin) * c.cout * c.k * c.k, 12), config.precision);
   const auto bias =
-      c.bias ? roundToStorage(randomValues(c.cout, 13), config.storage) : std::vector<float>{};
+      c.bias ? roundToStorage(randomValues(c.cout, 13), config.precision) : std::vector<float>{};
   ops::ConvTranspose2d deconv(rt, {c.cin, c.cout, c.k, c.act}, weight, bias, config);
   const Shape own = deconv.outputShape(in_shape);
   ASSERT_EQ(own, (Shape{c.cout, 2 * c.h, 2 * c.w}));

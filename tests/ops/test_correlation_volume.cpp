@@ -35,16 +35,16 @@ TEST_P(CorrelationVolumeTest, MatchesNaiveReference) {
   const auto& [config, c] = GetParam();
   auto& rt = testRuntime();
   const Shape in_shape{c.channels, c.h, c.w};
-  const auto left = roundToStorage(randomValues(in_shape.elements(), 1), config.storage);
-  const auto right = roundToStorage(randomValues(in_shape.elements(), 2), config.storage);
+  const auto left = roundToStorage(randomValues(in_shape.elements(), 1), config.precision);
+  const auto right = roundToStorage(randomValues(in_shape.elements(), 2), config.precision);
   const auto mean = roundToStorage(c.banet_mean ? std::vector<float>(c.channels, 1.0f / c.channels)
                                                 : randomValues(c.channels, 3),
-                                   config.storage);
+                                   config.precision);
   ops::CorrelationVolume corr(rt, {c.channels, c.disparities}, mean, config);
   const Shape out_shape = corr.outputShape(in_shape);
 
   // Pre-fill the output so a pixel the kernel skips (such as x < d) would show.
-  const auto prefill = roundToStorage(randomValues(out_shape.elements(), 4), config.storage);
+  const auto prefill = roundToStorage(randomValues(out_shape.elements(), 4), config.precision);
   DeviceTensor dleft = makeTensor(rt, in_shape, config, left);
   DeviceTensor dright = makeTensor(rt, in_shape, config, right);
   DeviceTensor dout = makeTensor(rt, out_shape, config, prefill);

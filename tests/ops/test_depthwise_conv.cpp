@@ -53,11 +53,11 @@ TEST_P(DepthwiseConvTest, MatchesNaiveReference) {
   const auto& [config, c] = GetParam();
   auto& rt = testRuntime();
   const Shape in_shape{c.channels, c.h, c.w};
-  const auto in = roundToStorage(randomValues(in_shape.elements(), 1), config.storage);
+  const auto in = roundToStorage(randomValues(in_shape.elements(), 1), config.precision);
   const auto weight =
-      roundToStorage(randomValues(static_cast<std::size_t>(c.channels) * 9, 2), config.storage);
+      roundToStorage(randomValues(static_cast<std::size_t>(c.channels) * 9, 2), config.precision);
   const auto bias =
-      c.bias ? roundToStorage(randomValues(c.channels, 3), config.storage) : std::vector<float>{};
+      c.bias ? roundToStorage(randomValues(c.channels, 3), config.precision) : std::vector<float>{};
   ops::DepthwiseConv3x3 conv(rt, {c.channels, c.stride, c.act}, weight, bias, config, c.tile_width);
   const Shape own = conv.outputShape(in_shape);
   EpilogueCheck check(rt, config, own, c.residual, c.channel_offset, c.out_channels);

@@ -38,21 +38,21 @@ TEST_P(DisparityRegressionTest, MatchesNaiveReference) {
   auto& rt = testRuntime();
   const Shape in_shape{c.disparities, c.h, c.w};
   const float s = c.logit_scale;
-  const auto agg0 = roundToStorage(randomValues(in_shape.elements(), 1, -s, s), config.storage);
-  const auto agg1 = roundToStorage(randomValues(in_shape.elements(), 2, -s, s), config.storage);
+  const auto agg0 = roundToStorage(randomValues(in_shape.elements(), 1, -s, s), config.precision);
+  const auto agg1 = roundToStorage(randomValues(in_shape.elements(), 2, -s, s), config.precision);
   ops::DisparityRegression regression(rt, {c.disparities}, config);
   const Shape map = regression.outputShape(in_shape);
   const auto attention =
-      roundToStorage(randomValues(map.elements(), 3, 0.0f, 1.0f), config.storage);
+      roundToStorage(randomValues(map.elements(), 3, 0.0f, 1.0f), config.precision);
 
   // Pre-filled outputs, so a pixel the kernel skips would show.
   DeviceTensor dagg0 = makeTensor(rt, in_shape, config, agg0);
   DeviceTensor dagg1 = makeTensor(rt, in_shape, config, agg1);
   DeviceTensor da = makeTensor(rt, map, config, attention);
   DeviceTensor disparity =
-      makeTensor(rt, map, config, roundToStorage(randomValues(map.elements(), 4), config.storage));
+      makeTensor(rt, map, config, roundToStorage(randomValues(map.elements(), 4), config.precision));
   DeviceTensor confidence =
-      makeTensor(rt, map, config, roundToStorage(randomValues(map.elements(), 5), config.storage));
+      makeTensor(rt, map, config, roundToStorage(randomValues(map.elements(), 5), config.precision));
   regression.enqueue(dagg0, dagg1, da, disparity, c.confidence ? &confidence : nullptr);
 
   const auto expected = ref::disparityRegression(agg0, agg1, attention, in_shape);

@@ -49,8 +49,8 @@ TEST_P(ElementwiseTest, MatchesNaiveReference) {
   auto& rt = testRuntime();
   const Shape shape{c.c, c.h, c.w};
   // Values up to ±4 so relu6 clamps some sums.
-  const auto a = roundToStorage(randomValues(shape.elements(), 11, -4, 4), config.storage);
-  const auto b = roundToStorage(randomValues(shape.elements(), 12, -4, 4), config.storage);
+  const auto a = roundToStorage(randomValues(shape.elements(), 11, -4, 4), config.precision);
+  const auto b = roundToStorage(randomValues(shape.elements(), 12, -4, 4), config.precision);
   ops::Elementwise op(rt, {c.kind, c.act}, config);
   DeviceTensor da = makeTensor(rt, shape, config, a);
   DeviceTensor db = makeTensor(rt, shape, config, b);

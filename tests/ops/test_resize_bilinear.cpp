@@ -45,7 +45,7 @@ TEST_P(ResizeBilinearTest, MatchesTentReference) {
   const auto& [config, c] = GetParam();
   auto& rt = testRuntime();
   const Shape in_shape{c.c, c.h, c.w};
-  const auto in = roundToStorage(randomValues(in_shape.elements(), 21), config.storage);
+  const auto in = roundToStorage(randomValues(in_shape.elements(), 21), config.precision);
   ops::ResizeBilinear resize(rt, {c.out_h, c.out_w}, config);
   const Shape own = resize.outputShape(in_shape);
   EpilogueCheck check(rt, config, own, c.residual, c.channel_offset, c.out_channels);

@@ -43,16 +43,83 @@ TEST(KernelSource, EveryFamilyIsEmbeddedWithADistinctHash) {
 
 TEST(ProgramCache, BuildsOncePerSourceAndOptions) {
   Runtime rt;
-  const KernelConfig config = rt.defaultConfig();
+  const KernelConfig config = rt.resolve(rt.defaultConfig());
+  const KernelDefines defines{{"KSIZE", 3}, {"STRIDE", 1}};
   const auto before = rt.programBuilds();
-  const cl_program a = rt.program("conv2d", config.buildOptions());
-  const cl_program b = rt.program("conv2d", config.buildOptions());
+  const cl_program a = rt.program("conv2d", kernelBuildOptions(config, defines));
+  const cl_program b = rt.program("conv2d", kernelBuildOptions(config, defines));
   EXPECT_EQ(a, b);
   EXPECT_EQ(rt.programBuilds(), before + 1);
   KernelConfig other = config;
-  other.storage = Precision::kF16Storage;
-  EXPECT_NE(rt.program("conv2d", other.buildOptions()), a);
+  other.precision = Precision::kF16Storage;
+  EXPECT_NE(rt.program("conv2d", kernelBuildOptions(other, defines)), a);
   EXPECT_EQ(rt.programBuilds(), before + 2);
+}
+
+TEST(KernelCache, OneKernelObjectPerProgramAndName) {
+  Runtime rt;
+  const KernelConfig config = rt.defaultConfig();
+  const KernelDefines defines{{"KSIZE", 3}, {"STRIDE", 1}};
+  const Kernel a = rt.kernel("conv2d", "conv2d", config, defines);
+  const Kernel b = rt.kernel("conv2d", "conv2d", config, defines);
+  EXPECT_EQ(a.get(), b.get());
+  EXPECT_EQ(rt.kernelObjects(), 1u);
+  const Kernel c = rt.kernel("conv2d", "conv2d", config, {{"KSIZE", 1}, {"STRIDE", 1}});
+  EXPECT_NE(c.get(), a.get());
+  EXPECT_EQ(rt.kernelObjects(), 2u);
+  EXPECT_EQ(a.variant(), "KSIZE=3 STRIDE=1");
+  EXPECT_GE(a.limits().max_work_group, 1u);
+}
+
+TEST(KernelDefines, SortedSoTheOptionStringIsCanonical) {
+  const KernelDefines a{{"TW", 4}, {"ACT", 2}};
+  KernelDefines b;
+  b.set("ACT", 1).set("TW", 4).set("ACT", 2);
+  EXPECT_EQ(a.values(), b.values());
+  KernelConfig config;
+  config.muladd = MulAdd::kMad;
+  config.tiles = TileClass::kCpu;
+  const std::string options = kernelBuildOptions(config, a);
+  EXPECT_NE(options.find("-DUSE_FMA=0"), std::string::npos) << options;
+  EXPECT_LT(options.find("-DACT=2"), options.find("-DTW=4")) << options;
+  config.muladd = MulAdd::kAuto;
+  EXPECT_THROW(kernelBuildOptions(config, a), InvalidArgument);  // unresolved
+}
+
+TEST(ConfigSpec, PresetsAndKeysOverrideTheBase) {
+  const KernelConfig gpu = parseConfigSpec("gpu", {});
+  EXPECT_EQ(gpu.cb, 4);
+  EXPECT_EQ(gpu.storage, Storage::kImage);
+  EXPECT_EQ(gpu.tiles, TileClass::kGpu);
+  const KernelConfig c = parseConfigSpec("cb=16,muladd=mad,precision=fp16-emulated", gpu);
+  EXPECT_EQ(c.cb, 16);
+  EXPECT_EQ(c.muladd, MulAdd::kMad);
+  EXPECT_EQ(c.precision, Precision::kF16);
+  EXPECT_TRUE(c.fp16_emulated);
+  EXPECT_EQ(parseConfigSpec("", gpu), gpu);
+  EXPECT_THROW(parseConfigSpec("cb=5", {}), InvalidArgument);
+  EXPECT_THROW(parseConfigSpec("storage=texture", {}), InvalidArgument);
+  EXPECT_THROW(parseConfigSpec("cb=16,storage=image", {}).validate(), InvalidArgument);
+}
+
+TEST(Resolve, FillsAutoFromTheDeviceAndRefusesWhatItLacks) {
+  auto& rt = test::testRuntime();
+  const KernelConfig r = rt.resolve({});
+  EXPECT_NE(r.muladd, MulAdd::kAuto);
+  EXPECT_NE(r.tiles, TileClass::kAuto);
+  EXPECT_EQ(r.muladd == MulAdd::kFma, rt.device().fma_native);
+  KernelConfig fp16;
+  fp16.precision = Precision::kF16;
+  if (!rt.device().fp16_compute) {
+    try {
+      (void)rt.resolve(fp16);
+      FAIL() << "fp16 arithmetic without cl_khr_fp16 must be refused";
+    } catch (const Unsupported& e) {
+      EXPECT_NE(std::string(e.what()).find("cl_khr_fp16"), std::string::npos) << e.what();
+    }
+    fp16.fp16_emulated = true;
+    EXPECT_NO_THROW((void)rt.resolve(fp16));
+  }
 }
 
 TEST(ProgramCache, BuildFailureCarriesCallErrorNameAndLog) {
@@ -62,7 +129,7 @@ TEST(ProgramCache, BuildFailureCarriesCallErrorNameAndLog) {
   options.kernel_dir = dir.string();
   Runtime rt(options);
   try {
-    rt.program("broken", rt.defaultConfig().buildOptions());
+    rt.program("broken", kernelBuildOptions(rt.resolve(rt.defaultConfig()), {}));
     FAIL() << "a kernel using an undeclared name must not build";
   } catch (const ClError& e) {
     EXPECT_EQ(e.code(), CL_BUILD_PROGRAM_FAILURE);
@@ -80,7 +147,8 @@ TEST(ProgramCache, OverrideDirectoryReplacesEmbeddedKernels) {
   options.kernel_dir = dir.string();
   Runtime rt(options);
   EXPECT_NO_THROW(rt.kernel("conv2d", "only_in_override", rt.defaultConfig()));
-  EXPECT_THROW(rt.kernel("conv2d", "conv2d", rt.defaultConfig()), ClError);
+  EXPECT_THROW(rt.kernel("conv2d", "conv2d", rt.defaultConfig(), {{"KSIZE", 3}, {"STRIDE", 1}}),
+               ClError);
   fs::remove_all(dir);
 }
 
@@ -102,7 +170,7 @@ TEST(Launch, ProfilingRecordsEveryLaunchWithItsLabel) {
   options.profiling = true;
   Runtime rt(options);
   const KernelConfig config = rt.defaultConfig();
-  const Kernel k = rt.kernel("conv2d", "conv2d", config, "-DTW=4");
+  const Kernel k = rt.kernel("conv2d", "conv2d", config, {{"KSIZE", 3}, {"STRIDE", 1}});
   EXPECT_THROW(rt.launch(k, Range(4, 4), Range(1)), InvalidArgument);  // rank mismatch
   EXPECT_TRUE(rt.takeLaunchRecords().empty());
 }

@@ -59,7 +59,7 @@ TEST_P(TensorRoundTrip, UploadThenDownloadGivesStoredValues) {
   const auto values = randomValues(s.elements(), 7, -100.0f, 100.0f);
   DeviceTensor t = makeTensor(rt, s, config, values);
   EXPECT_EQ(t.paddedElements(), static_cast<std::size_t>(ceilDiv(13, config.cb)) * config.cb * 35);
-  EXPECT_EQ(download(rt, t), roundToStorage(values, config.storage));
+  EXPECT_EQ(download(rt, t), roundToStorage(values, config.precision));
 }
 
 INSTANTIATE_TEST_SUITE_P(Layouts, TensorRoundTrip, ::testing::ValuesIn(allConfigs()), configName);

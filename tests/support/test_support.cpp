@@ -47,10 +47,10 @@ EpilogueCheck::EpilogueCheck(runtime::Runtime& rt, const KernelConfig& config, c
                              bool residual, int channel_offset, int out_channels)
     : own_(own), out_shape_{out_channels, own.h, own.w}, offset_(channel_offset) {
   if (residual) {
-    residual_ = roundToStorage(randomValues(own.elements(), 4), config.storage);
+    residual_ = roundToStorage(randomValues(own.elements(), 4), config.precision);
     dres_ = makeTensor(rt, own, config, residual_);
   }
-  prefill_ = roundToStorage(randomValues(out_shape_.elements(), 5), config.storage);
+  prefill_ = roundToStorage(randomValues(out_shape_.elements(), 5), config.precision);
   dout_ = makeTensor(rt, out_shape_, config, prefill_);
 }
 
@@ -90,7 +90,7 @@ std::vector<float> EpilogueCheck::expected(const std::vector<float>& ref) const 
 }
 
 Tolerance storageTolerance(const KernelConfig& config, Tolerance fp32) {
-  if (config.storage == Precision::kF32) return fp32;
+  if (config.precision == Precision::kF32) return fp32;
   return {fp32.abs + 1e-4, fp32.rel + 1.0 / 2048.0};
 }
 
