@@ -49,7 +49,7 @@ void Elementwise::enqueue(const DeviceTensor& a, const DeviceTensor& b, DeviceTe
   if (config_.storage == Storage::kImage)
     require(out.mem() != a.mem() && out.mem() != b.mem(), op,
             "with image storage the output must not alias an input");
-  kernel_.setArgs(a.arg(), b.arg(), out.arg());
+  kernel_.setArgs(a.arg(), b.arg(), out.arg(), a.blocks());
   const int tb = tileWidth(kernel_.config(), kTileBlocks);
   const auto tiles = static_cast<std::size_t>(ceilDiv(a.shape().w, tb));
   const auto rows = static_cast<std::size_t>(a.shape().h);

@@ -194,10 +194,60 @@ TEST_P(Banet2dGoldenLayouts, DisparityMatchesPyTorch) {
   EXPECT_TRUE(test::allClose(disp, want, {1, p.height, p.width}, {1e-3, 0}));
 }
 
-INSTANTIATE_TEST_SUITE_P(Configs, Banet2dGoldenLayouts,
-                         ::testing::Values(KernelConfig{Precision::kF32, 4},
-                                           KernelConfig{Precision::kF32, 16}),
+// Every fp32 configuration of test::allConfigs(): GPU-class tiles, image storage where the
+// device has images, mad() instead of fma(). All float32, so the same 1e-3 px.
+std::vector<KernelConfig> fp32Configs() {
+  std::vector<KernelConfig> out;
+  for (const KernelConfig& c : test::allConfigs())
+    if (c.precision == Precision::kF32 && !(c.cb == 8 && c.muladd == MulAdd::kAuto))
+      out.push_back(c);
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Configs, Banet2dGoldenLayouts, ::testing::ValuesIn(fp32Configs()),
                          test::configName);
+
+// fp16 arithmetic, emulated on this fp32 device: every multiply-add, epilogue and stored
+// value rounded to half (cl_kernels/common.clh), softmax, regression and context upsampling
+// in fp32 as the fp16 mode keeps them. Half's 2^-11 rounding at every one of the thousands
+// of multiply-adds per output, through ~150 layers of these untrained fixture weights,
+// measured (PoCL, 2026-12-18): max abs 1.23 / 1.61 / 2.43 px, mean abs 0.10 / 0.14 / 0.19 px
+// for 64x96 / 70x100 / 75x209 (fp16 storage alone: 0.68 px max). The limits are about 1.6x
+// the max and 2.6x the mean; every disparity must also be finite (no inf/NaN).
+constexpr double kF16MaxPx = 4.0;
+constexpr double kF16MeanPx = 0.5;
+
+class Banet2dGoldenF16 : public ::testing::TestWithParam<std::tuple<KernelConfig, std::string>> {};
+
+TEST_P(Banet2dGoldenF16, EmulatedFp16DisparityIsClose) {
+  const auto& [config, size] = GetParam();
+  Banet2d model = Banet2d::load(test::testRuntime(), dataPath(kWeights), config);
+  const Pair p(size);
+  const std::vector<float> disp = runDisparity(model, p);
+  for (float d : disp) ASSERT_TRUE(std::isfinite(d)) << "fp16 produced a non-finite disparity";
+  const std::vector<float> want = p.file.floats("disp");
+  const ErrorStats e = errorStats(disp, want);
+  std::cout << "[golden] " << p.size << " " << config.name()
+            << " disparity vs PyTorch float32: max abs " << e.max_abs << " px, mean abs "
+            << e.mean_abs << " px\n";
+  EXPECT_TRUE(test::allClose(disp, want, {1, p.height, p.width}, {kF16MaxPx, 0}));
+  EXPECT_LE(e.mean_abs, kF16MeanPx);
+}
+
+std::vector<KernelConfig> fp16Configs() {
+  std::vector<KernelConfig> out;
+  for (const KernelConfig& c : test::allConfigs())
+    if (c.precision == Precision::kF16) out.push_back(c);
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Configs, Banet2dGoldenF16,
+                         ::testing::Combine(::testing::ValuesIn(fp16Configs()),
+                                            ::testing::ValuesIn(kPairs)),
+                         [](const ::testing::TestParamInfo<Banet2dGoldenF16::ParamType>& info) {
+                           return std::get<0>(info.param).name() + "_pair_" +
+                                  std::get<1>(info.param);
+                         });
 
 // Two runs of one input give the same bits, also after a run at another size (which
 // reallocates every tensor), and with every tensor in memory of its own.

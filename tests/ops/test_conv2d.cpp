@@ -53,6 +53,10 @@ TEST_P(Conv2dTest, MatchesNaiveReference) {
   const Shape own = conv.outputShape(in_shape);
   EpilogueCheck check(rt, config, own, c.residual, c.channel_offset, c.out_channels);
   DeviceTensor din = makeTensor(rt, in_shape, config, in);
+  if (check.imageRefuses()) {  // whole texels only: the op must refuse, not corrupt
+    EXPECT_THROW(conv.enqueue(din, check.output(), check.epilogue()), InvalidArgument);
+    return;
+  }
   conv.enqueue(din, check.output(), check.epilogue());
   const auto got = download(rt, check.output());
   const auto expected = check.expected(ref::conv2d(in, in_shape, weight, bias, c.cout, c.k,

@@ -61,6 +61,10 @@ TEST_P(ConvTranspose2dTest, MatchesScatterReference) {
   ASSERT_EQ(own, (Shape{c.cout, 2 * c.h, 2 * c.w}));
   EpilogueCheck check(rt, config, own, c.residual, c.channel_offset, c.out_channels);
   DeviceTensor din = makeTensor(rt, in_shape, config, in);
+  if (check.imageRefuses()) {  // whole texels only: the op must refuse, not corrupt
+    EXPECT_THROW(deconv.enqueue(din, check.output(), check.epilogue()), InvalidArgument);
+    return;
+  }
   deconv.enqueue(din, check.output(), check.epilogue());
   const auto got = download(rt, check.output());
   EXPECT_TRUE(paddingLanesZero(downloadRaw(rt, check.output()), check.output()));

@@ -74,7 +74,8 @@ TEST_P(CropOutputTest, RecoversTheOriginalRegion) {
   auto& rt = testRuntime();
   const ops::ImagePadding pad = ops::imagePadding(c.w, c.h);
   const Shape shape{c.c, pad.paddedHeight(c.h), pad.paddedWidth(c.w)};
-  const auto padded = roundToStorage(randomValues(shape.elements(), 51, -300, 300), config.precision);
+  const auto padded =
+      roundToStorage(randomValues(shape.elements(), 51, -300, 300), config.precision);
   DeviceTensor in = makeTensor(rt, shape, config, padded);
   ops::CropOutput crop(rt, config);
   crop.enqueue(in, c.w, c.h, c.channel);

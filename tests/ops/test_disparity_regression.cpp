@@ -49,10 +49,10 @@ TEST_P(DisparityRegressionTest, MatchesNaiveReference) {
   DeviceTensor dagg0 = makeTensor(rt, in_shape, config, agg0);
   DeviceTensor dagg1 = makeTensor(rt, in_shape, config, agg1);
   DeviceTensor da = makeTensor(rt, map, config, attention);
-  DeviceTensor disparity =
-      makeTensor(rt, map, config, roundToStorage(randomValues(map.elements(), 4), config.precision));
-  DeviceTensor confidence =
-      makeTensor(rt, map, config, roundToStorage(randomValues(map.elements(), 5), config.precision));
+  DeviceTensor disparity = makeTensor(
+      rt, map, config, roundToStorage(randomValues(map.elements(), 4), config.precision));
+  DeviceTensor confidence = makeTensor(
+      rt, map, config, roundToStorage(randomValues(map.elements(), 5), config.precision));
   regression.enqueue(dagg0, dagg1, da, disparity, c.confidence ? &confidence : nullptr);
 
   const auto expected = ref::disparityRegression(agg0, agg1, attention, in_shape);

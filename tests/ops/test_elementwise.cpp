@@ -59,6 +59,11 @@ TEST_P(ElementwiseTest, MatchesNaiveReference) {
   DeviceTensor& target = c.target == Target::kInPlaceA   ? da
                          : c.target == Target::kInPlaceB ? db
                                                          : dout;
+  if (config.storage == Storage::kImage && c.target != Target::kSeparate) {
+    // One kernel cannot read and write an image: the op must refuse, not race.
+    EXPECT_THROW(op.enqueue(da, db, target), InvalidArgument);
+    return;
+  }
   op.enqueue(da, db, target);
   const auto raw = downloadRaw(rt, target);
   const auto got = download(rt, target);

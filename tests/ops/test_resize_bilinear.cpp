@@ -50,6 +50,10 @@ TEST_P(ResizeBilinearTest, MatchesTentReference) {
   const Shape own = resize.outputShape(in_shape);
   EpilogueCheck check(rt, config, own, c.residual, c.channel_offset, c.out_channels);
   DeviceTensor din = makeTensor(rt, in_shape, config, in);
+  if (check.imageRefuses()) {  // whole texels only: the op must refuse, not corrupt
+    EXPECT_THROW(resize.enqueue(din, check.output(), check.epilogue()), InvalidArgument);
+    return;
+  }
   resize.enqueue(din, check.output(), check.epilogue());
   const auto got = download(rt, check.output());
   EXPECT_TRUE(paddingLanesZero(downloadRaw(rt, check.output()), check.output()));

@@ -14,10 +14,37 @@ runtime::Runtime& testRuntime() {
 }
 
 std::vector<KernelConfig> allConfigs() {
-  return {{Precision::kF32, 8},
-          {Precision::kF32, 4},
-          {Precision::kF32, 16},
-          {Precision::kF16Storage, 8}};
+  auto make = [](Precision p, int cb, Storage s, TileClass t, MulAdd m, bool emulated) {
+    KernelConfig c;
+    c.precision = p, c.cb = cb, c.storage = s, c.tiles = t, c.muladd = m,
+    c.fp16_emulated = emulated;
+    return c;
+  };
+  const auto kBuf = Storage::kBuffer;
+  const auto kImg = Storage::kImage;
+  const auto kCpu = TileClass::kCpu;
+  const auto kGpu = TileClass::kGpu;
+  const auto kAuto = MulAdd::kAuto;
+  std::vector<KernelConfig> configs = {
+      // CPU-class buffers: the CPU default (16), the AVX2-sized block and the GPU texel.
+      make(Precision::kF32, 8, kBuf, kCpu, kAuto, false),
+      make(Precision::kF32, 4, kBuf, kCpu, kAuto, false),
+      make(Precision::kF32, 16, kBuf, kCpu, kAuto, false),
+      make(Precision::kF16Storage, 8, kBuf, kCpu, kAuto, false),
+      // mad() instead of fma(): what drivers without native FMA (rusticl) run.
+      make(Precision::kF32, 8, kBuf, kCpu, MulAdd::kMad, false),
+      // GPU-class tiles over buffers, and fp16 arithmetic as emulated rounding.
+      make(Precision::kF32, 4, kBuf, kGpu, kAuto, false),
+      make(Precision::kF16, 8, kBuf, kCpu, kAuto, true),
+  };
+  const runtime::DeviceInfo& device = testRuntime().device();
+  if (device.image_support) {  // the GPU configuration: images, GPU tiles
+    configs.push_back(make(Precision::kF32, 4, kImg, kGpu, kAuto, false));
+    configs.push_back(make(Precision::kF16Storage, 4, kImg, kGpu, kAuto, false));
+    configs.push_back(make(Precision::kF16, 4, kImg, kGpu, kAuto, true));
+  }
+  if (device.fp16_compute) configs.push_back(make(Precision::kF16, 4, kBuf, kGpu, kAuto, false));
+  return configs;
 }
 
 std::string configName(const ::testing::TestParamInfo<KernelConfig>& info) {
@@ -45,13 +72,20 @@ DeviceTensor makeTensor(runtime::Runtime& rt, const Shape& shape, const KernelCo
 
 EpilogueCheck::EpilogueCheck(runtime::Runtime& rt, const KernelConfig& config, const Shape& own,
                              bool residual, int channel_offset, int out_channels)
-    : own_(own), out_shape_{out_channels, own.h, own.w}, offset_(channel_offset) {
+    : own_(own),
+      out_shape_{out_channels, own.h, own.w},
+      offset_(channel_offset),
+      image_(config.storage == Storage::kImage) {
   if (residual) {
     residual_ = roundToStorage(randomValues(own.elements(), 4), config.precision);
     dres_ = makeTensor(rt, own, config, residual_);
   }
   prefill_ = roundToStorage(randomValues(out_shape_.elements(), 5), config.precision);
   dout_ = makeTensor(rt, out_shape_, config, prefill_);
+}
+
+bool EpilogueCheck::imageRefuses() const {
+  return image_ && (offset_ % 4 != 0 || (own_.c % 4 != 0 && offset_ + own_.c != out_shape_.c));
 }
 
 std::vector<float> EpilogueCheck::expected(const std::vector<float>& ref) const {
@@ -91,7 +125,12 @@ std::vector<float> EpilogueCheck::expected(const std::vector<float>& ref) const 
 
 Tolerance storageTolerance(const KernelConfig& config, Tolerance fp32) {
   if (config.precision == Precision::kF32) return fp32;
-  return {fp32.abs + 1e-4, fp32.rel + 1.0 / 2048.0};
+  if (config.precision == Precision::kF16Storage) return {fp32.abs + 1e-4, fp32.rel + 1.0 / 2048.0};
+  // fp16 arithmetic: the fp32 bound's error analysis with half's unit roundoff (2^-11)
+  // in place of float's (2^-24), i.e. 2^13 times the arithmetic part, plus the storage
+  // rounding.
+  const double ratio = 8192.0;
+  return {fp32.abs * ratio + 1e-3, fp32.rel * ratio + 1.0 / 2048.0};
 }
 
 }  // namespace banet::test

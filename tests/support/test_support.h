@@ -50,12 +50,16 @@ class EpilogueCheck {
   ops::Epilogue epilogue() const { return {residual_.empty() ? nullptr : &dres_, offset_}; }
   DeviceTensor& output() { return dout_; }
   const Shape& outputShape() const { return out_shape_; }
+  // Image storage writes whole texels, so ops refuse an offset that is not a multiple of 4
+  // and a partial texel ahead of another producer's channels (ops::requireOutput).
+  bool imageRefuses() const;
   // The wide output as it should be when the op's own result is `ref` (NCHW of `own`).
   std::vector<float> expected(const std::vector<float>& ref) const;
 
  private:
   Shape own_, out_shape_;
   int offset_;
+  bool image_;
   std::vector<float> residual_, prefill_;
   DeviceTensor dres_, dout_;
 };
