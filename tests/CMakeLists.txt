@@ -35,8 +35,8 @@ set_tests_properties(banet_devices.lists_a_device PROPERTIES
   ENVIRONMENT "${BANET_TEST_ENV}" PASS_REGULAR_EXPRESSION "compute units" LABELS tools)
 
 # The C API tests (tests/api/), the command-line tool tests (tests/cli/) and banet_eval's
-# (tests/eval/) have their own lists.
-foreach(dir api cli eval)
+# (tests/eval/) and the offline fp16 kernel checks (tests/kernels/) have their own lists.
+foreach(dir api cli eval kernels)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

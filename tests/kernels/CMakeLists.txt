@@ -1,0 +1,34 @@
+# Offline compile checks of the fp16-arithmetic programs. No OpenCL driver reachable here
+# has cl_khr_fp16 (PoCL 3.1, rusticl, Oclgrind), so every kernel family is compiled with
+# Debian's clang as OpenCL C 1.2 with cl_khr_fp16 enabled, in the macros the runtime passes
+# for BANET_PRECISION_FP16 (host/runtime/kernel_config.cpp), for buffer and image storage.
+# The per-family specialisation macros take one representative value each (a kernel whose
+# macros are missing fails with #error, so a new family must be listed here).
+find_program(BANET_CLANG NAMES clang clang-14)
+if(NOT BANET_CLANG)
+  message(STATUS "clang not found: the offline fp16 kernel checks (label fp16_offline) are off")
+  return()
+endif()
+
+file(GLOB _banet_cl_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cl_kernels/*.cl)
+set(_fp16_macros -DFLT=half -DFLT_IS_HALF=1 -DACC=half -DACC_IS_HALF=1 -DFP16_EMULATED=0
+                 -DCB=4 -DUSE_FMA=1 -DGPU_TILES=1)
+# One value per specialisation macro any family needs (KSIZE 3, stride 2, sigmoid with a
+# residual: the branchiest epilogue; D = 48 as BANet-2D; the GPU tile widths).
+set(_spec_macros -DKSIZE=3 -DSTRIDE=2 -DACT=3 -DHAS_RESIDUAL=1 -DHAS_CONFIDENCE=1
+                 -DDISPARITIES=48 -DTW=2 -DOB=1 -DTB=2)
+foreach(_cl IN LISTS _banet_cl_files)
+  get_filename_component(_family ${_cl} NAME_WE)
+  foreach(_storage buffer image)
+    set(_image 0)
+    if(_storage STREQUAL "image")
+      set(_image 1)
+    endif()
+    add_test(NAME KernelFp16Offline.${_family}_${_storage}
+      COMMAND ${BANET_CLANG} -x cl -cl-std=CL1.2 -Xclang -finclude-default-header
+              -Xclang -cl-ext=+cl_khr_fp16 -fsyntax-only -Werror
+              -include ${CMAKE_SOURCE_DIR}/cl_kernels/common.clh ${_fp16_macros}
+              -DSTORAGE_IMAGE=${_image} ${_spec_macros} ${_cl})
+    set_tests_properties(KernelFp16Offline.${_family}_${_storage} PROPERTIES LABELS fp16_offline)
+  endforeach()
+endforeach()
