@@ -1,8 +1,10 @@
 #include "host/api/arguments.h"
 
+#include <algorithm>
 #include <cstring>
 #include <string>
 
+#include "host/api/struct_versions.h"
 #include "host/runtime/cl_error.h"
 
 namespace banet::api {
@@ -41,6 +43,78 @@ std::string deviceSpec(const banet_options& o) {
   }
 }
 
+Precision precisionOf(const banet_options& o) {
+  switch (enumValue(o.precision)) {
+    case BANET_PRECISION_FP32:
+      return Precision::kF32;
+    case BANET_PRECISION_FP16_STORAGE:
+      return Precision::kF16Storage;
+    case BANET_PRECISION_FP16:
+      return Precision::kF16;
+    default:
+      throw InvalidArgument("options->precision " + std::to_string(enumValue(o.precision)) +
+                            " is not a banet_precision");
+  }
+}
+
+std::optional<Storage> storageOf(const banet_options& o) {
+  switch (enumValue(o.storage)) {
+    case BANET_STORAGE_AUTO:
+      return std::nullopt;
+    case BANET_STORAGE_BUFFER:
+      return Storage::kBuffer;
+    case BANET_STORAGE_IMAGE:
+      return Storage::kImage;
+    default:
+      throw InvalidArgument("options->storage " + std::to_string(enumValue(o.storage)) +
+                            " is not a banet_storage");
+  }
+}
+
+std::optional<MulAdd> mulAddOf(const banet_options& o) {
+  switch (enumValue(o.muladd)) {
+    case BANET_MULADD_AUTO:
+      return std::nullopt;
+    case BANET_MULADD_FMA:
+      return MulAdd::kFma;
+    case BANET_MULADD_MAD:
+      return MulAdd::kMad;
+    default:
+      throw InvalidArgument("options->muladd " + std::to_string(enumValue(o.muladd)) +
+                            " is not a banet_muladd");
+  }
+}
+
+std::optional<TileClass> tilesOf(const banet_options& o) {
+  switch (enumValue(o.tiles)) {
+    case BANET_TILES_AUTO:
+      return std::nullopt;
+    case BANET_TILES_CPU:
+      return TileClass::kCpu;
+    case BANET_TILES_GPU:
+      return TileClass::kGpu;
+    default:
+      throw InvalidArgument("options->tiles " + std::to_string(enumValue(o.tiles)) +
+                            " is not a banet_tiles");
+  }
+}
+
+// Whether `spec` sets the channel block / the storage itself (it gives one result from
+// bases that differ there).
+bool specSetsCb(const std::string& spec, KernelConfig base) {
+  base.cb = 4;
+  const int a = parseConfigSpec(spec, base).cb;
+  base.cb = 16;
+  return a == parseConfigSpec(spec, base).cb;
+}
+
+bool specSetsStorage(const std::string& spec, KernelConfig base) {
+  base.storage = Storage::kBuffer;
+  const Storage a = parseConfigSpec(spec, base).storage;
+  base.storage = Storage::kImage;
+  return a == parseConfigSpec(spec, base).storage;
+}
+
 }  // namespace
 
 void requireStructSize(std::size_t struct_size, std::size_t known, const char* what) {
@@ -50,29 +124,89 @@ void requireStructSize(std::size_t struct_size, std::size_t known, const char* w
                                     "call its _init function or set sizeof)");
 }
 
+void requireStructSize(std::size_t struct_size, std::size_t first, std::size_t known,
+                       const char* what) {
+  require(struct_size == first || struct_size >= known,
+          std::string(what) + "->struct_size " + std::to_string(struct_size) + " is neither the " +
+              std::to_string(first) + " bytes of the first release's struct nor at least the " +
+              std::to_string(known) + " bytes of this version's (call its _init function or " +
+              "set sizeof)");
+}
+
 ContextOptions contextOptions(const banet_options* options) {
   banet_options o;
   banet_options_init(&o);
   if (options != nullptr) {
-    requireStructSize(options->struct_size, sizeof(banet_options), "options");
-    std::memcpy(&o, options, sizeof(o));  // the fields this version knows
+    requireStructSize(options->struct_size, kOptionsSizeV0_1, sizeof(banet_options), "options");
+    // The fields this version knows and the caller's struct holds; the rest keep the
+    // defaults of banet_options_init.
+    std::memcpy(&o, options, std::min(options->struct_size, sizeof(o)));
+    o.struct_size = sizeof(o);
   }
   ContextOptions out;
   out.runtime.device = deviceSpec(o);
   out.runtime.profiling = o.profiling != 0;
-  switch (enumValue(o.precision)) {
-    case BANET_PRECISION_FP32:
-      out.precision = Precision::kF32;
-      break;
-    case BANET_PRECISION_FP16_STORAGE:
-      out.precision = Precision::kF16Storage;
-      break;
-    default:
-      throw InvalidArgument("options->precision " + std::to_string(enumValue(o.precision)) +
-                            " is not a banet_precision");
-  }
   if (o.cache_dir != nullptr) out.runtime.cache_dir = o.cache_dir;
+  ConfigRequest& c = out.config;
+  c.precision = precisionOf(o);
+  require(
+      o.channel_block == 0 || o.channel_block == 4 || o.channel_block == 8 || o.channel_block == 16,
+      "options->channel_block " + std::to_string(o.channel_block) + " is not 0 (auto), 4, 8 or 16");
+  c.cb = o.channel_block;
+  c.storage = storageOf(o);
+  c.muladd = mulAddOf(o);
+  c.tiles = tilesOf(o);
+  if (o.config != nullptr) {
+    c.spec = o.config;
+    try {
+      (void)parseConfigSpec(c.spec, {});  // the syntax, before a device is opened
+    } catch (const InvalidArgument& e) {
+      throw InvalidArgument(std::string("options->config: ") + e.what());
+    }
+  }
   return out;
+}
+
+KernelConfig requestedConfig(const KernelConfig& base, const ConfigRequest& request) {
+  KernelConfig c = base;
+  c.precision = request.precision;
+  c.fp16_emulated = false;
+  // Where an explicit channel block and storage came from, for the conflict's message.
+  std::string cb_from, storage_from;
+  if (request.cb != 0) {
+    c.cb = request.cb;
+    cb_from = "options->channel_block";
+  }
+  if (request.storage) {
+    c.storage = *request.storage;
+    storage_from = std::string("options->storage ") +
+                   (c.storage == Storage::kImage ? "BANET_STORAGE_IMAGE" : "BANET_STORAGE_BUFFER");
+  }
+  if (request.muladd) c.muladd = *request.muladd;
+  if (request.tiles) c.tiles = *request.tiles;
+  if (!request.spec.empty()) {
+    const std::string from = "options->config '" + request.spec + "'";
+    if (specSetsCb(request.spec, c)) cb_from = from;
+    if (specSetsStorage(request.spec, c)) storage_from = from;
+    c = parseConfigSpec(request.spec, c);
+  }
+  if (c.storage == Storage::kImage && c.cb != 4) {
+    if (!cb_from.empty() && !storage_from.empty()) {
+      const std::string cb = "channel block " + std::to_string(c.cb);
+      throw InvalidArgument(
+          "image storage holds 4 channels per texel and needs channel block 4, but " +
+          (cb_from == storage_from
+               ? cb_from + " asks for images with " + cb
+               : storage_from + " asks for images and " + cb_from + " for " + cb) +
+          " (use channel block 4 or auto, or buffer storage)");
+    }
+    if (!storage_from.empty())
+      c.cb = 4;  // auto channel block with images
+    else if (!cb_from.empty())
+      c.storage = Storage::kBuffer;  // auto storage with a channel block images cannot hold
+  }
+  c.validate();
+  return c;
 }
 
 ops::HostImage hostImage(const banet_image* image, const char* which) {

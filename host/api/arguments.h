@@ -2,6 +2,9 @@
 // check throws banet::InvalidArgument with a message naming the argument and the value.
 #pragma once
 
+#include <optional>
+#include <string>
+
 #include "banet/banet.h"
 #include "host/model/banet2d.h"
 #include "host/ops/image_input.h"
@@ -15,14 +18,32 @@ namespace banet::api {
 constexpr int kMinImageSide = 32;
 constexpr int kMaxImageSide = 32768;
 
-struct ContextOptions {
-  runtime::RuntimeOptions runtime;
+// What banet_options asks of the kernel configuration; auto fields are unset.
+struct ConfigRequest {
   Precision precision = Precision::kF32;
+  int cb = 0;  // 0: auto
+  std::optional<Storage> storage;
+  std::optional<MulAdd> muladd;
+  std::optional<TileClass> tiles;
+  std::string spec;  // parseConfigSpec() overrides, applied last
 };
 
-// `options` may be NULL (defaults). struct_size must cover this version's struct; a larger
-// one (a newer header) is accepted and only the fields known here are read.
+struct ContextOptions {
+  runtime::RuntimeOptions runtime;
+  ConfigRequest config;
+};
+
+// `options` may be NULL (defaults). struct_size must be the first release's struct (the
+// fields added since keep their defaults) or cover this version's; a larger one (a newer
+// header) is accepted and only the fields known here are read. Checks every enum and the
+// config spec's syntax.
 ContextOptions contextOptions(const banet_options* options);
+
+// The configuration `request` gives on top of `base` (Runtime::defaultConfig(): the
+// device's auto choice): the explicit fields, then the spec; image storage with an auto
+// channel block gets CB 4, an explicit CB other than 4 with auto storage gets buffers, and
+// an explicit conflict throws InvalidArgument naming both requests. Not yet resolved.
+KernelConfig requestedConfig(const KernelConfig& base, const ConfigRequest& request);
 
 // `which` is "left" or "right".
 ops::HostImage hostImage(const banet_image* image, const char* which);
@@ -33,5 +54,8 @@ model::Banet2dOutputs outputPlanes(const banet_outputs* outputs, int width);
 
 // Throws InvalidArgument unless `struct_size` (of the struct `what`) is at least `known`.
 void requireStructSize(std::size_t struct_size, std::size_t known, const char* what);
+// The same for a struct that grew: `first` (the first release's size) is accepted too.
+void requireStructSize(std::size_t struct_size, std::size_t first, std::size_t known,
+                       const char* what);
 
 }  // namespace banet::api

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <chrono>
 #include <climits>
+#include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -15,6 +17,7 @@
 #include "host/api/arguments.h"
 #include "host/api/context.h"
 #include "host/api/error_status.h"
+#include "host/api/struct_versions.h"
 #include "host/api/test_hooks.h"
 
 using banet::api::ContextLock;
@@ -22,12 +25,13 @@ using banet::api::fail;
 using banet::api::guarded;
 
 banet_context::banet_context(std::unique_ptr<banet::runtime::Runtime> rt, bool profiled,
-                             banet::Precision precision, const banet::model::SafeTensors& weights)
+                             const banet::KernelConfig& config,
+                             const banet::model::SafeTensors& weights)
     : runtime(std::move(rt)),
-      model(
-          banet::model::Banet2d::load(*runtime, weights, {precision, runtime->defaultConfig().cb})),
+      model(banet::model::Banet2d::load(*runtime, weights, config)),
       profiling(profiled) {
   timings.struct_size = sizeof(timings);
+  timings.source = BANET_TIMING_NONE;
 }
 
 namespace banet::api {
@@ -59,11 +63,15 @@ std::unique_ptr<runtime::Runtime> createRuntime(const runtime::RuntimeOptions& o
   return std::make_unique<runtime::Runtime>(options);
 }
 
-// Creates the context from loaded weights; *out stays NULL on failure.
+// Creates the context from loaded weights; *out stays NULL on failure. The configuration
+// starts from the device's auto choice (and env BANET_CONFIG), takes the options, and is
+// resolved before anything is built: a device that cannot run it throws Unsupported.
 banet_status createContext(const model::SafeTensors& weights, const ContextOptions& options,
                            banet_context** out) {
-  auto context = std::make_unique<banet_context>(
-      createRuntime(options.runtime), options.runtime.profiling, options.precision, weights);
+  std::unique_ptr<runtime::Runtime> rt = createRuntime(options.runtime);
+  const KernelConfig config = rt->resolve(requestedConfig(rt->defaultConfig(), options.config));
+  auto context =
+      std::make_unique<banet_context>(std::move(rt), options.runtime.profiling, config, weights);
   *out = context.release();
   return BANET_OK;
 }
@@ -74,14 +82,49 @@ void copyString(char (&dst)[256], const std::string& src) {
   std::memset(dst + n, 0, sizeof(dst) - n);
 }
 
+// Stage times are sums of their launches' times; a stage with a launch of unknown time
+// (runtime::TimingSource::kNone, NaN) is NaN. The pass's source is the one its timed
+// launches share (the runtime switches from device to host timing between passes only).
 void recordTimings(banet_context& c, double total_ms) {
   banet_timings t{};
   t.struct_size = sizeof(t);
   t.total_ms = total_ms;
-  if (c.profiling)
-    for (const runtime::LaunchRecord& r : c.runtime->takeLaunchRecords())
-      t.stage_ms[static_cast<int>(model::stageOfLabel(r.label))] += r.milliseconds;
+  t.source = BANET_TIMING_NONE;
+  if (c.profiling) {
+    bool device = false, host = false;
+    for (const runtime::LaunchRecord& r : c.runtime->takeLaunchRecords()) {
+      double& stage = t.stage_ms[static_cast<int>(model::stageOfLabel(r.label))];
+      if (r.source == runtime::TimingSource::kNone || std::isnan(r.milliseconds))
+        stage = NAN;
+      else
+        stage += r.milliseconds;
+      device = device || r.source == runtime::TimingSource::kDevice;
+      host = host || r.source == runtime::TimingSource::kHost;
+    }
+    t.source = host ? BANET_TIMING_HOST : device ? BANET_TIMING_DEVICE : BANET_TIMING_NONE;
+  }
   c.timings = t;
+}
+
+banet_precision precisionEnum(Precision p) {
+  switch (p) {
+    case Precision::kF32:
+      return BANET_PRECISION_FP32;
+    case Precision::kF16Storage:
+      return BANET_PRECISION_FP16_STORAGE;
+    case Precision::kF16:
+      return BANET_PRECISION_FP16;
+  }
+  return BANET_PRECISION_FP32;
+}
+
+// An enum parameter read as the int it holds (any int a caller passes is defined).
+template <typename Enum>
+int intOf(Enum e) {
+  static_assert(sizeof(Enum) == sizeof(int), "C API enums are int-sized");
+  int value = 0;
+  std::memcpy(&value, &e, sizeof(value));
+  return value;
 }
 
 }  // namespace
@@ -192,13 +235,16 @@ banet_status banet_get_timings(const banet_context* context, banet_timings* timi
   return guarded("banet_get_timings", [&] {
     banet::api::requireContext(context);
     if (timings == nullptr) throw banet::InvalidArgument("timings is NULL");
-    banet::api::requireStructSize(timings->struct_size, sizeof(banet_timings), "timings");
+    banet::api::requireStructSize(timings->struct_size, banet::api::kTimingsSizeV0_1,
+                                  sizeof(banet_timings), "timings");
     const ContextLock lock(*context);
     if (!lock.owned())
       return fail(BANET_BUSY, std::string("banet_get_timings: ") + banet::api::kBusy);
     timings->total_ms = context->timings.total_ms;
     std::copy(std::begin(context->timings.stage_ms), std::end(context->timings.stage_ms),
               timings->stage_ms);
+    if (banet::api::holds(timings->struct_size, offsetof(banet_timings, source) + sizeof(int)))
+      timings->source = context->timings.source;
     return BANET_OK;
   });
 }
@@ -224,6 +270,34 @@ banet_status banet_get_cache_info(const banet_context* context, banet_cache_info
     const std::size_t n = std::min(stats.last_problem.size(), sizeof(info->last_problem) - 1);
     std::memcpy(info->last_problem, stats.last_problem.data(), n);
     info->last_problem[n] = '\0';
+    return BANET_OK;
+  });
+}
+
+banet_status banet_get_config_info(const banet_context* context, banet_config_info* info) {
+  return guarded("banet_get_config_info", [&] {
+    banet::api::requireContext(context);
+    if (info == nullptr) throw banet::InvalidArgument("info is NULL");
+    banet::api::requireStructSize(info->struct_size, sizeof(banet_config_info), "info");
+    const ContextLock lock(*context);
+    if (!lock.owned())
+      return fail(BANET_BUSY, std::string("banet_get_config_info: ") + banet::api::kBusy);
+    const banet::KernelConfig& c = context->model.config();
+    info->precision = banet::api::precisionEnum(c.precision);
+    info->fp16_emulated = c.fp16_emulated ? 1 : 0;
+    info->storage =
+        c.storage == banet::Storage::kImage ? BANET_STORAGE_IMAGE : BANET_STORAGE_BUFFER;
+    info->channel_block = c.cb;
+    info->muladd = c.muladd == banet::MulAdd::kFma   ? BANET_MULADD_FMA
+                   : c.muladd == banet::MulAdd::kMad ? BANET_MULADD_MAD
+                                                     : BANET_MULADD_AUTO;
+    info->tiles = c.tiles == banet::TileClass::kGpu   ? BANET_TILES_GPU
+                  : c.tiles == banet::TileClass::kCpu ? BANET_TILES_CPU
+                                                      : BANET_TILES_AUTO;
+    const std::string name = c.name();
+    const std::size_t n = std::min(name.size(), sizeof(info->name) - 1);
+    std::memcpy(info->name, name.data(), n);
+    std::memset(info->name + n, 0, sizeof(info->name) - n);
     return BANET_OK;
   });
 }
@@ -254,6 +328,8 @@ const char* banet_status_name(banet_status status) {
       return "BANET_BUSY";
     case BANET_INTERNAL:
       return "BANET_INTERNAL";
+    case BANET_UNSUPPORTED:
+      return "BANET_UNSUPPORTED";
     default:
       return "BANET_UNKNOWN_STATUS";
   }
@@ -264,6 +340,69 @@ const char* banet_stage_name(banet_stage stage) {
   std::memcpy(&value, &stage, sizeof(value));
   if (value < 0 || value >= BANET_STAGE_COUNT) return "unknown";
   return banet::model::stageName(static_cast<banet::model::Stage>(value));
+}
+
+const char* banet_precision_name(banet_precision precision) {
+  switch (banet::api::intOf(precision)) {
+    case BANET_PRECISION_FP32:
+      return "fp32";
+    case BANET_PRECISION_FP16_STORAGE:
+      return "fp16-storage";
+    case BANET_PRECISION_FP16:
+      return "fp16";
+    default:
+      return "unknown";
+  }
+}
+
+const char* banet_storage_name(banet_storage storage) {
+  switch (banet::api::intOf(storage)) {
+    case BANET_STORAGE_AUTO:
+      return "auto";
+    case BANET_STORAGE_BUFFER:
+      return "buffer";
+    case BANET_STORAGE_IMAGE:
+      return "image";
+    default:
+      return "unknown";
+  }
+}
+
+const char* banet_muladd_name(banet_muladd muladd) {
+  switch (banet::api::intOf(muladd)) {
+    case BANET_MULADD_AUTO:
+      return "auto";
+    case BANET_MULADD_FMA:
+      return "fma";
+    case BANET_MULADD_MAD:
+      return "mad";
+    default:
+      return "unknown";
+  }
+}
+
+const char* banet_tiles_name(banet_tiles tiles) {
+  switch (banet::api::intOf(tiles)) {
+    case BANET_TILES_AUTO:
+      return "auto";
+    case BANET_TILES_CPU:
+      return "cpu";
+    case BANET_TILES_GPU:
+      return "gpu";
+    default:
+      return "unknown";
+  }
+}
+
+const char* banet_timing_source_name(banet_timing_source source) {
+  switch (banet::api::intOf(source)) {
+    case BANET_TIMING_DEVICE:
+      return "device";
+    case BANET_TIMING_HOST:
+      return "host";
+    default:
+      return "n/a";
+  }
 }
 
 const char* banet_version(void) {

@@ -9,11 +9,13 @@
 #include "banet/banet.h"
 #include "host/model/banet2d.h"
 #include "host/model/safetensors.h"
+#include "host/runtime/kernel_config.h"
 #include "host/runtime/runtime.h"
 
 struct banet_context {
+  // `config` must be resolved for the runtime's device (Runtime::resolve).
   banet_context(std::unique_ptr<banet::runtime::Runtime> runtime, bool profiling,
-                banet::Precision precision, const banet::model::SafeTensors& weights);
+                const banet::KernelConfig& config, const banet::model::SafeTensors& weights);
 
   std::unique_ptr<banet::runtime::Runtime> runtime;  // declared first: outlives the model
   banet::model::Banet2d model;

@@ -56,6 +56,9 @@ banet_status failWithCurrentException(const char* function) noexcept {
   } catch (const DeviceNotFound& e) {
     status = BANET_DEVICE_NOT_FOUND;
     what = e.what();
+  } catch (const Unsupported& e) {
+    status = BANET_UNSUPPORTED;
+    what = e.what();
   } catch (const ClError& e) {
     status = isAllocationFailure(e) ? BANET_OUT_OF_MEMORY : BANET_OPENCL_ERROR;
     what = e.what();

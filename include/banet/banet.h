@@ -54,7 +54,9 @@ typedef enum banet_status {
   BANET_OPENCL_ERROR = 5,     /* an OpenCL call failed (message names call and error) */
   BANET_OUT_OF_MEMORY = 6,    /* host or device allocation failed */
   BANET_BUSY = 7,             /* the context is in use by another thread */
-  BANET_INTERNAL = 8          /* a bug: please report the message */
+  BANET_INTERNAL = 8,         /* a bug: please report the message */
+  BANET_UNSUPPORTED = 9       /* the device lacks what the options ask for (the message names
+                                 it, e.g. cl_khr_fp16 for BANET_PRECISION_FP16) */
 } banet_status;
 
 typedef enum banet_device_kind {
@@ -65,9 +67,34 @@ typedef enum banet_device_kind {
 } banet_device_kind;
 
 typedef enum banet_precision {
-  BANET_PRECISION_FP32 = 0,        /* fp32 storage and compute */
-  BANET_PRECISION_FP16_STORAGE = 1 /* fp16 tensors and weights, fp32 arithmetic */
+  BANET_PRECISION_FP32 = 0,         /* fp32 storage and compute */
+  BANET_PRECISION_FP16_STORAGE = 1, /* fp16 tensors and weights, fp32 arithmetic */
+  /* fp16 tensors, weights and arithmetic (softmax, regression and the upsampling weights
+     stay fp32). Needs cl_khr_fp16: on a device without it banet_create returns
+     BANET_UNSUPPORTED, never a silent fallback. */
+  BANET_PRECISION_FP16 = 2
 } banet_precision;
+
+/* Where tensors live (the "auto" choice: banet_devices prints it per device). */
+typedef enum banet_storage {
+  BANET_STORAGE_AUTO = 0,   /* images on GPU-class devices that have them, else buffers */
+  BANET_STORAGE_BUFFER = 1, /* channel-blocked buffers */
+  BANET_STORAGE_IMAGE = 2   /* RGBA image2d, 4 channels per texel: channel block 4 */
+} banet_storage;
+
+/* The kernels' multiply-add. */
+typedef enum banet_muladd {
+  BANET_MULADD_AUTO = 0, /* fma where the device has native FMA, else mad */
+  BANET_MULADD_FMA = 1,  /* fma(): exact, slow where the device emulates it */
+  BANET_MULADD_MAD = 2   /* mad(): the device's fastest multiply-add */
+} banet_muladd;
+
+/* Work-item tiles and work-group sizes of the kernels. */
+typedef enum banet_tiles {
+  BANET_TILES_AUTO = 0, /* GPU-class on GPUs and devices with local memory, else CPU-class */
+  BANET_TILES_CPU = 1,  /* few work-items, wide register tiles, fixed work-groups */
+  BANET_TILES_GPU = 2   /* many work-items, small tiles, work-groups from the device */
+} banet_tiles;
 
 typedef struct banet_options {
   size_t struct_size; /* sizeof(banet_options); set by banet_options_init */
@@ -82,6 +109,26 @@ typedef struct banet_options {
      banet_get_cache_info. NULL or "": no cache. */
   const char* cache_dir;
   int profiling; /* nonzero: record per-stage timings (banet_get_timings) */
+
+  /* The kernel configuration; banet_get_config_info reports the one in use. It is built
+     in layers: what the device's capabilities pick (banet_devices prints it; env
+     BANET_CONFIG may override it), then each field below that is not auto (precision
+     always), then `config`. Image storage holds 4 channels per texel: with
+     BANET_STORAGE_IMAGE an auto channel block is 4 and an explicit other one is
+     BANET_INVALID_ARGUMENT; an explicit channel block other than 4 with auto storage gives
+     buffers. A configuration the device cannot run is BANET_UNSUPPORTED.
+     These fields were added after the first release: a caller whose struct_size is that
+     release's gets their defaults (auto, no spec). */
+  /* Overrides applied last, comma-separated: presets "gpu" (cb=4, storage=image,
+     tiles=gpu) and "cpu" (cb=16, storage=buffer, tiles=cpu), and key=value pairs
+     cb=4|8|16, storage=buffer|image, precision=fp32|fp16-storage|fp16|fp16-emulated,
+     muladd=fma|mad|auto, tiles=cpu|gpu|auto ("cb=4,storage=image,muladd=mad"). A bad
+     spec is BANET_INVALID_ARGUMENT. NULL or "": none. */
+  const char* config;
+  int channel_block; /* 0 = auto (4 on GPU-class devices, 16 on CPUs), 4, 8 or 16 */
+  banet_storage storage;
+  banet_muladd muladd;
+  banet_tiles tiles;
 } banet_options;
 
 typedef enum banet_pixel_format {
@@ -128,10 +175,22 @@ typedef enum banet_stage {
   BANET_STAGE_COUNT = 6
 } banet_stage;
 
+/* Where per-stage times come from. */
+typedef enum banet_timing_source {
+  BANET_TIMING_NONE = 0,   /* no stage times: profiling off, no pass yet, or none usable */
+  BANET_TIMING_DEVICE = 1, /* the device's profiling timestamps */
+  BANET_TIMING_HOST = 2    /* the host clock around each launch, waited for one by one:
+                              the driver's timestamps are implausible (rusticl) */
+} banet_timing_source;
+
 typedef struct banet_timings {
-  size_t struct_size;                 /* sizeof(banet_timings); set by the caller */
-  double total_ms;                    /* wall time of the last successful banet_compute */
-  double stage_ms[BANET_STAGE_COUNT]; /* device time per stage (profiling only, else 0) */
+  size_t struct_size; /* sizeof(banet_timings); set by the caller */
+  double total_ms;    /* wall time of the last successful banet_compute */
+  /* Time per stage: with profiling, the sum of its launches' times (NaN when the driver
+     gave no usable time for some of them, as rusticl on the first pass); else 0. */
+  double stage_ms[BANET_STAGE_COUNT];
+  /* Added after the first release (written only when struct_size covers it). */
+  banet_timing_source source; /* where stage_ms came from */
 } banet_timings;
 
 typedef struct banet_device_info {
@@ -145,6 +204,19 @@ typedef struct banet_device_info {
   uint64_t global_memory_bytes;
   int fp16_compute; /* cl_khr_fp16 */
 } banet_device_info;
+
+/* The kernel configuration a context really uses: the options resolved on its device. */
+typedef struct banet_config_info {
+  size_t struct_size; /* sizeof(banet_config_info); set by the caller */
+  banet_precision precision;
+  int fp16_emulated;     /* BANET_PRECISION_FP16 emulated in fp32 arithmetic rounded to half
+                            ("precision=fp16-emulated", for testing without cl_khr_fp16) */
+  banet_storage storage; /* BUFFER or IMAGE */
+  int channel_block;     /* 4, 8 or 16 */
+  banet_muladd muladd;   /* FMA or MAD */
+  banet_tiles tiles;     /* CPU or GPU */
+  char name[64];         /* short form, e.g. "f32_cb4_img_mad_gpu" (as banet_bench prints) */
+} banet_config_info;
 
 /* What the kernel cache (banet_options.cache_dir) did while banet_create built the
    context's programs. */
@@ -160,7 +232,8 @@ typedef struct banet_cache_info {
 
 typedef struct banet_context banet_context;
 
-/* Fills defaults: auto device, fp32, no cache directory, no profiling. */
+/* Fills defaults: auto device, fp32, no cache directory, no profiling, auto kernel
+   configuration. */
 BANET_API void banet_options_init(banet_options* options);
 BANET_API void banet_outputs_init(banet_outputs* outputs);
 
@@ -182,13 +255,22 @@ BANET_API void banet_destroy(banet_context* context);
 BANET_API banet_status banet_get_device_info(const banet_context* context, banet_device_info* info);
 BANET_API banet_status banet_get_timings(const banet_context* context, banet_timings* timings);
 BANET_API banet_status banet_get_cache_info(const banet_context* context, banet_cache_info* info);
+BANET_API banet_status banet_get_config_info(const banet_context* context, banet_config_info* info);
 
 /* Message of the last failed call on this thread ("" if none); valid until the next call
    on this thread. */
 BANET_API const char* banet_last_error(void);
 BANET_API const char* banet_status_name(banet_status status); /* "BANET_BUSY" */
 BANET_API const char* banet_stage_name(banet_stage stage);    /* "features" */
-BANET_API const char* banet_version(void);                    /* "0.1.0" */
+/* "fp32", "fp16-storage", "fp16"; "buffer", "image"; "fma", "mad"; "cpu", "gpu"; "auto"
+   for the AUTO values, "unknown" for values outside the enums. */
+BANET_API const char* banet_precision_name(banet_precision precision);
+BANET_API const char* banet_storage_name(banet_storage storage);
+BANET_API const char* banet_muladd_name(banet_muladd muladd);
+BANET_API const char* banet_tiles_name(banet_tiles tiles);
+/* "device", "host", "n/a" */
+BANET_API const char* banet_timing_source_name(banet_timing_source source);
+BANET_API const char* banet_version(void); /* "0.1.0" */
 
 #ifdef __cplusplus
 }

@@ -122,6 +122,14 @@ class Context {
     return info;
   }
 
+  // The kernel configuration in use (the options resolved on the device).
+  banet_config_info configInfo() const {
+    banet_config_info info{};
+    info.struct_size = sizeof(info);
+    check(banet_get_config_info(context_, &info));
+    return info;
+  }
+
   banet_cache_info cacheInfo() const {
     banet_cache_info info{};
     info.struct_size = sizeof(info);

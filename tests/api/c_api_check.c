@@ -120,6 +120,9 @@ int main(void) {
   banet_image l, r, bad;
   banet_outputs bad_out;
   banet_timings timings;
+  banet_device_info device;
+  banet_config_info config;
+  int fp16 = 0;
   size_t size = 0, i;
   unsigned char* model = readFile(path, &size);
   int x, y, c;
@@ -215,6 +218,21 @@ int main(void) {
   bad_out.struct_size = 0;
   expect(banet_compute(context, &l, &r, &bad_out), BANET_INVALID_ARGUMENT, "outputs struct_size");
 
+  /* the configuration in use */
+  device.struct_size = sizeof(device);
+  expect(banet_get_device_info(context, &device), BANET_OK, "device info");
+  fp16 = device.fp16_compute;
+  config.struct_size = sizeof(config);
+  expect(banet_get_config_info(context, &config), BANET_OK, "config info");
+  printf("     config %s: %s, %s storage, cb %d, %s, %s tiles\n", config.name,
+         banet_precision_name(config.precision), banet_storage_name(config.storage),
+         config.channel_block, banet_muladd_name(config.muladd), banet_tiles_name(config.tiles));
+  if (config.precision != BANET_PRECISION_FP32 || config.storage == BANET_STORAGE_AUTO ||
+      config.muladd == BANET_MULADD_AUTO || config.tiles == BANET_TILES_AUTO) {
+    fprintf(stderr, "FAIL the default config is not fp32 or not resolved\n");
+    ++failures;
+  }
+
   /* GRAY8 */
   bad = l;
   bad.format = BANET_PIXEL_GRAY8;
@@ -226,6 +244,25 @@ int main(void) {
   /* options */
   options.precision = (banet_precision)5;
   expect(banet_create(path, &options, &context), BANET_INVALID_ARGUMENT, "unknown precision");
+  banet_options_init(&options);
+  options.storage = (banet_storage)9;
+  expect(banet_create(path, &options, &context), BANET_INVALID_ARGUMENT, "unknown storage");
+  banet_options_init(&options);
+  options.channel_block = 12;
+  expect(banet_create(path, &options, &context), BANET_INVALID_ARGUMENT, "bad channel block");
+  banet_options_init(&options);
+  options.storage = BANET_STORAGE_IMAGE;
+  options.channel_block = 16;
+  expect(banet_create(path, &options, &context), BANET_INVALID_ARGUMENT, "images with cb 16");
+  banet_options_init(&options);
+  options.config = "cb=3";
+  expect(banet_create(path, &options, &context), BANET_INVALID_ARGUMENT, "bad config spec");
+  banet_options_init(&options);
+  options.precision = BANET_PRECISION_FP16;
+  expect(banet_create(path, &options, &context), fp16 ? BANET_OK : BANET_UNSUPPORTED,
+         "fp16 arithmetic");
+  banet_destroy(context);
+  context = NULL;
   banet_options_init(&options);
   options.device = BANET_DEVICE_EXPLICIT;
   options.platform_index = 42;

@@ -269,8 +269,9 @@ TEST(ApiCompute, CreateFromMemoryGivesTheSameBits) {
   EXPECT_TRUE(sameBits(disparity(from_memory.get(), p), disparity(from_file.get(), p)));
 }
 
-// Profiling on: every stage has device time, and the stages (serial on an in-order queue)
-// fit in the wall time. Off: only the wall time. Before any compute: zeros.
+// Profiling on: every stage has a time (device timestamps, or the host clock where the
+// driver's are implausible), and the stages (serial on an in-order queue) fit in the wall
+// time. Off: only the wall time. Before any compute: zeros. The source says which.
 TEST(ApiCompute, TimingsPerStage) {
   const Pair& p = fixture("64x96").pair;
   banet_options options;
@@ -280,15 +281,20 @@ TEST(ApiCompute, TimingsPerStage) {
   ASSERT_TRUE(profiled);
   banet_timings t{};
   t.struct_size = sizeof(t);
+  t.source = BANET_TIMING_DEVICE;
   ASSERT_EQ(banet_get_timings(profiled.get(), &t), BANET_OK) << banet_last_error();
   EXPECT_EQ(t.total_ms, 0.0);
   for (double ms : t.stage_ms) EXPECT_EQ(ms, 0.0);
+  EXPECT_EQ(t.source, BANET_TIMING_NONE);
 
   disparity(profiled.get(), p);
   disparity(profiled.get(), p);  // the second pass: no kernel builds
   ASSERT_EQ(banet_get_timings(profiled.get(), &t), BANET_OK) << banet_last_error();
+  EXPECT_TRUE(t.source == BANET_TIMING_DEVICE || t.source == BANET_TIMING_HOST)
+      << banet_timing_source_name(t.source);
   double sum = 0;
-  std::cout << "[api] 64x96 total " << t.total_ms << " ms;";
+  std::cout << "[api] 64x96 (" << banet_timing_source_name(t.source) << " times) total "
+            << t.total_ms << " ms;";
   for (int s = 0; s < BANET_STAGE_COUNT; ++s) {
     std::cout << " " << banet_stage_name(static_cast<banet_stage>(s)) << " " << t.stage_ms[s];
     EXPECT_GT(t.stage_ms[s], 0.0) << banet_stage_name(static_cast<banet_stage>(s));
@@ -306,6 +312,7 @@ TEST(ApiCompute, TimingsPerStage) {
   ASSERT_EQ(banet_get_timings(plain.get(), &t), BANET_OK) << banet_last_error();
   EXPECT_GT(t.total_ms, 0.0);
   for (double ms : t.stage_ms) EXPECT_EQ(ms, 0.0);
+  EXPECT_EQ(t.source, BANET_TIMING_NONE);
 }
 
 TEST(ApiCompute, DeviceInfoAndNames) {

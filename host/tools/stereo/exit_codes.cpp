@@ -18,6 +18,7 @@ ExitCode exitCodeFor(banet_status status) {
     case BANET_DEVICE_NOT_FOUND:
     case BANET_OPENCL_ERROR:
     case BANET_OUT_OF_MEMORY:
+    case BANET_UNSUPPORTED:
       return kExitDevice;
     case BANET_BUSY:
     case BANET_INTERNAL:

@@ -14,7 +14,8 @@ enum ExitCode {
   kExitUsage = 2,     // bad command line
   kExitInput = 3,     // an image or list unreadable or unusable, an output not writable
   kExitModel = 4,     // the model file is missing, unreadable or not a BANet-2D model
-  kExitDevice = 5,    // no matching OpenCL device, an OpenCL failure, out of memory
+  kExitDevice = 5,    // no matching OpenCL device, an OpenCL failure, out of memory, a
+                      // configuration the device cannot run (fp16 without cl_khr_fp16)
 };
 
 // The exit code a failed API call maps to.
