@@ -58,9 +58,12 @@ int run(int argc, char** argv) {
   info.model = model.path;
   info.untrained_fixture = model.untrained_fixture;
   info.device = net.deviceDescription();
-  if (!o.quiet)
+  info.config = net.configDescription();
+  if (!o.quiet) {
     std::fprintf(stderr, "banet_eval: model %s on %s, %zu pair(s)\n", model.path.c_str(),
                  info.device.c_str(), pairs.size());
+    std::fprintf(stderr, "banet_eval: config: %s\n", info.config.c_str());
+  }
   printCacheReport("banet_eval", net, o.cache_dir, o.quiet);
 
   Progress progress(static_cast<int>(pairs.size()), Progress::styleFor(stderr, o.quiet));

@@ -127,9 +127,11 @@ int run(int argc, char** argv) {
     if (!path->empty()) createParentFolders(*path);
   const std::string model = resolveModel(o, argv[0]);
   StereoNet net(model, o);
-  if (!o.quiet)
+  if (!o.quiet) {
     std::fprintf(stderr, "banet_stereo: model %s on %s\n", model.c_str(),
                  net.deviceDescription().c_str());
+    std::fprintf(stderr, "banet_stereo: config: %s\n", net.configDescription().c_str());
+  }
   printCacheReport("banet_stereo", net, o.cache_dir, o.quiet);
   if (!jobs.empty()) return runList(o, net, jobs);
   runSingle(o, net);

@@ -113,7 +113,7 @@ banet_cli_test(CliRun.FixturePairAllOutputs RC 0 NEEDS cli_inputs GIVES cli_outp
           --output run/disp.pfm --color run/color.png --attention run/attention.png
           --confidence run/confidence.png --focal 100 --baseline 0.25 --depth run/depth.pfm
           --timings
-  OUTPUT "model [^ ]*banet2d_fixture_weights\\.safetensors on .*96x64, disparity.*timings: total [0-9.]+ ms; features"
+  OUTPUT "model [^ ]*banet2d_fixture_weights\\.safetensors on [^\n]*\nbanet_stereo: config: fp32, (buffer|image) storage, cb (4|8|16), (fma|mad), (cpu|gpu) tiles\n.*96x64, disparity.*timings: total [0-9.]+ ms; features [0-9.]+ ms,.* \\(stage times: (device timestamps|host clock)"
   FORBID "UNTRAINED")
 # --cache-dir: an empty cache is filled, the next run loads every program from it and
 # compiles none; a cache that cannot be created warns and the run still succeeds. FORBID
@@ -135,6 +135,42 @@ banet_cli_test(CliCache.UnusableDirWarnsAndRuns RC 0 NEEDS cli_inputs
   COMMAND ${_tool} --model ${_weights} --quiet --left f64_left.png --right f64_right.png
           --output cache/blocked.pfm --cache-dir f64_left.png/kcache
   OUTPUT "banet_stereo: warning: kernel cache: cache directory f64_left.png/kcache cannot be created")
+
+# --- the kernel configuration: flags, --config, the line that reports it, refusals
+banet_cli_test(CliConfig.FlagsChooseIt RC 0 NEEDS cli_inputs GIVES cli_config
+  COMMAND ${_tool} --model ${_weights} --left f64_left.png --right f64_right.png
+          --output config/image.pfm --storage image --cb auto --muladd mad --tiles gpu
+  OUTPUT "banet_stereo: config: fp32, image storage, cb 4, mad, gpu tiles\n")
+banet_cli_test(CliConfig.ImageStorageMatchesFixture RC 0 NEEDS cli_config
+  COMMAND ${_check} golden ${_fixture64} config/image.pfm 1e-3)
+banet_cli_test(CliConfig.SpecOverridesFlags RC 0 NEEDS cli_inputs
+  COMMAND ${_tool} --model ${_weights} --left f64_left.png --right f64_right.png
+          --output config/spec.pfm --cb 16 --muladd fma --config cb=8,muladd=mad,tiles=cpu
+  OUTPUT "banet_stereo: config: fp32, buffer storage, cb 8, mad, cpu tiles\n")
+banet_cli_test(CliConfig.QuietPrintsNoConfig RC 0 NEEDS cli_inputs
+  COMMAND ${_tool} --model ${_weights} --quiet --left f64_left.png --right f64_right.png
+          --output config/quiet.pfm
+  FORBID "config:")
+# fp16 arithmetic needs cl_khr_fp16, which the test devices (PoCL's CPU device, rusticl's
+# llvmpipe) lack: refused as a device problem, not run in another precision.
+banet_cli_test(CliConfig.Fp16WithoutTheExtensionIsDevice RC 5
+  COMMAND ${_tool} --model ${_weights} --left a.png --right b.png --output d.pfm
+          --precision fp16
+  OUTPUT "BANET_UNSUPPORTED: banet_create: fp16 arithmetic needs the cl_khr_fp16 extension")
+banet_cli_test(CliConfig.ImagesWithCb8IsUsage RC 2
+  COMMAND ${_tool} --left a.png --right b.png --output d.pfm --storage image --cb 8
+  OUTPUT "--storage image holds 4 channels per texel: it needs --cb 4 or auto, got --cb 8")
+banet_cli_test(CliConfig.ConflictInTheSpecIsUsage RC 2
+  COMMAND ${_tool} --model ${_weights} --left a.png --right b.png --output d.pfm --cb 8
+          --config storage=image
+  OUTPUT "the kernel configuration is not usable: banet_create: image storage holds 4 channels per texel")
+banet_cli_test(CliConfig.BadSpecIsUsage RC 2
+  COMMAND ${_tool} --model ${_weights} --left a.png --right b.png --output d.pfm
+          --config cb=5
+  OUTPUT "options->config: config 'cb=5': 'cb=5' is not gpu, cpu, cb=4\\|8\\|16")
+banet_cli_test(CliConfig.BadFlagValueIsUsage RC 2
+  COMMAND ${_tool} --left a.png --right b.png --output d.pfm --muladd fms
+  OUTPUT "--muladd needs auto, fma or mad")
 
 # Same weights as the PFM above: CliOutput.KittiPngIsPfmTimes256 compares the two.
 banet_cli_test(CliRun.KittiPng RC 0 NEEDS cli_inputs GIVES cli_outputs

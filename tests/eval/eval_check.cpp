@@ -87,6 +87,7 @@ int checkFields(const std::string& path, bool sgbm) {
                                    "/model/path",
                                    "/model/untrained_fixture",
                                    "/device",
+                                   "/config",
                                    "/metrics/d1",
                                    "/totals/pairs",
                                    "/totals/banet/mean_ms"};

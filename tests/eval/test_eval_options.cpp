@@ -14,10 +14,11 @@ EvalParseResult parse(std::vector<const char*> args) {
 }
 
 TEST(EvalOptions, ListWithEveryOption) {
-  const EvalParseResult r = parse(
-      {"--list",  "p.txt",         "--gt-format", "png8", "--gt-scale=4", "--scale", "0.5",
-       "--model", "m.safetensors", "--device",    "0:1",  "--precision",  "fp16",    "--no-sgbm",
-       "--json",  "o.json",        "--error-map", "maps", "--per-pair",   "--quiet"});
+  const EvalParseResult r =
+      parse({"--list",  "p.txt",       "--gt-format",  "png8",          "--gt-scale=4",
+             "--scale", "0.5",         "--model",      "m.safetensors", "--device",
+             "0:1",     "--precision", "fp16-storage", "--no-sgbm",     "--json",
+             "o.json",  "--error-map", "maps",         "--per-pair",    "--quiet"});
   ASSERT_EQ(r.error, "");
   const EvalOptions& o = r.options;
   EXPECT_EQ(o.list, "p.txt");
@@ -55,7 +56,7 @@ TEST(EvalOptions, UsageErrorsNameTheProblem) {
       {{"--list", "p", "--gt-format", "kitti", "--gt-scale", "4"}, "--gt-scale applies to 8-bit"},
       {{"--list", "p", "--sgbm-disparities", "100"}, "needs a multiple of 16"},
       {{"--list", "p", "--device", "fast"}, "--device needs auto, cpu, gpu"},
-      {{"--list", "p", "--precision", "int8"}, "--precision needs fp32 or fp16"},
+      {{"--list", "p", "--precision", "int8"}, "--precision needs fp32, fp16-storage or fp16"},
       {{"--list", "p", "--frobnicate"}, "unknown argument '--frobnicate'"},
       {{"--list"}, "--list needs a value"},
       {{"--list", "p", "--no-sgbm=1"}, "--no-sgbm takes no value"},

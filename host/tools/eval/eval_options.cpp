@@ -97,7 +97,7 @@ EvalParseResult parseEvalArguments(int argc, const char* const* argv) {
       {"--precision",
        [&o](const std::string& v) {
          const auto precision = stereo::parsePrecision(v);
-         if (!precision) return std::string("needs fp32 or fp16");
+         if (!precision) return std::string("needs ") + stereo::kPrecisionValues;
          o.precision = *precision;
          return std::string();
        }},
@@ -136,7 +136,9 @@ model and device
   --model PATH            BANet-2D safetensors (default: the shipped model,
                           models/banet2d.safetensors)
   --device SPEC           auto (default), cpu, gpu or PLATFORM:DEVICE (banet_devices)
-  --precision fp32|fp16   fp16: half-precision tensors and weights (GPU mode)
+  --precision P           fp32 (default); fp16-storage: half-precision tensors and
+                          weights, fp32 arithmetic; fp16: half arithmetic too (needs
+                          cl_khr_fp16, else exit code 5)
   --cache-dir DIR         keep compiled kernels in DIR (created if missing), so later
                           runs skip the OpenCL compiler; safe to delete
 

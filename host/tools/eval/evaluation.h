@@ -45,6 +45,7 @@ struct RunInfo {
   std::string model;
   bool untrained_fixture = false;
   std::string device;
+  std::string config;  // the kernel configuration in use (StereoNet::configDescription)
   SgbmParameters sgbm;
 };
 

@@ -48,6 +48,9 @@ std::string checkCombination(const Options& o) {
     return "--depth writes a .pfm file, got '" + o.depth + "'";
   if (!o.depth.empty() && (!o.focal || !o.baseline))
     return "--depth needs --focal (pixels) and --baseline";
+  if (o.storage == BANET_STORAGE_IMAGE && o.channel_block != 0 && o.channel_block != 4)
+    return "--storage image holds 4 channels per texel: it needs --cb 4 or auto, got --cb " +
+           std::to_string(o.channel_block);
   return "";
 }
 
@@ -75,7 +78,35 @@ std::optional<DeviceSpec> parseDeviceSpec(const std::string& text) {
 
 std::optional<banet_precision> parsePrecision(const std::string& text) {
   if (text == "fp32") return BANET_PRECISION_FP32;
-  if (text == "fp16") return BANET_PRECISION_FP16_STORAGE;
+  if (text == "fp16-storage") return BANET_PRECISION_FP16_STORAGE;
+  if (text == "fp16") return BANET_PRECISION_FP16;
+  return std::nullopt;
+}
+
+std::optional<int> parseChannelBlock(const std::string& text) {
+  if (text == "auto") return 0;
+  if (text == "4" || text == "8" || text == "16") return std::atoi(text.c_str());
+  return std::nullopt;
+}
+
+std::optional<banet_storage> parseStorage(const std::string& text) {
+  if (text == "auto") return BANET_STORAGE_AUTO;
+  if (text == "buffer") return BANET_STORAGE_BUFFER;
+  if (text == "image") return BANET_STORAGE_IMAGE;
+  return std::nullopt;
+}
+
+std::optional<banet_muladd> parseMulAdd(const std::string& text) {
+  if (text == "auto") return BANET_MULADD_AUTO;
+  if (text == "fma") return BANET_MULADD_FMA;
+  if (text == "mad") return BANET_MULADD_MAD;
+  return std::nullopt;
+}
+
+std::optional<banet_tiles> parseTiles(const std::string& text) {
+  if (text == "auto") return BANET_TILES_AUTO;
+  if (text == "cpu") return BANET_TILES_CPU;
+  if (text == "gpu") return BANET_TILES_GPU;
   return std::nullopt;
 }
 
@@ -87,6 +118,15 @@ ParseResult parseArguments(int argc, const char* const* argv) {
     return Setter([field](const std::string& v) {
       *field = v;
       return v.empty() ? std::string("needs a non-empty path") : std::string();
+    });
+  };
+  // A value out of a fixed set: `parse` gives it or nothing, `values` lists the set.
+  auto choice = [](auto* field, auto parse, const char* values) {
+    return Setter([field, parse, values](const std::string& v) {
+      const auto value = parse(v);
+      if (!value) return std::string("needs ") + values;
+      *field = *value;
+      return std::string();
     });
   };
   auto positive = [](std::optional<double>* field) {
@@ -133,9 +173,19 @@ ParseResult parseArguments(int argc, const char* const* argv) {
       {"--precision",
        [&o](const std::string& v) {
          const auto precision = parsePrecision(v);
-         if (!precision) return std::string("needs fp32 or fp16");
+         if (!precision) return std::string("needs ") + kPrecisionValues;
          o.precision = *precision;
          return std::string();
+       }},
+      {"--cb", choice(&o.channel_block, parseChannelBlock, "auto, 4, 8 or 16")},
+      {"--storage", choice(&o.storage, parseStorage, "auto, buffer or image")},
+      {"--muladd", choice(&o.muladd, parseMulAdd, "auto, fma or mad")},
+      {"--tiles", choice(&o.tiles, parseTiles, "auto, cpu or gpu")},
+      {"--config",
+       [&o](const std::string& v) {
+         o.config = v;
+         return v.empty() ? std::string("needs a spec such as gpu or cb=4,storage=image")
+                          : std::string();
        }},
   };
   const std::map<std::string, bool*> flags = {{"--timings", &o.timings},
@@ -181,12 +231,26 @@ model and device
                              models/banet2d.safetensors)
   --device SPEC              auto (default: BANET_DEVICE, else first GPU, else CPU), cpu,
                              gpu or PLATFORM:DEVICE as banet_devices lists them
-  --precision fp32|fp16      fp16: half-precision tensors and weights (GPU mode)
+  --precision P              fp32 (default); fp16-storage: half-precision tensors and
+                             weights, fp32 arithmetic; fp16: half arithmetic too (needs
+                             cl_khr_fp16: refused with exit code 5 on devices without it)
   --cache-dir DIR            keep compiled kernels in DIR (created if missing), so later
                              runs skip the OpenCL compiler; safe to delete
 
+kernel configuration (default: auto, chosen from the device as banet_devices shows;
+env BANET_CONFIG may change it; the configuration in use is printed at the start)
+  --cb auto|4|8|16           channel block: the tensors' innermost dimension
+  --storage S                auto, buffer (channel-blocked buffers) or image (RGBA
+                             images, cb 4)
+  --muladd auto|fma|mad      fma (exact) or mad (fastest; auto: fma where it is native)
+  --tiles auto|cpu|gpu       work-item tiles and work-group sizes of a CPU or a GPU
+  --config SPEC              overrides applied after the flags: gpu, cpu, or key=value
+                             pairs, e.g. cb=4,storage=image,muladd=mad,tiles=gpu
+                             (keys cb, storage, precision, muladd, tiles; docs/cli.md)
+
 other
-  --timings                  per-stage device times of each pair on stderr
+  --timings                  per-stage times of each pair on stderr ("n/a" where the
+                             driver gives none), and where they come from
   --quiet                    only errors and warnings on stderr
   --help, --version
 

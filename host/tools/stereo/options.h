@@ -29,7 +29,13 @@ struct Options {
   std::optional<ColorRange> color_range;
   double scale = 1.0;
   DeviceSpec device;
+  // The kernel configuration (banet_options): auto fields are the device's choice.
   banet_precision precision = BANET_PRECISION_FP32;
+  int channel_block = 0;  // 0: auto
+  banet_storage storage = BANET_STORAGE_AUTO;
+  banet_muladd muladd = BANET_MULADD_AUTO;
+  banet_tiles tiles = BANET_TILES_AUTO;
+  std::string config;     // overrides applied last (banet_options.config, --config)
   std::string cache_dir;  // compiled kernels kept across runs (banet_options.cache_dir)
   bool timings = false;
   bool quiet = false;
@@ -50,8 +56,16 @@ ParseResult parseArguments(int argc, const char* const* argv);
 // "auto", "cpu", "gpu" or "PLATFORM:DEVICE" (indices as banet_devices lists them).
 std::optional<DeviceSpec> parseDeviceSpec(const std::string& text);
 
-// "fp32" or "fp16" (half-precision storage).
+// "fp32", "fp16-storage" (half-precision tensors, fp32 arithmetic) or "fp16" (half
+// arithmetic too, needs cl_khr_fp16).
 std::optional<banet_precision> parsePrecision(const std::string& text);
+constexpr const char* kPrecisionValues = "fp32, fp16-storage or fp16";
+
+// The values of --cb, --storage, --muladd and --tiles ("auto" is 0 / the AUTO values).
+std::optional<int> parseChannelBlock(const std::string& text);
+std::optional<banet_storage> parseStorage(const std::string& text);
+std::optional<banet_muladd> parseMulAdd(const std::string& text);
+std::optional<banet_tiles> parseTiles(const std::string& text);
 
 std::string usageText();
 

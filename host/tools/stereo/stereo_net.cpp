@@ -1,5 +1,6 @@
 #include "stereo/stereo_net.h"
 
+#include <cmath>
 #include <cstdio>
 
 #include "stereo/exit_codes.h"
@@ -23,10 +24,21 @@ StereoNet::StereoNet(const std::string& model_path, const Options& options) {
   api.platform_index = options.device.platform;
   api.device_index = options.device.device;
   api.precision = options.precision;
+  api.channel_block = options.channel_block;
+  api.storage = options.storage;
+  api.muladd = options.muladd;
+  api.tiles = options.tiles;
+  api.config = options.config.c_str();  // "" is none
   api.profiling = options.timings ? 1 : 0;
   api.cache_dir = options.cache_dir.c_str();  // "" is no cache
   banet_context* context = nullptr;
-  check(banet_create(model_path.c_str(), &api, &context), "cannot load " + model_path);
+  const banet_status status = banet_create(model_path.c_str(), &api, &context);
+  // The tool checks its flags' syntax; what banet_create still rejects as an argument is
+  // a configuration (--config, --cb with --storage, BANET_CONFIG): a usage error.
+  if (status == BANET_INVALID_ARGUMENT)
+    throw ToolError(kExitUsage,
+                    std::string("the kernel configuration is not usable: ") + banet_last_error());
+  check(status, "cannot load " + model_path);
   context_.reset(context);
 }
 
@@ -81,19 +93,50 @@ std::string StereoNet::deviceDescription() const {
   return std::string(info.name) + " (" + info.vendor + ", " + info.version + ")";
 }
 
+std::string StereoNet::configDescription() const {
+  banet_config_info c{};
+  c.struct_size = sizeof c;
+  check(banet_get_config_info(context_.get(), &c), "cannot query the configuration");
+  return describeConfig(c);
+}
+
+std::string describeConfig(const banet_config_info& c) {
+  std::string precision = banet_precision_name(c.precision);
+  if (c.fp16_emulated) precision += " (emulated)";
+  return precision + ", " + banet_storage_name(c.storage) + " storage, cb " +
+         std::to_string(c.channel_block) + ", " + banet_muladd_name(c.muladd) + ", " +
+         banet_tiles_name(c.tiles) + " tiles";
+}
+
 std::string StereoNet::lastTimings() const {
   banet_timings t{};
   t.struct_size = sizeof t;
   check(banet_get_timings(context_.get(), &t), "cannot read the timings");
+  return formatTimings(t);
+}
+
+std::string formatTimings(const banet_timings& t) {
   char text[64];
   std::snprintf(text, sizeof text, "total %.1f ms", t.total_ms);
   std::string line = text;
   for (int s = 0; s < BANET_STAGE_COUNT; ++s) {
-    std::snprintf(text, sizeof text, "%s %s %.1f ms", s == 0 ? ";" : ",",
-                  banet_stage_name(static_cast<banet_stage>(s)), t.stage_ms[s]);
+    const double ms = t.stage_ms[s];
+    const char* name = banet_stage_name(static_cast<banet_stage>(s));
+    if (std::isfinite(ms) && t.source != BANET_TIMING_NONE)
+      std::snprintf(text, sizeof text, "%s %s %.1f ms", s == 0 ? ";" : ",", name, ms);
+    else
+      std::snprintf(text, sizeof text, "%s %s n/a", s == 0 ? ";" : ",", name);
     line += text;
   }
-  return line;
+  switch (t.source) {
+    case BANET_TIMING_DEVICE:
+      return line + " (stage times: device timestamps)";
+    case BANET_TIMING_HOST:
+      return line + " (stage times: host clock, each launch waited for)";
+    case BANET_TIMING_NONE:
+      break;
+  }
+  return line + " (stage times: n/a, the driver gave no usable timestamps)";
 }
 
 }  // namespace banet::stereo

@@ -31,7 +31,9 @@ class StereoNet {
   std::string cacheReport(std::string* problem) const;
   // "NAME (VENDOR, VERSION)" of the context's device.
   std::string deviceDescription() const;
-  // "total 123.4 ms; features 50.1 ms, ..." of the last compute (stages with profiling).
+  // The configuration in use: "fp32, image storage, cb 4, mad, gpu tiles".
+  std::string configDescription() const;
+  // formatTimings() of the last compute (stages with profiling).
   std::string lastTimings() const;
 
  private:
@@ -40,6 +42,14 @@ class StereoNet {
   };
   std::unique_ptr<banet_context, Destroy> context_;
 };
+
+// "fp32, image storage, cb 4, mad, gpu tiles" ("fp16 (emulated), ..." for emulation).
+std::string describeConfig(const banet_config_info& config);
+
+// "total 123.4 ms; features 50.1 ms, ... (stage times: device timestamps)": a stage whose
+// time is unknown (NaN, or no source) is "n/a"; the source is "device timestamps",
+// "host clock, ..." or "n/a, ...".
+std::string formatTimings(const banet_timings& timings);
 
 // After loading with a --cache-dir: "TOOL: kernel cache DIR: ..." unless quiet, and a
 // warning (always) when the cache could not be used fully.
