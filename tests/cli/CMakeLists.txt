@@ -172,6 +172,11 @@ banet_cli_test(CliConfig.BadFlagValueIsUsage RC 2
   COMMAND ${_tool} --left a.png --right b.png --output d.pfm --muladd fms
   OUTPUT "--muladd needs auto, fma or mad")
 
+# banet_devices: the configuration auto picks on each device (Runtime::defaultConfig).
+banet_cli_test(CliDevices.PrintsTheAutoConfig RC 0
+  COMMAND $<TARGET_FILE:banet_devices>
+  OUTPUT "auto config: +f32_cb(4|8|16)_[a-z_]+ \\(fp32, (buffer|image) storage, cb (4|8|16), (fma|mad), (cpu|gpu) tiles\\)")
+
 # Same weights as the PFM above: CliOutput.KittiPngIsPfmTimes256 compares the two.
 banet_cli_test(CliRun.KittiPng RC 0 NEEDS cli_inputs GIVES cli_outputs
   COMMAND ${_tool} --model ${_weights} --quiet --left f64_left.ppm --right f64_right.ppm
