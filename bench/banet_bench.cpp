@@ -47,9 +47,9 @@ runtime::RuntimeOptions profilingOptions(const BenchOptions& options) {
 int peakOnly(const BenchOptions& options) {
   runtime::Runtime rt(profilingOptions(options));
   const PeakResult p = measurePeak(rt);
-  std::printf("%s: FMA %.1f GFLOP/s (float%d), copy %.1f GB/s, triad %.1f GB/s\n",
-              rt.device().name.c_str(), p.fma_gflops, p.fma_vector_width, p.copy_gbps,
-              p.triad_gbps);
+  std::printf("%s: FMA %.1f GFLOP/s (float%d), copy %.1f GB/s, triad %.1f GB/s (%s)\n",
+              rt.device().name.c_str(), p.fma_gflops, p.fma_vector_width, p.copy_gbps, p.triad_gbps,
+              rt.hostTiming() ? "host clock" : "device timestamps");
   return 0;
 }
 
@@ -87,6 +87,7 @@ int runBench(const BenchOptions& options) {
   }
   result.device = s.rt->device().name;
   result.config = s.net->config().name();
+  result.config_spec = options.config;
   result.weight_bytes = s.weight_bytes;
 
   // The peaks before and after the network passes, the better of each kept: a machine
@@ -98,6 +99,9 @@ int runBench(const BenchOptions& options) {
     std::fprintf(stderr, "%dx%d: %d warm-up + %d timed passes...\n", w, h, options.warmup,
                  options.runs);
     result.sizes.push_back(measureSize(s, w, h, options.warmup, options.runs));
+    const std::string& source = result.sizes.back().timing_source;
+    result.timing_source =
+        result.sizes.size() == 1 || result.timing_source == source ? source : "mixed";
   }
   std::fprintf(stderr, "peak FMA and bandwidth again...\n");
   result.peak = betterOf(before, measurePeak(peak_rt));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <random>
 
@@ -17,10 +18,23 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
+// Of the finite values; NaN when there are none (every run's time unknown).
 double median(std::vector<double> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
-  return n == 0 ? 0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
+  return n == 0 ? NAN : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
+}
+
+// "device", "host" or "n/a" for one launch over the runs; "mixed" when runs differ.
+std::string combineSources(const std::string& a, const std::string& b) {
+  if (a == b || b == "n/a") return a;
+  if (a == "n/a") return b;
+  return "mixed";
+}
+
+std::string precisionText(const KernelConfig& c) {
+  return c.fp16_emulated ? std::string("fp16-emulated") : std::string(precisionName(c.precision));
 }
 
 void computeOnce(Session& s, const StereoPair& pair, std::vector<float>& disparity) {
@@ -58,10 +72,13 @@ Session startSession(const BenchOptions& options, std::pair<int, int> first_size
   ro.device = options.device;
   ro.profiling = true;
   ro.cache_dir = options.kernel_cache_dir;
+  ro.config = options.config;
   s.rt = std::make_unique<runtime::Runtime>(ro);
   s.startup.runtime_ms = msSince(t0);
 
-  const KernelConfig config = s.rt->defaultConfig();
+  // Resolved, so the name the output prints is the one the kernels are built for (and a
+  // configuration the device cannot run fails here, with its reason).
+  const KernelConfig config = s.rt->resolve(s.rt->defaultConfig());
   const std::uint64_t before = s.rt->allocatedBytes();
   t0 = Clock::now();
   s.net = std::make_unique<model::Banet2d>(model::Banet2d::load(*s.rt, options.model, config));
@@ -106,6 +123,7 @@ SizeResult measureSize(Session& s, int width, int height, int warmup, int runs) 
   // Launches keyed by label, kernel and occurrence, in the order of the first run.
   std::vector<std::string> order;
   std::map<std::string, std::vector<double>> times;
+  std::map<std::string, std::string> sources;
   std::map<std::string, runtime::LaunchRecord> first;
   for (int run = 0; run < runs; ++run) {
     const auto t0 = Clock::now();
@@ -120,6 +138,10 @@ SizeResult measureSize(Session& s, int width, int height, int warmup, int runs) 
         first.emplace(key, rec);
       }
       times[key].push_back(rec.milliseconds);
+      const std::string source =
+          std::isfinite(rec.milliseconds) ? runtime::timingSourceName(rec.source) : "n/a";
+      const auto known = sources.find(key);
+      sources[key] = known == sources.end() ? source : combineSources(known->second, source);
     }
   }
   r.median_ms = median(r.wall_ms);
@@ -139,12 +161,19 @@ SizeResult measureSize(Session& s, int width, int height, int warmup, int runs) 
     KernelStat k;
     k.kernel = rec.kernel;
     k.label = rec.label;
+    k.variant = rec.variant;
+    k.config = rec.config.name();
+    k.precision = precisionText(rec.config);
+    k.storage = storageName(rec.config.storage);
+    k.timing_source = sources.at(key);
     k.dims = rec.global.dims;
     for (int d = 0; d < 3; ++d) {
       k.global[d] = rec.global.size[d];
       k.local[d] = rec.local.size[d];
     }
     k.median_ms = median(times.at(key));
+    r.timing_source =
+        r.kernels.empty() ? k.timing_source : combineSources(r.timing_source, k.timing_source);
     const auto layer = layers.find(rec.label);
     if (layer != layers.end()) {
       const LayerCost c =

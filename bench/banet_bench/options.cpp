@@ -3,6 +3,9 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "host/runtime/cl_error.h"
+#include "host/runtime/kernel_config.h"
+
 namespace banet::bench {
 
 std::vector<std::pair<int, int>> defaultSizes() {
@@ -72,6 +75,14 @@ BenchOptions parseOptions(int argc, char** argv) {
       o.plot_path = v;
     } else if (a == "--device") {
       o.device = v;
+    } else if (a == "--config") {
+      try {
+        (void)parseConfigSpec(v, {});  // the syntax, before any temporary directory exists
+      } catch (const Error& e) {
+        throw std::invalid_argument(std::string("--config: ") + e.what());
+      }
+      if (v.empty()) throw std::invalid_argument("--config needs a spec, e.g. gpu or cb=8");
+      o.config = v;
     } else if (a == "--kernel-cache") {
       o.kernel_cache_dir = v;
     } else {
@@ -85,10 +96,13 @@ BenchOptions parseOptions(int argc, char** argv) {
 void printUsage() {
   std::printf(
       "usage: banet_bench [--model PATH] [--size WxH]... [--warmup N] [--runs N]\n"
-      "                   [--json OUT.json] [--plot OUT.png] [--device SPEC] [--peak-only]\n"
+      "                   [--json OUT.json] [--plot OUT.png] [--device SPEC] [--config SPEC]\n"
+      "                   [--peak-only]\n"
       "Profiles one BANet-2D forward pass per size: whole-network wall time of compute()\n"
       "(upload, every launch, one wait, read-back; median/min/max over --runs), every kernel\n"
-      "launch from profiling events (time, MACs, estimated bytes, GFLOP/s, GB/s, %% of the\n"
+      "launch from profiling events, or the host clock where the driver's timestamps are\n"
+      "implausible (the output says which; n/a: no usable time), with its variant, precision,\n"
+      "storage and local size (time, MACs, estimated bytes, GFLOP/s, GB/s, %% of the\n"
       "peaks this run measures with its own FMA and copy/triad kernels), the six stages,\n"
       "start-up (program builds with empty caches; in second processes, on PoCL's warm disk\n"
       "cache and on BANet-CL's own kernel cache alone; model load) and device memory. Table on "
@@ -96,8 +110,11 @@ void printUsage() {
       "--plot draws the stage and kernel breakdown (PNG, needs OpenCV at build time).\n"
       "Defaults: --model tests/data/banet2d_fixture_weights.safetensors, sizes 512x512,\n"
       "960x544 and 1248x384, --warmup 1 --runs 3. --device: a Runtime device spec (as\n"
-      "BANET_DEVICE). --peak-only: print the measured peaks and stop. POCL_CACHE_DIR is set to a "
-      "fresh temporary directory (PoCL only).\n");
+      "BANET_DEVICE). --config: the kernel configuration, overrides of the device's auto choice\n"
+      "(as BANET_CONFIG: gpu, cpu, cb=4|8|16, storage=buffer|image,\n"
+      "precision=fp32|fp16-storage|fp16|fp16-emulated, muladd=fma|mad|auto, tiles=cpu|gpu|auto,\n"
+      "comma-separated). --peak-only: print the measured peaks and stop. POCL_CACHE_DIR is set\n"
+      "to a fresh temporary directory (PoCL only).\n");
 }
 
 }  // namespace banet::bench

@@ -15,6 +15,7 @@ struct BenchOptions {
   std::string json_path;
   std::string plot_path;
   std::string device;             // Runtime device spec; empty = BANET_DEVICE, then auto
+  std::string config;             // RuntimeOptions::config; empty = BANET_CONFIG, then auto
   bool startup_probe = false;     // internal: the second process of the warm start-up
   std::string kernel_cache_dir;   // Runtime cache_dir (BANet-CL's program binary cache)
   bool fresh_pocl_cache = false;  // internal (probe): start on an empty POCL_CACHE_DIR

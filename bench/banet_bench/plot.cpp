@@ -4,6 +4,7 @@
 
 #ifdef BANET_BENCH_HAVE_OPENCV
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -62,7 +63,10 @@ void writePlot(const BenchResult& b, const std::string& path) {
   const int height = 120 + n * (kBarHeight + 12) + 60 + n * (40 + kTopKernels * (kBarHeight - 6));
   cv::Mat img(height, kWidth, CV_8UC3, cv::Scalar(255, 255, 255));
   const int plot_w = kWidth - kLabelWidth - 40;
-  text(img, "banet_bench: " + b.device + ", " + b.config, 20, 28, 0.6);
+  text(img,
+       "banet_bench: " + b.device + ", " + b.config +
+           ", times: " + timingSourceText(b.timing_source),
+       20, 28, 0.6);
   text(img, "stages: share of the summed kernel time (label: median wall ms of compute)", 20, 56);
   int x = kLabelWidth;
   for (int i = 0; i < kStages; ++i) {  // legend
@@ -75,7 +79,10 @@ void writePlot(const BenchResult& b, const std::string& path) {
     text(img, s.name() + fmt("  %.0f ms", s.median_ms), 20, y + 18);
     int x0 = kLabelWidth;
     for (const StageStat& g : s.stages) {
-      const int w = s.kernel_sum_ms > 0 ? static_cast<int>(plot_w * g.ms / s.kernel_sum_ms) : 0;
+      // Unknown times (NaN) draw nothing.
+      const int w = s.kernel_sum_ms > 0 && std::isfinite(g.ms)
+                        ? static_cast<int>(plot_w * g.ms / s.kernel_sum_ms)
+                        : 0;
       cv::rectangle(img, {x0, y}, {x0 + w, y + kBarHeight}, kStageColours[stageIndex(g.name)],
                     cv::FILLED);
       if (w > 40)
@@ -91,18 +98,21 @@ void writePlot(const BenchResult& b, const std::string& path) {
     y += 14;
     std::vector<const KernelStat*> slow;
     for (const KernelStat& k : s.kernels) slow.push_back(&k);
-    std::sort(slow.begin(), slow.end(),
-              [](const KernelStat* a, const KernelStat* c) { return a->median_ms > c->median_ms; });
-    const double longest = slow.empty() ? 1 : slow.front()->median_ms;
+    auto known = [](const KernelStat* k) { return std::isnan(k->median_ms) ? -1.0 : k->median_ms; };
+    std::stable_sort(slow.begin(), slow.end(),
+                     [&](const KernelStat* a, const KernelStat* c) { return known(a) > known(c); });
+    const double longest = slow.empty() || !(known(slow.front()) > 0) ? 1 : slow.front()->median_ms;
     for (int i = 0; i < kTopKernels && i < static_cast<int>(slow.size()); ++i) {
       const KernelStat& k = *slow[i];
-      const int w = std::max(1, static_cast<int>((plot_w - 80) * k.median_ms / longest));
+      const int w =
+          std::max(1, static_cast<int>((plot_w - 80) * std::max(0.0, known(&k)) / longest));
       const int bar = kBarHeight - 8;
       text(img, k.label.substr(0, 40), 20, y + bar - 4, 0.42);
       cv::line(img, {kLabelWidth, y + bar + 1}, {kLabelWidth + plot_w, y + bar + 1}, kGrid);
       cv::rectangle(img, {kLabelWidth, y}, {kLabelWidth + w, y + bar},
                     kStageColours[stageIndex(k.stage)], cv::FILLED);
-      text(img, fmt("%.2f", k.median_ms), kLabelWidth + w + 6, y + bar - 4, 0.42);
+      text(img, std::isnan(k.median_ms) ? std::string("n/a") : fmt("%.2f", k.median_ms),
+           kLabelWidth + w + 6, y + bar - 4, 0.42);
       y += bar + 2;
     }
     y += 26;

@@ -2,6 +2,7 @@
 // written by report.cpp (table, JSON) and plot.cpp.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -49,20 +50,35 @@ struct StartupResult {
   double reload_ms = 0;        // a second load() in the same Runtime: every program cached
 };
 
+// Where launch times come from (runtime::TimingSource by name): "device" (profiling
+// events), "host" (the host clock around each launch, waited for: the driver's timestamps
+// are implausible, as rusticl's), "n/a" (no usable time), "mixed" (launches of both kinds).
+std::string timingSourceText(const std::string& source);  // "device timestamps", ...
+
 struct KernelStat {
   std::string kernel, label, stage, layer_kind;
+  std::string variant;    // the program's specialisation macros ("ACT=2 KSIZE=3 STRIDE=1")
+  std::string config;     // the resolved KernelConfig's name ("f32_cb4_img_mad_gpu")
+  std::string precision;  // "fp32", "fp16-storage", "fp16", "fp16-emulated"
+  std::string storage;    // "buffer", "image"
+  std::string timing_source = "n/a";  // "device", "host", "n/a"
   std::size_t global[3] = {1, 1, 1}, local[3] = {1, 1, 1};
   std::size_t dims = 1;
-  double median_ms = 0;
-  double macs = 0;   // multiply-accumulates of the layer (0 for data movement)
+  double median_ms = NAN;  // over the runs with a known time; NaN when none had one
+  double macs = 0;         // multiply-accumulates of the layer (0 for data movement)
   double bytes = 0;  // estimate: every input, residual and weight read once, output written once
-  double gflops() const { return median_ms > 0 ? 2 * macs / (median_ms * 1e6) : 0; }
-  double gbps() const { return median_ms > 0 ? bytes / (median_ms * 1e6) : 0; }
+  // NaN with the time unknown.
+  double gflops() const {
+    return std::isnan(median_ms) ? NAN : median_ms > 0 ? 2 * macs / (median_ms * 1e6) : 0;
+  }
+  double gbps() const {
+    return std::isnan(median_ms) ? NAN : median_ms > 0 ? bytes / (median_ms * 1e6) : 0;
+  }
 };
 
 struct StageStat {
   std::string name;
-  double ms = 0;  // sum of the median kernel times of the stage
+  double ms = 0;  // sum of the median kernel times of the stage; NaN if one is unknown
   double macs = 0;
   std::size_t launches = 0;
 };
@@ -71,7 +87,8 @@ struct SizeResult {
   int width = 0, height = 0, padded_width = 0, padded_height = 0;
   std::vector<double> wall_ms;  // one compute() per run: upload, every launch, one wait, read-back
   double median_ms = 0, min_ms = 0, max_ms = 0;
-  double kernel_sum_ms = 0;  // sum of the median kernel times
+  double kernel_sum_ms = 0;           // sum of the median kernel times; NaN if one is unknown
+  std::string timing_source = "n/a";  // of the kernel times: "device", "host", "n/a", "mixed"
   double macs = 0;
   std::vector<KernelStat> kernels;    // in launch order
   std::vector<StageStat> stages;      // in pass order
@@ -82,6 +99,8 @@ struct SizeResult {
 
 struct BenchResult {
   std::string device, config, model;
+  std::string config_spec;            // --config (RuntimeOptions::config), "" if none
+  std::string timing_source = "n/a";  // over every size: "device", "host", "n/a", "mixed"
   int warmup = 0, runs = 0;
   PeakResult peak;
   StartupResult startup;

@@ -73,6 +73,7 @@ ProbedPhase runStartupProbe(const BenchOptions& o, std::pair<int, int> size,
                     shellQuote(o.model) + " --size " + std::to_string(size.first) + "x" +
                     std::to_string(size.second);
   if (!o.device.empty()) cmd += " --device " + shellQuote(o.device);
+  if (!o.config.empty()) cmd += " --config " + shellQuote(o.config);
   if (!extra_args.empty()) cmd += " " + extra_args;
   ProbedPhase probe;
   FILE* pipe = popen(cmd.c_str(), "r");

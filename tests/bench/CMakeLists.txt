@@ -21,6 +21,23 @@ set_tests_properties(BenchSmoke.runs_at_64x64 PROPERTIES
 add_test(NAME BenchSmoke.json_has_every_field COMMAND bench_json_check ${_check_args})
 set_tests_properties(BenchSmoke.json_has_every_field PROPERTIES
   LABELS bench FIXTURES_REQUIRED bench_json)
+# --config reaches the runtime: a buffer CB 8 configuration with mad() and GPU tiles on any
+# device, reported in the JSON (config, and each launch's precision, storage, local size).
+set(_bench_config_json ${CMAKE_CURRENT_BINARY_DIR}/bench_config.json)
+add_test(NAME BenchSmoke.runs_a_config_spec
+  COMMAND banet_bench --model ${CMAKE_SOURCE_DIR}/tests/data/banet2d_fixture_weights.safetensors
+          --size 64x64 --warmup 0 --runs 1 --config cb=8,storage=buffer,muladd=mad,tiles=gpu
+          --json ${_bench_config_json})
+set_tests_properties(BenchSmoke.runs_a_config_spec PROPERTIES
+  LABELS bench TIMEOUT 600 FIXTURES_SETUP bench_config_json
+  PASS_REGULAR_EXPRESSION "config f32_cb8_mad_gpu from --config cb=8,storage=buffer,muladd=mad,tiles=gpu.*kernel times: (device timestamps|host clock)")
+add_test(NAME BenchSmoke.config_json_has_every_field
+  COMMAND bench_json_check ${_bench_config_json} --config-prefix f32_cb8_mad_gpu)
+set_tests_properties(BenchSmoke.config_json_has_every_field PROPERTIES
+  LABELS bench FIXTURES_REQUIRED bench_config_json)
+add_test(NAME BenchSmoke.rejects_a_bad_config COMMAND banet_bench --size 64x64 --config cb=5)
+set_tests_properties(BenchSmoke.rejects_a_bad_config PROPERTIES
+  LABELS bench PASS_REGULAR_EXPRESSION "--config: config 'cb=5'")
 add_test(NAME BenchSmoke.rejects_a_bad_size COMMAND banet_bench --size 64by64)
 set_tests_properties(BenchSmoke.rejects_a_bad_size PROPERTIES
   LABELS bench WILL_FAIL TRUE)
