@@ -1,6 +1,7 @@
 #include "bench/banet_bench/peak.h"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 namespace banet::bench {
@@ -9,13 +10,18 @@ namespace {
 
 constexpr int kRepeats = 3;
 
-// Best (smallest) event time of `kRepeats` launches.
+// Best (smallest) time of `kRepeats` launches, device or host clock (whichever the runtime
+// believes); launches without a usable time are skipped, and a driver whose first batch
+// is discarded gets one more round, now timed on the host. NaN when none was usable.
 double bestMs(runtime::Runtime& rt, const runtime::Kernel& kernel, runtime::Range global,
               runtime::Range local) {
-  double best = 1e30;
-  for (int r = 0; r < kRepeats; ++r) {
+  double best = NAN;
+  for (int r = 0; r < kRepeats + 1; ++r) {
+    if (r == kRepeats && !std::isnan(best)) break;
     rt.launch(kernel, global, local, kernel.name());
-    for (const auto& rec : rt.takeLaunchRecords()) best = std::min(best, rec.milliseconds);
+    for (const auto& rec : rt.takeLaunchRecords())
+      if (rec.source != runtime::TimingSource::kNone && std::isfinite(rec.milliseconds))
+        best = std::isnan(best) ? rec.milliseconds : std::min(best, rec.milliseconds);
   }
   return best;
 }

@@ -21,6 +21,9 @@ std::string envOr(const std::string& value, const char* env) {
 
 }  // namespace
 
+// Shorter device times than this are not believed (takeLaunchRecords).
+constexpr cl_ulong kMinLaunchNs = 100;
+
 const char* timingSourceName(TimingSource s) {
   return s == TimingSource::kDevice ? "device" : s == TimingSource::kHost ? "host" : "n/a";
 }
@@ -286,8 +289,10 @@ std::vector<LaunchRecord> Runtime::takeLaunchRecords() {
       BANET_CL_CHECK(clGetEventProfilingInfo(p.event.get(), CL_PROFILING_COMMAND_END, sizeof(end),
                                              &end, nullptr));
       // An in-order queue runs launches one after another: each has a length, and none
-      // starts before the previous one ended.
-      if (end <= start || start < previous_end) plausible = false;
+      // starts before the previous one ended. No device finishes a launch in under
+      // kMinLaunchNs (launch overhead alone is microseconds), which also catches rusticl's
+      // fixed 2 -> 3 ns timestamps when a batch holds a single launch.
+      if (end <= start || end - start < kMinLaunchNs || start < previous_end) plausible = false;
       previous_end = end;
       p.record.milliseconds = static_cast<double>(end - start) * 1e-6;
       p.record.source = TimingSource::kDevice;

@@ -112,7 +112,7 @@ class Runtime {
   void finish();
 
   // Launch records since the last call (profiling only); waits for the queue first. Device
-  // timestamps that are implausible (zero-length, or overlapping on this in-order queue, as
+  // timestamps that are implausible (under 100 ns, or overlapping on this in-order queue, as
   // rusticl's fixed 0/1/2/3 ns) are discarded (source kNone) and later launches are timed
   // on the host instead (each one waited for).
   std::vector<LaunchRecord> takeLaunchRecords();
