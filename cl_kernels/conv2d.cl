@@ -54,14 +54,15 @@ __kernel void conv2d(TENSOR_IN(in), int in_c, __global const FLT* weight, __glob
       }
       const __global FLT* w = weight + ((size_t)(ob * KSIZE + ky) * KSIZE + kx) * cin_pad * CB;
       for (int ib = 0; ib < in_blocks; ++ib, w += CB * CB) {
-        ACCV v[TW];
+        BLOCK_REF v[TW];
 #pragma unroll
-        for (int p = 0; p < TW; ++p) v[p] = READ_BLOCK(in, ib, iy, ix[p]) * inside[p];
+        for (int p = 0; p < TW; ++p) v[p] = FETCH_BLOCK(in, ib, iy, ix[p]);
 #pragma unroll
         for (int l = 0; l < CB; ++l) {  // all lanes: padding lanes of input and weight are zero
           const ACCV wv = LOADV(w, l);
 #pragma unroll
-          for (int p = 0; p < TW; ++p) acc[p] = MADV((ACCV)(laneOf(v[p], l)), wv, acc[p]);
+          for (int p = 0; p < TW; ++p)
+            acc[p] = MADV((ACCV)(FETCHED_LANE(v[p], l) * inside[p]), wv, acc[p]);
         }
       }
     }

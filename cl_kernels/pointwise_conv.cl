@@ -51,16 +51,19 @@ __kernel void pointwise_conv(TENSOR_IN(in), int in_c, __global const FLT* weight
 
   const __global FLT* w = weight + (size_t)group * in_blocks * CB * OB * CB;
   for (int ib = 0; ib < in_blocks; ++ib, w += CB * OB * CB) {
-    ACCV v[TW];
+    BLOCK_REF v[TW];
 #pragma unroll
-    for (int p = 0; p < TW; ++p) v[p] = READ_BLOCK(in, ib, py[p], px[p]);
+    for (int p = 0; p < TW; ++p) v[p] = FETCH_BLOCK(in, ib, py[p], px[p]);
 #pragma unroll
     for (int l = 0; l < CB; ++l) {  // all lanes: padding lanes of input and weight are zero
+      ACC lane[TW];
+#pragma unroll
+      for (int p = 0; p < TW; ++p) lane[p] = FETCHED_LANE(v[p], l);
 #pragma unroll
       for (int o = 0; o < OB; ++o) {
         const ACCV wv = LOADV(w, l * OB + o);
 #pragma unroll
-        for (int p = 0; p < TW; ++p) acc[o][p] = MADV((ACCV)(laneOf(v[p], l)), wv, acc[o][p]);
+        for (int p = 0; p < TW; ++p) acc[o][p] = MADV((ACCV)(lane[p]), wv, acc[o][p]);
       }
     }
   }
