@@ -53,11 +53,11 @@ Shape nchwShape(const TensorEntry& e) {
 const std::vector<std::string> kPairs = {"64x96", "70x100", "75x209"};
 
 // The network, loaded once for all the golden tests (its kernels build once), with the
-// default memory plan. The runtime is created first, so it outlives the model at exit.
+// default memory plan; released at the end of the run, before the runtime.
 Banet2d& goldenModel() {
-  runtime::Runtime& rt = test::testRuntime();
-  static Banet2d model = Banet2d::load(rt, dataPath(kWeights), {Precision::kF32, 8});
-  return model;
+  return test::testLifetime("golden f32_cb8", [] {
+    return Banet2d::load(test::testRuntime(), dataPath(kWeights), {Precision::kF32, 8});
+  });
 }
 
 // The same network keeping the tensors the golden tests compare readable after a run.
@@ -114,15 +114,13 @@ const Check kChecks[] = {
 };
 
 Banet2d& inspectableModel() {
-  runtime::Runtime& rt = test::testRuntime();
-  static Banet2d model = [&] {
+  return test::testLifetime("golden f32_cb8 inspectable", [] {
     Banet2dOptions options;
     for (const Check& c : kChecks) options.keep.insert(c.name);
     options.keep.erase("up_weights");
     options.keep.insert("up_logits");
-    return Banet2d::load(rt, dataPath(kWeights), {Precision::kF32, 8}, options);
-  }();
-  return model;
+    return Banet2d::load(test::testRuntime(), dataPath(kWeights), {Precision::kF32, 8}, options);
+  });
 }
 
 TEST_P(Banet2dGolden, IntermediatesMatchPyTorch) {
@@ -165,8 +163,9 @@ constexpr double kF16StorageMaxPx = 1.5;
 constexpr double kF16StorageMeanPx = 0.15;
 
 TEST_P(Banet2dGolden, F16StorageDisparityIsClose) {
-  runtime::Runtime& rt = test::testRuntime();
-  static Banet2d model = Banet2d::load(rt, dataPath(kWeights), {Precision::kF16Storage, 8});
+  Banet2d& model = test::testLifetime("golden f16s_cb8", [] {
+    return Banet2d::load(test::testRuntime(), dataPath(kWeights), {Precision::kF16Storage, 8});
+  });
   const Pair p(GetParam());
   const std::vector<float> disp = runDisparity(model, p);
   const std::vector<float> want = p.file.floats("disp");

@@ -114,9 +114,8 @@ struct SyntheticPair {
 };
 
 Banet2d& plainModel() {
-  runtime::Runtime& rt = test::testRuntime();  // created first, destroyed after the model
-  static Banet2d model = Banet2d::load(rt, kWeightsPath, kConfig);
-  return model;
+  return test::testLifetime(
+      "loader plain", [] { return Banet2d::load(test::testRuntime(), kWeightsPath, kConfig); });
 }
 
 TEST(Banet2dGoldenWeights, ModulePrefixedKeysLoadAndGiveTheSameBits) {

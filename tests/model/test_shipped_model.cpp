@@ -31,9 +31,9 @@ const Pair& goldenPair() {
 }
 
 Banet2d& shippedModel() {
-  runtime::Runtime& rt = test::testRuntime();
-  static Banet2d model = Banet2d::load(rt, shippedModelPath(), {Precision::kF32, 8});
-  return model;
+  return test::testLifetime("shipped f32_cb8", [] {
+    return Banet2d::load(test::testRuntime(), shippedModelPath(), {Precision::kF32, 8});
+  });
 }
 
 // Max abs error <= 1e-3 px, as for the fixture weights (test_banet2d_golden.cpp): the

@@ -5,13 +5,62 @@
 #include <memory>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 
 namespace banet::test {
+namespace {
+
+struct Kept {
+  std::string key;
+  const std::type_info* type;
+  std::shared_ptr<void> object;
+};
+
+// Plain pointers, constant-initialised and never deleted: nothing here runs at static
+// destruction, so whatever the environment did not release is leaked, never released late.
+std::unique_ptr<runtime::Runtime>* g_runtime = nullptr;
+std::vector<Kept>* g_kept = nullptr;
+
+// Releases what the tests share while the OpenCL implementation is still whole.
+class ReleaseOpenClObjects : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    while (g_kept != nullptr && !g_kept->empty()) g_kept->pop_back();  // newest first
+    if (g_runtime != nullptr) g_runtime->reset();
+  }
+};
+
+// Registered at start-up, the way GoogleTest documents for a binary that uses gtest_main.
+[[maybe_unused]] ::testing::Environment* const kReleaseEnvironment =
+    ::testing::AddGlobalTestEnvironment(new ReleaseOpenClObjects);
+
+}  // namespace
 
 runtime::Runtime& testRuntime() {
-  static runtime::Runtime rt{runtime::RuntimeOptions{}};
-  return rt;
+  if (g_runtime == nullptr) g_runtime = new std::unique_ptr<runtime::Runtime>;
+  if (!*g_runtime) *g_runtime = std::make_unique<runtime::Runtime>(runtime::RuntimeOptions{});
+  return **g_runtime;
 }
+
+namespace detail {
+
+void* findTestLifetime(const std::string& key, const std::type_info& type) {
+  if (g_kept == nullptr) return nullptr;
+  for (const Kept& k : *g_kept) {
+    if (k.key != key) continue;
+    if (*k.type != type) throw std::logic_error("testLifetime('" + key + "') with another type");
+    return k.object.get();
+  }
+  return nullptr;
+}
+
+void keepTestLifetime(const std::string& key, const std::type_info& type,
+                      std::shared_ptr<void> object) {
+  if (g_kept == nullptr) g_kept = new std::vector<Kept>;
+  g_kept->push_back({key, &type, std::move(object)});
+}
+
+}  // namespace detail
 
 std::vector<KernelConfig> allConfigs() {
   return {{Precision::kF32, 8},

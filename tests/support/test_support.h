@@ -5,8 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <memory>
 #include <ostream>
 #include <string>
+#include <typeinfo>
+#include <utility>
 #include <vector>
 
 #include "host/ops/op_common.h"
@@ -22,8 +25,31 @@ inline void PrintTo(const KernelConfig& config, std::ostream* os) {
 
 namespace banet::test {
 
-// One Runtime for the whole test binary (device: env BANET_DEVICE, else auto).
+// One Runtime for the whole test binary (device: env BANET_DEVICE, else auto). Created on
+// first use and released by a GoogleTest global environment's TearDown, after every
+// testLifetime() object: OpenCL objects left to static destruction are released after the
+// driver's own statics (LLVM's, under Oclgrind) are gone, which crashed at exit.
 runtime::Runtime& testRuntime();
+
+namespace detail {
+// Owns the objects of testLifetime(); releases them, newest first, at the end of the run.
+void* findTestLifetime(const std::string& key, const std::type_info& type);
+void keepTestLifetime(const std::string& key, const std::type_info& type,
+                      std::shared_ptr<void> object);
+}  // namespace detail
+
+// An object shared by many tests (e.g. a model loaded once, so its kernels build once),
+// made by `make()` on first use under `key` and released at the end of the test run, before
+// the Runtime. Use it instead of a function-local static for anything holding OpenCL objects.
+template <typename Make>
+auto& testLifetime(const std::string& key, Make make) {
+  using T = decltype(make());
+  if (void* found = detail::findTestLifetime(key, typeid(T))) return *static_cast<T*>(found);
+  auto object = std::make_shared<T>(make());
+  T& ref = *object;
+  detail::keepTestLifetime(key, typeid(T), std::move(object));
+  return ref;
+}
 
 // Every precision × layout the kernels must serve: fp32 with CB 4 (GPU texel), 8 and 16
 // (CPU vectors), and fp16 storage with CB 8.
