@@ -34,9 +34,10 @@ add_test(NAME banet_devices.lists_a_device COMMAND banet_devices)
 set_tests_properties(banet_devices.lists_a_device PROPERTIES
   ENVIRONMENT "${BANET_TEST_ENV}" PASS_REGULAR_EXPRESSION "compute units" LABELS tools)
 
-# The C API tests (tests/api/), the command-line tool tests (tests/cli/) and banet_eval's
-# (tests/eval/) have their own lists.
-foreach(dir api cli eval)
+# The C API tests (tests/api/), the command-line tool tests (tests/cli/), banet_eval's
+# (tests/eval/) and the kernel checks under Oclgrind (tests/oclgrind/, label oclgrind)
+# have their own lists.
+foreach(dir api cli eval oclgrind)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -1,0 +1,106 @@
+# Label oclgrind: every operator family's kernel tests under Oclgrind (a simulating OpenCL
+# device) with --data-races --uninitialized --check-api. Oclgrind exits 0 whatever it
+# finds, so a test fails on any diagnostic in its output (FAIL_REGULAR_EXPRESSION).
+# `oclgrind CMD` preloads Oclgrind's runtime in front of the ICD loader: CMD then sees one
+# platform, Oclgrind's, with one GPU device, 0:0.
+if(BANET_SANITIZE)
+  # ASan must be the first library loaded; oclgrind's LD_PRELOAD comes before it.
+  message(STATUS "BANET_SANITIZE: the oclgrind tests (label oclgrind) are not registered")
+  return()
+endif()
+find_program(BANET_OCLGRIND oclgrind)
+if(NOT BANET_OCLGRIND)
+  message(STATUS "oclgrind not found: the oclgrind tests (label oclgrind) are not registered "
+                 "(Debian: apt-get install oclgrind)")
+  return()
+endif()
+message(STATUS "oclgrind found (${BANET_OCLGRIND}): registering the oclgrind tests "
+               "(label oclgrind)")
+
+# What Oclgrind 21.10 prints first for each kind of finding (its Logger starts every message
+# on a line of its own; the patterns match without the line start, as a pipe can split it).
+set(_oob "Invalid (read|write) of size")                  # out-of-bounds access
+set(_race "data race at")                                 # Read-write / Write-write data race at
+set(_uninit "[Uu]ninitialized (value|address|index)")     # --uninitialized, every message
+set(_api "Oclgrind - ")                                   # --check-api: "... runtime error detected"
+set(BANET_OCLGRIND_DIAGNOSTICS
+    ${_oob} ${_race} ${_uninit} ${_api}
+    "Invalid (read from|write to|memory load|memory store)"  # read-only, mapped, unaligned
+    "Unaligned address"
+    "divergence detected"                                    # barrier / async copy divergence
+    "Work-item finished without waiting for events"
+    "Oclgrind: "                                             # e.g. "N errors generated - suppressing"
+    "OCLGRIND FATAL ERROR"                                   # e.g. an unsupported instruction
+    "\\[Oclgrind\\]")                                        # the launcher's own failures
+
+# --uninitialized needs -cl-opt-disable: optimised code holds `freeze`, which its shadow
+# tracking does not support (OCLGRIND FATAL ERROR: Unsupported instruction: freeze).
+set(_oclgrind_checks --build-options -cl-opt-disable --data-races --check-api)
+
+# Per family: name | gtest filter | whether --uninitialized runs. Every family runs its
+# suites by name (Ops/<Family>* and <Family>*), so new cases and configurations join by
+# themselves; all are small shapes (the largest image is 70x100), the label takes about two
+# minutes. Left out, each for a defect of Oclgrind 21.10 that flags correct code:
+#  - *Errors suites: they launch on tensors that only Runtime::allocate's zero fill wrote.
+#    Oclgrind's shadow memory does not see clEnqueueFillBuffer, so every read of such a
+#    tensor is "uninitialized". They can come back once Runtime can zero a buffer by a
+#    write instead (a host/runtime change, not made here).
+#  - ImageInput *wide_stride*, ImageInputStaging, CropOutputRoundTrip: a strided image goes
+#    up by clEnqueueWriteBufferRect, one host write per row. Oclgrind takes each host write
+#    as the buffer's whole shadow (only the latest write's bytes count as written, and at a
+#    non-zero offset not even those), so all rows but the last look uninitialized.
+#  - CorrelationVolume runs without --uninitialized: its pairSum builds a vector from two
+#    half vectors, and that shufflevector crashes the --uninitialized plugin (SIGSEGV in
+#    Uninitialized::instructionExecuted; `(float8)(a.lo, a.hi)` alone reproduces it).
+set(BANET_OCLGRIND_FAMILIES
+    "Conv2d|Ops/Conv2d*:Conv2d*:-*Errors.*|uninit"
+    "PointwiseConv|Ops/PointwiseConv*:PointwiseConv*:-*Errors.*|uninit"
+    "DepthwiseConv|Ops/DepthwiseConv*:DepthwiseConv*:-*Errors.*|uninit"
+    "ConvTranspose2d|Ops/ConvTranspose2d*:ConvTranspose2d*:-*Errors.*|uninit"
+    "CorrelationVolume|Ops/CorrelationVolume*:CorrelationVolume*:-*Errors.*|no-uninit"
+    "DisparityRegression|Ops/DisparityRegression*:DisparityRegression*:-*Errors.*|uninit"
+    "ContextUpsample|Ops/ContextUpsample*:ContextUpsample*:-*Errors.*|uninit"
+    "BilateralSplit|Ops/BilateralSplit*:BilateralSplit*:-*Errors.*|uninit"
+    "Elementwise|Ops/Elementwise*:Elementwise*:-*Errors.*|uninit"
+    "ResizeBilinear|Ops/ResizeBilinear*:ResizeBilinear*:-*Errors.*|uninit"
+    "CropOutput|Ops/CropOutput*:CropOutput*:-*Errors.*:*CropOutputRoundTrip.*|uninit"
+    "ImageInput|Ops/ImageInput*:ImageInput*:-*Errors.*:*wide_stride*:ImageInputStaging.*|uninit")
+
+# Oclgrind is the only platform under its launcher: 0:0, named so a BANET_DEVICE of the
+# caller's cannot pick another index.
+set(_oclgrind_env "${BANET_TEST_ENV}" "BANET_DEVICE=0:0")
+
+foreach(entry IN LISTS BANET_OCLGRIND_FAMILIES)
+  string(REPLACE "|" ";" fields "${entry}")
+  list(GET fields 0 family)
+  list(GET fields 1 filter)
+  list(GET fields 2 mode)
+  set(checks ${_oclgrind_checks})
+  if(mode STREQUAL "uninit")
+    list(APPEND checks --uninitialized)
+  endif()
+  add_test(NAME Oclgrind.${family}
+           COMMAND ${BANET_OCLGRIND} ${checks} $<TARGET_FILE:banet_tests> --gtest_filter=${filter})
+  set_tests_properties(Oclgrind.${family} PROPERTIES
+    LABELS oclgrind ENVIRONMENT "${_oclgrind_env}" TIMEOUT 300
+    FAIL_REGULAR_EXPRESSION "${BANET_OCLGRIND_DIAGNOSTICS}")
+endforeach()
+
+# Canaries: a kernel that does each wrong thing on purpose must be caught by the very
+# pattern above that names it, so a change in Oclgrind's wording shows as a failure here
+# instead of as a label that silently passes everything.
+add_executable(oclgrind_canary oclgrind_canary.cpp)
+target_link_libraries(oclgrind_canary PRIVATE OpenCL::OpenCL)
+target_compile_definitions(oclgrind_canary PRIVATE CL_TARGET_OPENCL_VERSION=120)
+target_compile_options(oclgrind_canary PRIVATE ${BANET_WARNINGS})
+foreach(canary oob race uninit api)
+  add_test(NAME OclgrindCanary.${canary}
+           COMMAND ${BANET_OCLGRIND} ${_oclgrind_checks} --uninitialized
+                   $<TARGET_FILE:oclgrind_canary> ${canary})
+  # PASS_REGULAR_EXPRESSION ignores the exit code, so a canary that could not set itself
+  # up (it prints "... failed") fails by FAIL_REGULAR_EXPRESSION, which takes precedence.
+  set_tests_properties(OclgrindCanary.${canary} PROPERTIES
+    LABELS oclgrind ENVIRONMENT "${_oclgrind_env}" TIMEOUT 60
+    PASS_REGULAR_EXPRESSION "${_${canary}}"
+    FAIL_REGULAR_EXPRESSION "oclgrind_canary: .* failed")
+endforeach()
