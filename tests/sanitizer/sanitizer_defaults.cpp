@@ -4,10 +4,21 @@
 // PoCL and its LLVM JIT keep process-lifetime allocations (device and compiler state)
 // that they never free at exit; they are not ours. A leak whose stack holds only our
 // code and the C++ runtime is still reported.
+// With mesa-opencl-icd installed, the ICD loader also starts Mesa's two OpenCL platforms
+// in every process (rusticl lists no device unless RUSTICL_ENABLE is set):
+//  - rusticl keeps 72 bytes from its screen probe (mesa_rust::pipe::device::load_screens);
+//  - Clover (mesa.icd) probes the software pipe driver, which reallocs 128 bytes it never
+//    frees, and then unloads it. The default (fast) unwinder stops in that unloaded
+//    module, so the stack is [realloc, <unknown module>]: no module or function to name
+//    but the allocator. Our code never calls realloc (C++ allocation only), so suppressing
+//    realloc's leaks hides none of ours; the slow unwinder, which would reach Clover's
+//    frames, makes the sanitizer suite three times slower.
 extern "C" const char* __lsan_default_suppressions() {
   return "leak:libpocl.so\n"
          "leak:libLLVM\n"
-         "leak:libOpenCL.so\n";
+         "leak:libOpenCL.so\n"
+         "leak:libRusticlOpenCL.so\n"
+         "leak:__interceptor_realloc\n";
 }
 
 extern "C" const char* __lsan_default_options() {
