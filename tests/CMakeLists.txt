@@ -35,9 +35,9 @@ set_tests_properties(banet_devices.lists_a_device PROPERTIES
   ENVIRONMENT "${BANET_TEST_ENV}" PASS_REGULAR_EXPRESSION "compute units" LABELS tools)
 
 # The C API tests (tests/api/), the command-line tool tests (tests/cli/), banet_eval's
-# (tests/eval/) and the kernel checks under Oclgrind (tests/oclgrind/, label oclgrind)
-# have their own lists.
-foreach(dir api cli eval oclgrind)
+# (tests/eval/) and the runs on other OpenCL implementations (tests/oclgrind/, label
+# oclgrind; tests/rusticl/, label rusticl) have their own lists.
+foreach(dir api cli eval oclgrind rusticl)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -1,0 +1,76 @@
+# Label rusticl: the operator, runtime, golden-model and C API tests on a second OpenCL
+# implementation, Mesa's rusticl on llvmpipe (a CPU device: another compiler, another
+# work-group scheduler, fp16 and image support of its own). Each test is one process that
+# runs a group of GoogleTest cases, so each group builds its kernels once.
+if(BANET_SANITIZE)
+  # The sanitizer run checks our host code; the plain build's rusticl tests cover the device.
+  message(STATUS "BANET_SANITIZE: the rusticl tests (label rusticl) are not registered")
+  return()
+endif()
+find_file(BANET_RUSTICL_ICD rusticl.icd PATHS $ENV{OCL_ICD_VENDORS} /etc/OpenCL/vendors
+          NO_DEFAULT_PATH)
+if(NOT BANET_RUSTICL_ICD)
+  message(STATUS "rusticl not found (no rusticl.icd): the rusticl tests (label rusticl) are "
+                 "not registered (Debian: apt-get install mesa-opencl-icd)")
+  return()
+endif()
+message(STATUS "rusticl found (${BANET_RUSTICL_ICD}): registering the rusticl tests "
+               "(label rusticl)")
+
+# rusticl lists llvmpipe only when asked to; its shader cache stays in the build tree.
+set(BANET_MESA_SHADER_CACHE_DIR ${CMAKE_BINARY_DIR}/mesa-shader-cache CACHE PATH
+    "Mesa (rusticl) shader cache the tests use (inside the build tree by default)")
+set(_rusticl_env "${BANET_TEST_ENV}" "RUSTICL_ENABLE=llvmpipe"
+                 "MESA_SHADER_CACHE_DIR=${BANET_MESA_SHADER_CACHE_DIR}")
+
+# llvmpipe runs a BANet-2D forward at 64x96 in about 20 s on one core (PoCL: well under
+# one), so the model and API groups keep the smallest pair and leave out the tests that run
+# many forwards; what they leave out is device-independent or covered by a group here.
+# The operator groups run every case. On 2 cores with a cold shader cache the label takes
+# about 4.5 minutes (ctest -j2).
+set(_ops Conv2d PointwiseConv DepthwiseConv ConvTranspose2d CorrelationVolume
+         DisparityRegression ContextUpsample BilateralSplit Elementwise ResizeBilinear
+         CropOutput ImageInput)
+set(_groups)
+foreach(family IN LISTS _ops)
+  list(APPEND _groups "ops.${family}|banet_tests|Ops/${family}*:${family}*")
+endforeach()
+list(APPEND _groups
+  # RuntimeBinaryCache.ABinaryTheDriverRefusesIsRebuilt is left out: rusticl (Mesa 22.3)
+  # panics on a binary it did not write ("unknown version", core/program.rs) instead of
+  # returning CL_INVALID_BINARY, and the panic aborts the process.
+  "runtime|banet_tests|BinaryCache*:RuntimeBinaryCache.*:Device.*:ClErrorNames.*:KernelSource.*:ProgramCache.*:Buffers.*:Launch.*:BlockedLayout.*:Half.*:DeviceTensorErrors.*:Layouts/*:-RuntimeBinaryCache.ABinaryTheDriverRefusesIsRebuilt"
+  # The golden pairs 64x96 (every check) and 70x100 (disparity: 64x96 needs no padding,
+  # 70x100 pads and crops); 75x209 takes 40-60 s per test, and Banet2dGoldenRepeat (ten
+  # forwards at 96x224, 12 min) is left out.
+  "model.golden_f32|banet_tests|Fixtures/Banet2dGolden.DisparityMatchesPyTorch/pair_64x96:Fixtures/Banet2dGolden.IntermediatesMatchPyTorch/pair_64x96"
+  "model.golden_f32_padded|banet_tests|Fixtures/Banet2dGolden.DisparityMatchesPyTorch/pair_70x100"
+  "model.golden_f16|banet_tests|Fixtures/Banet2dGolden.F16StorageDisparityIsClose/pair_64x96"
+  "model.layouts|banet_tests|Configs/Banet2dGoldenLayouts.*"
+  "model.shipped|banet_tests|ShippedModel.DisparityMatchesPyTorch"
+  # The loader's checks; RunsAnyInputSize (three sizes, 80 s) and ModulePrefixedKeys (two
+  # loads and runs, 40 s) test loading, not the device.
+  "model.loader|banet_tests|Banet2dGoldenWeights.*:Banet2dGraph.*:SafeTensors.*:WeightStore.*:-Banet2dGoldenWeights.RunsAnyInputSize:Banet2dGoldenWeights.ModulePrefixedKeysLoadAndGiveTheSameBits"
+  # The C API's checks and its binary cache on this driver; ApiCompute's and ApiThreads'
+  # pair runs (100-240 s each) repeat what the golden groups check.
+  "api.errors|banet_api_tests|ApiErrors.*:ApiModelErrors.*:ApiComputeErrors.*:ApiCpp.FailuresThrowWithStatusAndMessage:ApiCompute.DeviceInfoAndNames:ApiCache.BadArguments:ApiCache.NoCacheDirWritesNothing:ApiCache.CppWrapperReportsTheSame"
+  "api.cache|banet_api_tests|ApiCache.TheSecondCreateCompilesNothingAndComputesTheSame")
+
+foreach(entry IN LISTS _groups)
+  string(REPLACE "|" ";" fields "${entry}")
+  list(GET fields 0 group)
+  list(GET fields 1 target)
+  list(GET fields 2 filter)
+  add_test(NAME Rusticl.${group}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_on_named_device.sh
+                   $<TARGET_FILE:banet_devices> llvmpipe $<TARGET_FILE:${target}>
+                   --gtest_filter=${filter})
+  # The model and API groups take 30-70 s each, the operator groups mostly a few: a cost
+  # starts the long ones first, so a fresh build's parallel run ends sooner.
+  set(cost 1)
+  if(group MATCHES "^(model|api)[.]")
+    set(cost 60)
+  endif()
+  set_tests_properties(Rusticl.${group} PROPERTIES
+    LABELS rusticl ENVIRONMENT "${_rusticl_env}" TIMEOUT 600 COST ${cost})
+endforeach()
