@@ -6,6 +6,8 @@ set -euo pipefail
 packages=(
   cmake g++ make pkg-config
   pocl-opencl-icd ocl-icd-opencl-dev opencl-headers clinfo  # OpenCL on the CPU via PoCL
+  mesa-opencl-icd                                           # tests on rusticl (label rusticl)
+  oclgrind                                                  # kernel checks (label oclgrind)
   libeigen3-dev                                             # CPU reference operators
   libgtest-dev                                              # unit tests
   nlohmann-json3-dev                                        # model headers (safetensors)

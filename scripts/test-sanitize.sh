@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Builds the library and tests with -fsanitize=address,undefined into build-sanitize/
-# and runs the suite there: any memory error, undefined behaviour or leak of our own
-# fails the run (PoCL's own process-lifetime allocations are suppressed, see
-# tests/sanitizer/sanitizer_defaults.cpp).
+# and runs the suite there on the default device: any memory error, undefined behaviour
+# or leak of our own fails the run (PoCL's and Mesa's own process-lifetime allocations are
+# suppressed, see tests/sanitizer/sanitizer_defaults.cpp). The rusticl and oclgrind labels
+# are not registered in this build (tests/rusticl/, tests/oclgrind/).
 # Usage: scripts/test-sanitize.sh [extra ctest arguments]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,4 +16,5 @@ cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBANET_SANITIZE=
   -DBANET_BUILD_BENCH=OFF -DBANET_POCL_CACHE_DIR="$cache"
 cmake --build build-sanitize -j"$jobs"
 export POCL_CACHE_DIR="$cache"
+export MESA_SHADER_CACHE_DIR="$PWD/build-sanitize/mesa-shader-cache"  # never in ~/.cache
 ctest --test-dir build-sanitize --output-on-failure -j"$jobs" "$@"
