@@ -34,9 +34,11 @@ add_test(NAME banet_devices.lists_a_device COMMAND banet_devices)
 set_tests_properties(banet_devices.lists_a_device PROPERTIES
   ENVIRONMENT "${BANET_TEST_ENV}" PASS_REGULAR_EXPRESSION "compute units" LABELS tools)
 
-# The C API tests (tests/api/), the command-line tool tests (tests/cli/) and banet_eval's
-# (tests/eval/) and the offline fp16 kernel checks (tests/kernels/) have their own lists.
-foreach(dir api cli eval kernels)
+# The C API tests (tests/api/), the command-line tool tests (tests/cli/), banet_eval's
+# (tests/eval/), the offline fp16 kernel checks (tests/kernels/, label fp16_offline) and the
+# runs on other OpenCL implementations (tests/oclgrind/, label oclgrind; tests/rusticl/,
+# label rusticl) have their own lists.
+foreach(dir api cli eval kernels oclgrind rusticl)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
