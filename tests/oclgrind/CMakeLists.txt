@@ -58,12 +58,12 @@ set(BANET_OCLGRIND_FAMILIES
     "DepthwiseConv|Ops/DepthwiseConv*:DepthwiseConv*:-*Errors.*|uninit"
     "ConvTranspose2d|Ops/ConvTranspose2d*:ConvTranspose2d*:-*Errors.*|uninit"
     "CorrelationVolume|Ops/CorrelationVolume*:CorrelationVolume*:-*Errors.*|no-uninit"
-    "DisparityRegression|Ops/DisparityRegression*:DisparityRegression*:-*Errors.*|uninit"
+    "DisparityRegression|Ops/DisparityRegression*:DisparityRegression*:-*Errors.*:DisparityRegressionStability.*|uninit"
     "ContextUpsample|Ops/ContextUpsample*:ContextUpsample*:-*Errors.*|uninit"
     "BilateralSplit|Ops/BilateralSplit*:BilateralSplit*:-*Errors.*|uninit"
     "Elementwise|Ops/Elementwise*:Elementwise*:-*Errors.*|uninit"
     "ResizeBilinear|Ops/ResizeBilinear*:ResizeBilinear*:-*Errors.*|uninit"
-    "CropOutput|Ops/CropOutput*:CropOutput*:-*Errors.*:*CropOutputRoundTrip.*|uninit"
+    "CropOutput|Ops/CropOutput*:CropOutput*:-*Errors.*:*CropOutputRoundTrip.*:CropOutputPlane.*|uninit"
     "ImageInput|Ops/ImageInput*:ImageInput*:-*Errors.*:*wide_stride*:ImageInputStaging.*|uninit")
 
 # Oclgrind is the only platform under its launcher: 0:0, named so a BANET_DEVICE of the
@@ -79,10 +79,21 @@ foreach(entry IN LISTS BANET_OCLGRIND_FAMILIES)
   if(mode STREQUAL "uninit")
     list(APPEND checks --uninitialized)
   endif()
+  # Image-storage configurations (test names with _img_) run in a test of their own without
+  # --uninitialized: Oclgrind 21.10's shadow memory does not see host writes to images
+  # (clEnqueueWriteImage / clEnqueueFillImage), so every read_imagef of an uploaded tensor
+  # is "uninitialized" (checked: Ops/DepthwiseConv*_f32_cb4_img_gpu). Out-of-bounds, races
+  # and API misuse are still checked for them. DisparityRegressionStability and
+  # CropOutputPlane run there too: they use every config or defaultConfig(), which is image
+  # storage on Oclgrind's GPU device.
   add_test(NAME Oclgrind.${family}
-           COMMAND ${BANET_OCLGRIND} ${checks} $<TARGET_FILE:banet_tests> --gtest_filter=${filter})
-  set_tests_properties(Oclgrind.${family} PROPERTIES
-    LABELS oclgrind ENVIRONMENT "${_oclgrind_env}" TIMEOUT 300
+           COMMAND ${BANET_OCLGRIND} ${checks} $<TARGET_FILE:banet_tests>
+                   --gtest_filter=${filter}:*_img_*)
+  add_test(NAME Oclgrind.${family}_images
+           COMMAND ${BANET_OCLGRIND} ${_oclgrind_checks} $<TARGET_FILE:banet_tests>
+                   --gtest_filter=Ops/${family}*_img_*:${family}Stability.*:${family}Plane.*)
+  set_tests_properties(Oclgrind.${family} Oclgrind.${family}_images PROPERTIES
+    LABELS oclgrind ENVIRONMENT "${_oclgrind_env}" TIMEOUT 600
     FAIL_REGULAR_EXPRESSION "${BANET_OCLGRIND_DIAGNOSTICS}")
 endforeach()
 
