@@ -174,12 +174,16 @@ std::vector<float> EpilogueCheck::expected(const std::vector<float>& ref) const 
 
 Tolerance storageTolerance(const KernelConfig& config, Tolerance fp32) {
   if (config.precision == Precision::kF32) return fp32;
-  if (config.precision == Precision::kF16Storage) return {fp32.abs + 1e-4, fp32.rel + 1.0 / 2048.0};
+  // Storage rounding of a half: 2^-11 relative when rounded to nearest (vstore_half_rte);
+  // write_imagef to a half image rounds toward zero on rusticl (measured: 4.0039 stored as
+  // 4.0), a whole half ulp, 2^-10.
+  const double storage_rel = config.storage == Storage::kImage ? 1.0 / 1024.0 : 1.0 / 2048.0;
+  if (config.precision == Precision::kF16Storage) return {fp32.abs + 1e-4, fp32.rel + storage_rel};
   // fp16 arithmetic: the fp32 bound's error analysis with half's unit roundoff (2^-11)
   // in place of float's (2^-24), i.e. 2^13 times the arithmetic part, plus the storage
   // rounding.
   const double ratio = 8192.0;
-  return {fp32.abs * ratio + 1e-3, fp32.rel * ratio + 1.0 / 2048.0};
+  return {fp32.abs * ratio + 1e-3, fp32.rel * ratio + storage_rel};
 }
 
 }  // namespace banet::test
