@@ -23,9 +23,9 @@ set(BANET_MESA_SHADER_CACHE_DIR ${CMAKE_BINARY_DIR}/mesa-shader-cache CACHE PATH
 set(_rusticl_env "${BANET_TEST_ENV}" "RUSTICL_ENABLE=llvmpipe"
                  "MESA_SHADER_CACHE_DIR=${BANET_MESA_SHADER_CACHE_DIR}")
 
-# llvmpipe runs a BANet-2D forward at 64x96 in about 20 s on one core (PoCL: well under
-# one), so the model and API groups keep the smallest pair and leave out the tests that run
-# many forwards; what they leave out is device-independent or covered by a group here.
+# llvmpipe runs a BANet-2D forward at 64x96 in about 20 s (PoCL: 70 ms at 96x224), so the
+# model and API groups keep the small pairs and leave out the tests that run many
+# forwards; what they leave out is device-independent or covered by a group here.
 # The operator groups run every case. On 2 cores with a cold shader cache the label takes
 # about 4.5 minutes (ctest -j2).
 set(_ops Conv2d PointwiseConv DepthwiseConv ConvTranspose2d CorrelationVolume
