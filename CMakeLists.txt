@@ -82,6 +82,9 @@ target_link_libraries(banet_internal INTERFACE banet OpenCL::OpenCL)
 add_executable(banet_devices host/tools/banet_devices.cpp)
 target_link_libraries(banet_devices PRIVATE banet_internal)
 target_compile_options(banet_devices PRIVATE ${BANET_WARNINGS})
+if(BANET_SANITIZE)  # the ICDs' own start-up leaks are suppressed there (CliDevices tests)
+  target_sources(banet_devices PRIVATE tests/sanitizer/sanitizer_defaults.cpp)
+endif()
 
 # --- banet_stereo: the command-line tool (public C API only; OpenCV reads and writes
 # the pictures and never links into libbanet) -------------------------------------
