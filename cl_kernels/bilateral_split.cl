@@ -10,8 +10,8 @@
 #endif
 
 // cv: channels×h×w; attention: 1×h×w; detail, smooth: channels×h×w.
-__kernel void bilateral_split(TENSOR_IN(cv), TENSOR_IN(attention), int channels,
-                              TENSOR_OUT(detail), TENSOR_OUT(smooth)) {
+__kernel void bilateral_split(TENSOR_IN(cv), TENSOR_IN(attention), int channels, TENSOR_OUT(detail),
+                              TENSOR_OUT(smooth)) {
   const int x0 = (int)get_global_id(0) * TW;
   const int y = (int)get_global_id(1);
   const int b = (int)get_global_id(2);

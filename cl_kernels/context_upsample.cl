@@ -15,10 +15,10 @@
 #define LOGIT_CAP 65504.0f
 
 // Channel k of the 8 pixels (y + r, x + p), r < 2, p < 4, in lane order r*4 + p.
-#define LOAD_PAIR_ROWS(t, k, y, x)                                                         \
-  ((float8)(READ_CHANNEL_F32(t, k, y, x), READ_CHANNEL_F32(t, k, y, x + 1),                \
-            READ_CHANNEL_F32(t, k, y, x + 2), READ_CHANNEL_F32(t, k, y, x + 3),            \
-            READ_CHANNEL_F32(t, k, y + 1, x), READ_CHANNEL_F32(t, k, y + 1, x + 1),        \
+#define LOAD_PAIR_ROWS(t, k, y, x)                                                  \
+  ((float8)(READ_CHANNEL_F32(t, k, y, x), READ_CHANNEL_F32(t, k, y, x + 1),         \
+            READ_CHANNEL_F32(t, k, y, x + 2), READ_CHANNEL_F32(t, k, y, x + 3),     \
+            READ_CHANNEL_F32(t, k, y + 1, x), READ_CHANNEL_F32(t, k, y + 1, x + 1), \
             READ_CHANNEL_F32(t, k, y + 1, x + 2), READ_CHANNEL_F32(t, k, y + 1, x + 3)))
 
 // disparity: 1×h×w; logits: 9×(4h)×(4w); out: 1×(4h)×(4w).
@@ -33,8 +33,8 @@ __kernel void context_upsample(TENSOR_IN(disparity), TENSOR_IN(logits), TENSOR_O
   for (int k = 0; k < TAPS; ++k) {
     const int cy = i + k / 3 - 1, cx = j + k % 3 - 1;
     const bool inside = cy >= 0 && cy < h && cx >= 0 && cx < w;
-    coarse[k] = inside ? READ_CHANNEL_F32(disparity, 0, clamp(cy, 0, h - 1), clamp(cx, 0, w - 1))
-                       : 0.0f;
+    coarse[k] =
+        inside ? READ_CHANNEL_F32(disparity, 0, clamp(cy, 0, h - 1), clamp(cx, 0, w - 1)) : 0.0f;
   }
 
   const int x = FACTOR * j;

@@ -20,9 +20,9 @@
 
 // weight: [channels/CB][3][3][CB] (zeros beyond channels); bias: [channels_pad];
 // residual: tensor of channels×out_h×out_w (read only with HAS_RESIDUAL).
-__kernel void depthwise_conv3x3(TENSOR_IN(in), __global const FLT* weight,
-                                __global const FLT* bias, TENSOR_IN(residual), TENSOR_OUT(out),
-                                int out_c_offset, int channels) {
+__kernel void depthwise_conv3x3(TENSOR_IN(in), __global const FLT* weight, __global const FLT* bias,
+                                TENSOR_IN(residual), TENSOR_OUT(out), int out_c_offset,
+                                int channels) {
   const int x0 = (int)get_global_id(0) * TW;
   const int oy = (int)get_global_id(1);
   const int b = (int)get_global_id(2);

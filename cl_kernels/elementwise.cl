@@ -11,14 +11,14 @@
 #define TB 4
 #endif
 
-#define ELEMENTWISE_KERNEL(name, OP)                                                     \
-  __kernel void name(TENSOR_IN(a), TENSOR_IN(b), TENSOR_OUT(out), int blocks) {        \
-    const int x0 = (int)get_global_id(0) * TB;                                         \
-    const int y = (int)get_global_id(1);                                               \
-    const int blk = (int)get_global_id(2);                                             \
-    if (x0 >= out_w || y >= out_h || blk >= blocks) return;                            \
-    for (int x = x0; x < min(x0 + TB, out_w); ++x)                                     \
-      WRITE_BLOCK(out, blk, y, x,                                                      \
+#define ELEMENTWISE_KERNEL(name, OP)                                                       \
+  __kernel void name(TENSOR_IN(a), TENSOR_IN(b), TENSOR_OUT(out), int blocks) {            \
+    const int x0 = (int)get_global_id(0) * TB;                                             \
+    const int y = (int)get_global_id(1);                                                   \
+    const int blk = (int)get_global_id(2);                                                 \
+    if (x0 >= out_w || y >= out_h || blk >= blocks) return;                                \
+    for (int x = x0; x < min(x0 + TB, out_w); ++x)                                         \
+      WRITE_BLOCK(out, blk, y, x,                                                          \
                   activate(RNDV(OP(READ_BLOCK(a, blk, y, x), READ_BLOCK(b, blk, y, x))))); \
   }
 

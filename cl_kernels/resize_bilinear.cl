@@ -17,8 +17,8 @@
 #endif
 
 // residual: tensor of channels×out_h×out_w (read only with HAS_RESIDUAL).
-__kernel void resize_bilinear(TENSOR_IN(in), TENSOR_IN(residual), TENSOR_OUT(out),
-                              int out_c_offset, int channels, float scale_y, float scale_x) {
+__kernel void resize_bilinear(TENSOR_IN(in), TENSOR_IN(residual), TENSOR_OUT(out), int out_c_offset,
+                              int channels, float scale_y, float scale_x) {
   const int x0 = (int)get_global_id(0) * TW;
   const int oy = (int)get_global_id(1);
   const int b = (int)get_global_id(2);
@@ -38,8 +38,7 @@ __kernel void resize_bilinear(TENSOR_IN(in), TENSOR_IN(residual), TENSOR_OUT(out
     const int xb = min(xa + 1, in_w - 1);
     const ACC lx = sx - (float)xa;
     const ACCV top = RNDV((1 - lx) * READ_BLOCK(in, b, y0, xa) + lx * READ_BLOCK(in, b, y0, xb));
-    const ACCV bottom =
-        RNDV((1 - lx) * READ_BLOCK(in, b, y1, xa) + lx * READ_BLOCK(in, b, y1, xb));
+    const ACCV bottom = RNDV((1 - lx) * READ_BLOCK(in, b, y1, xa) + lx * READ_BLOCK(in, b, y1, xb));
     ACCV v = RNDV((1 - ly) * top + ly * bottom);
 #if HAS_RESIDUAL
     v = RNDV(v + READ_BLOCK(residual, b, oy, ox));
