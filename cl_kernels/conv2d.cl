@@ -19,9 +19,10 @@
 #endif
 #define PAD (KSIZE / 2)
 
-// weight: [cout/CB][k][k][cin_pad][CB] (cin_pad = cin rounded up to CB, zeros beyond cin)
+// weight: [cout/CB][k][k][cin_pad][CB] (cin_pad = cin rounded up to CB, zeros beyond cin):
+//         rows (ob, ky, kx) of cin_pad blocks.
 // bias:   [cout_pad]; residual: tensor of cout×out_h×out_w (read only with HAS_RESIDUAL).
-__kernel void conv2d(TENSOR_IN(in), int in_c, __global const FLT* weight, __global const FLT* bias,
+__kernel void conv2d(TENSOR_IN(in), int in_c, WEIGHTS(weight), __global const FLT* bias,
                      TENSOR_IN(residual), TENSOR_OUT(out), int out_c_offset, int cout) {
   const int x0 = (int)get_global_id(0) * TW;
   const int oy = (int)get_global_id(1);
@@ -52,14 +53,14 @@ __kernel void conv2d(TENSOR_IN(in), int in_c, __global const FLT* weight, __glob
         inside[p] = (x >= 0 && x < in_w) ? 1 : 0;
         ix[p] = clamp(x, 0, in_w - 1);
       }
-      const __global FLT* w = weight + ((size_t)(ob * KSIZE + ky) * KSIZE + kx) * cin_pad * CB;
-      for (int ib = 0; ib < in_blocks; ++ib, w += CB * CB) {
+      const int row = (ob * KSIZE + ky) * KSIZE + kx;
+      for (int ib = 0; ib < in_blocks; ++ib) {
         BLOCK_REF v[TW];
 #pragma unroll
         for (int p = 0; p < TW; ++p) v[p] = FETCH_BLOCK(in, ib, iy, ix[p]);
 #pragma unroll
         for (int l = 0; l < CB; ++l) {  // all lanes: padding lanes of input and weight are zero
-          const ACCV wv = LOADV(w, l);
+          const ACCV wv = LOAD_WEIGHT(weight, cin_pad, row, ib * CB + l);
 #pragma unroll
           for (int p = 0; p < TW; ++p)
             acc[p] = MADV((ACCV)(FETCHED_LANE(v[p], l) * inside[p]), wv, acc[p]);

@@ -25,11 +25,11 @@
 #define STRIDE 2
 #define PAD 1
 
-// weight: [cout/CB][k][k][cin_pad][CB] (cin_pad = cin rounded up to CB, zeros beyond cin)
+// weight: [cout/CB][k][k][cin_pad][CB] (cin_pad = cin rounded up to CB, zeros beyond cin):
+//         rows (ob, ky, kx) of cin_pad blocks.
 // bias:   [cout_pad]; residual: tensor of cout×out_h×out_w (read only with HAS_RESIDUAL).
-__kernel void conv_transpose2d(TENSOR_IN(in), int in_c, __global const FLT* weight,
-                               __global const FLT* bias, TENSOR_IN(residual), TENSOR_OUT(out),
-                               int out_c_offset, int cout) {
+__kernel void conv_transpose2d(TENSOR_IN(in), int in_c, WEIGHTS(weight), __global const FLT* bias,
+                               TENSOR_IN(residual), TENSOR_OUT(out), int out_c_offset, int cout) {
   const int px = (int)(get_global_id(0) % STRIDE);
   const int mx0 = (int)(get_global_id(0) / STRIDE) * TW;
   const int oy = (int)get_global_id(1);
@@ -48,7 +48,7 @@ __kernel void conv_transpose2d(TENSOR_IN(in), int in_c, __global const FLT* weig
     if (iy < 0 || iy >= in_h) continue;
     for (int kx = (px + PAD) % STRIDE; kx < KSIZE; kx += STRIDE) {
       const int dx = (px + PAD - kx) / STRIDE;  // input column of pixel p: mx0 + p + dx
-      const __global FLT* w = weight + ((size_t)(ob * KSIZE + ky) * KSIZE + kx) * cin_pad * CB;
+      const int row = (ob * KSIZE + ky) * KSIZE + kx;
       // Per pixel: a clamped source column and a 0/1 factor for the columns past the row
       // ends, so the reduction below has no branch.
       int ix[TW];
@@ -59,13 +59,13 @@ __kernel void conv_transpose2d(TENSOR_IN(in), int in_c, __global const FLT* weig
         inside[p] = (x >= 0 && x < in_w) ? 1 : 0;
         ix[p] = clamp(x, 0, in_w - 1);
       }
-      for (int ib = 0; ib < in_blocks; ++ib, w += CB * CB) {
+      for (int ib = 0; ib < in_blocks; ++ib) {
         BLOCK_REF v[TW];
 #pragma unroll
         for (int p = 0; p < TW; ++p) v[p] = FETCH_BLOCK(in, ib, iy, ix[p]);
 #pragma unroll
         for (int l = 0; l < CB; ++l) {  // all lanes: padding lanes of input and weight are zero
-          const ACCV wv = LOADV(w, l);
+          const ACCV wv = LOAD_WEIGHT(weight, cin_pad, row, ib * CB + l);
 #pragma unroll
           for (int p = 0; p < TW; ++p)
             acc[p] = MADV((ACCV)(FETCHED_LANE(v[p], l) * inside[p]), wv, acc[p]);

@@ -18,9 +18,10 @@
 #define HAS_RESIDUAL 0
 #endif
 
-// weight: [channels/CB][3][3][CB] (zeros beyond channels); bias: [channels_pad];
+// weight: [channels/CB][3][3][CB] (zeros beyond channels): rows (b) of 9 blocks;
+// bias: [channels_pad];
 // residual: tensor of channels×out_h×out_w (read only with HAS_RESIDUAL).
-__kernel void depthwise_conv3x3(TENSOR_IN(in), __global const FLT* weight, __global const FLT* bias,
+__kernel void depthwise_conv3x3(TENSOR_IN(in), WEIGHTS(weight), __global const FLT* bias,
                                 TENSOR_IN(residual), TENSOR_OUT(out), int out_c_offset,
                                 int channels) {
   const int x0 = (int)get_global_id(0) * TW;
@@ -40,7 +41,7 @@ __kernel void depthwise_conv3x3(TENSOR_IN(in), __global const FLT* weight, __glo
     if (iy < 0 || iy >= in_h) continue;
     ACCV w[3];
 #pragma unroll
-    for (int kx = 0; kx < 3; ++kx) w[kx] = LOADV(weight, (size_t)(b * 3 + ky) * 3 + kx);
+    for (int kx = 0; kx < 3; ++kx) w[kx] = LOAD_WEIGHT(weight, 9, b, ky * 3 + kx);
     if (interior) {
 #pragma unroll
       for (int p = 0; p < TW; ++p)

@@ -21,11 +21,11 @@
 #endif
 
 // weight: [groups][cin_pad][OB][CB], groups = ceil(ceil(cout / CB) / OB), cin_pad = cin rounded
-//         up to CB; zeros beyond cin and cout, so a group's blocks lie side by side per channel.
+//         up to CB; zeros beyond cin and cout, so a group's blocks lie side by side per channel;
+//         rows (group) of cin_pad·OB blocks.
 // bias:   [cout_pad]; residual: tensor of cout×H×W (read only with HAS_RESIDUAL).
-__kernel void pointwise_conv(TENSOR_IN(in), int in_c, __global const FLT* weight,
-                             __global const FLT* bias, TENSOR_IN(residual), TENSOR_OUT(out),
-                             int out_c_offset, int cout) {
+__kernel void pointwise_conv(TENSOR_IN(in), int in_c, WEIGHTS(weight), __global const FLT* bias,
+                             TENSOR_IN(residual), TENSOR_OUT(out), int out_c_offset, int cout) {
   const int hw = out_h * out_w;
   const int p0 = (int)get_global_id(0) * TW;
   const int group = (int)get_global_id(1);
@@ -49,8 +49,8 @@ __kernel void pointwise_conv(TENSOR_IN(in), int in_c, __global const FLT* weight
 #pragma unroll
     for (int p = 0; p < TW; ++p) acc[o][p] = (ACCV)(0);
 
-  const __global FLT* w = weight + (size_t)group * in_blocks * CB * OB * CB;
-  for (int ib = 0; ib < in_blocks; ++ib, w += CB * OB * CB) {
+  const int row_blocks = in_blocks * CB * OB;  // a row: one group's weights
+  for (int ib = 0; ib < in_blocks; ++ib) {
     BLOCK_REF v[TW];
 #pragma unroll
     for (int p = 0; p < TW; ++p) v[p] = FETCH_BLOCK(in, ib, py[p], px[p]);
@@ -61,7 +61,7 @@ __kernel void pointwise_conv(TENSOR_IN(in), int in_c, __global const FLT* weight
       for (int p = 0; p < TW; ++p) lane[p] = FETCHED_LANE(v[p], l);
 #pragma unroll
       for (int o = 0; o < OB; ++o) {
-        const ACCV wv = LOADV(w, l * OB + o);
+        const ACCV wv = LOAD_WEIGHT(weight, row_blocks, group, (ib * CB + l) * OB + o);
 #pragma unroll
         for (int p = 0; p < TW; ++p) acc[o][p] = MADV((ACCV)(lane[p]), wv, acc[o][p]);
       }

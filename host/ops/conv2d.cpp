@@ -37,8 +37,9 @@ Conv2d::Conv2d(runtime::Runtime& rt, const Conv2dDesc& desc, const std::vector<f
       static_cast<std::size_t>(desc.cout) * desc.cin * desc.ksize * desc.ksize;
   requireWeightCount(op, weight.size(), expected, "cout x cin x k x k");
   requireBiasCount(op, bias.size(), desc.cout);
-  weight_ =
-      uploadValues(rt, packConvWeight(weight, desc.cout, desc.cin, desc.ksize, config.cb), config);
+  const std::size_t cin_pad = static_cast<std::size_t>(ceilDiv(desc.cin, config.cb)) * config.cb;
+  weight_ = uploadWeights(  // rows (output block, ky, kx) of cin_pad blocks
+      rt, packConvWeight(weight, desc.cout, desc.cin, desc.ksize, config.cb), cin_pad, config);
   bias_ = uploadValues(rt, biasOrZeros(bias, desc.cout, config.cb), config);
   (void)kernel(false);  // build errors surface at construction
 }

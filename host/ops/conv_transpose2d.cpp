@@ -37,8 +37,10 @@ ConvTranspose2d::ConvTranspose2d(runtime::Runtime& rt, const ConvTranspose2dDesc
       static_cast<std::size_t>(desc.cin) * desc.cout * desc.ksize * desc.ksize;
   requireWeightCount(op, weight.size(), expected, "cin x cout x k x k");
   requireBiasCount(op, bias.size(), desc.cout);
-  weight_ = uploadValues(
-      rt, packConvTransposeWeight(weight, desc.cin, desc.cout, desc.ksize, config.cb), config);
+  const std::size_t cin_pad = static_cast<std::size_t>(ceilDiv(desc.cin, config.cb)) * config.cb;
+  weight_ = uploadWeights(  // rows (output block, ky, kx) of cin_pad blocks
+      rt, packConvTransposeWeight(weight, desc.cin, desc.cout, desc.ksize, config.cb), cin_pad,
+      config);
   bias_ = uploadValues(rt, biasOrZeros(bias, desc.cout, config.cb), config);
   (void)kernel(false);  // build errors surface at construction
 }

@@ -33,7 +33,9 @@ DepthwiseConv3x3::DepthwiseConv3x3(runtime::Runtime& rt, const DepthwiseConvDesc
   const std::size_t expected = static_cast<std::size_t>(desc.channels) * 9;
   requireWeightCount(op, weight.size(), expected, "channels x 1 x 3 x 3");
   requireBiasCount(op, bias.size(), desc.channels);
-  weight_ = uploadValues(rt, packDepthwiseWeight(weight, desc.channels, config.cb), config);
+  weight_ = uploadWeights(rt, packDepthwiseWeight(weight, desc.channels, config.cb),
+                          9,  // rows (channel block) of 3x3 taps
+                          config);
   bias_ = uploadValues(rt, biasOrZeros(bias, desc.channels, config.cb), config);
   (void)kernel(false);  // build errors surface at construction
 }

@@ -46,8 +46,10 @@ PointwiseConv::PointwiseConv(runtime::Runtime& rt, const PointwiseConvDesc& desc
   const std::size_t expected = static_cast<std::size_t>(desc.cout) * desc.cin;
   requireWeightCount(op, weight.size(), expected, "cout x cin x 1 x 1");
   requireBiasCount(op, bias.size(), desc.cout);
-  weight_ = uploadValues(
-      rt, packPointwiseWeight(weight, desc.cout, desc.cin, config.cb, tile_.out_blocks), config);
+  const std::size_t cin_pad = static_cast<std::size_t>(ceilDiv(desc.cin, config.cb)) * config.cb;
+  weight_ = uploadWeights(  // rows: a group's weights, cin_pad x OB blocks
+      rt, packPointwiseWeight(weight, desc.cout, desc.cin, config.cb, tile_.out_blocks),
+      cin_pad * static_cast<std::size_t>(tile_.out_blocks), config);
   bias_ = uploadValues(rt, biasOrZeros(bias, desc.cout, config.cb), config);
   (void)kernel(false);  // build errors surface at construction
 }

@@ -63,6 +63,9 @@ DeviceInfo queryDevice(cl_platform_id p, cl_device_id d, int pi, int di) {
   info.fp16_compute = info.hasExtension("cl_khr_fp16");
   info.fma_native =
       (deviceValue<cl_device_fp_config>(d, CL_DEVICE_SINGLE_FP_CONFIG) & CL_FP_FMA) != 0;
+  info.local_mem_dedicated =
+      deviceValue<cl_device_local_mem_type>(d, CL_DEVICE_LOCAL_MEM_TYPE) == CL_LOCAL;
+  info.native_float_width = deviceValue<cl_uint>(d, CL_DEVICE_NATIVE_VECTOR_WIDTH_FLOAT);
   return info;
 }
 
@@ -171,8 +174,12 @@ std::string describeDevice(const DeviceInfo& d) {
      << "  compute units:     " << d.compute_units << " @ " << d.max_clock_mhz << " MHz\n"
      << "  global memory:     " << mib(d.global_mem_bytes) << "\n"
      << "  max allocation:    " << mib(d.max_alloc_bytes) << "\n"
-     << "  local memory:      " << (d.local_mem_bytes >> 10) << " KiB\n"
+     << "  local memory:      " << (d.local_mem_bytes >> 10) << " KiB"
+     << (d.local_mem_dedicated ? " (dedicated)" : " (in global memory)") << "\n"
      << "  max work-group:    " << d.max_work_group_size << "\n"
+     << "  float vectors:     native " << d.native_float_width
+     << (d.native_float_width == 1 ? " (work-items are SIMD lanes)" : " (SIMD within a work-item)")
+     << "\n"
      << "  image2d:           ";
   if (d.image_support)
     os << d.image2d_max_width << " x " << d.image2d_max_height << "\n";

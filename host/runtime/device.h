@@ -31,8 +31,12 @@ struct DeviceInfo {
   bool image_support = false;
   std::size_t image2d_max_width = 0;
   std::size_t image2d_max_height = 0;
-  bool fp16_compute = false;  // cl_khr_fp16: half arithmetic in kernels
-  bool fma_native = false;    // CL_FP_FMA in CL_DEVICE_SINGLE_FP_CONFIG: fma() is hardware
+  bool fp16_compute = false;         // cl_khr_fp16: half arithmetic in kernels
+  bool fma_native = false;           // CL_FP_FMA in CL_DEVICE_SINGLE_FP_CONFIG: fma() is hardware
+  bool local_mem_dedicated = false;  // CL_DEVICE_LOCAL_MEM_TYPE is CL_LOCAL (not global)
+  // CL_DEVICE_NATIVE_VECTOR_WIDTH_FLOAT: 1 where the driver runs work-items as SIMD lanes
+  // (GPUs, rusticl's llvmpipe), the SIMD width where it vectorises within one (PoCL: 8).
+  cl_uint native_float_width = 1;
   std::string extensions;
 
   bool isGpu() const { return (type & CL_DEVICE_TYPE_GPU) != 0; }

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <mutex>
 
+#include "host/runtime/auto_config.h"
 #include "host/runtime/cl_error.h"
 #include "host/runtime/kernel_source.h"
 #include "host/runtime/launch_size.h"
@@ -52,27 +53,14 @@ Runtime::Runtime(const RuntimeOptions& options)
 }
 
 KernelConfig Runtime::defaultConfig() const {
-  KernelConfig config;
-  cl_device_local_mem_type local_type = CL_GLOBAL;
-  BANET_CL_CHECK(clGetDeviceInfo(device_.device, CL_DEVICE_LOCAL_MEM_TYPE, sizeof(local_type),
-                                 &local_type, nullptr));
-  // GPU-like: a GPU, or any device with dedicated local memory. There one RGBA texel per
-  // block, in images where the device has them (MNN and TFLite GPU use images on Adreno).
-  // CPUs: CB 16, measured fastest for the whole network even on AVX2 (docs/layout.md).
-  const bool gpu_like = device_.isGpu() || local_type == CL_LOCAL;
-  config.tiles = gpu_like ? TileClass::kGpu : TileClass::kCpu;
-  config.cb = gpu_like ? 4 : 16;
-  config.storage = gpu_like && device_.image_support ? Storage::kImage : Storage::kBuffer;
-  config.muladd = device_.fma_native ? MulAdd::kFma : MulAdd::kMad;
-  return parseConfigSpec(options_.config, config);
+  return parseConfigSpec(options_.config, autoConfig(device_));
 }
 
 KernelConfig Runtime::resolve(const KernelConfig& config) const {
   KernelConfig c = config;
   c.validate();
   if (c.muladd == MulAdd::kAuto) c.muladd = device_.fma_native ? MulAdd::kFma : MulAdd::kMad;
-  if (c.tiles == TileClass::kAuto)
-    c.tiles = defaultConfig().tiles == TileClass::kGpu ? TileClass::kGpu : TileClass::kCpu;
+  if (c.tiles == TileClass::kAuto) c.tiles = autoConfig(device_).tiles;
   if (c.precision == Precision::kF16 && !c.fp16_emulated && !device_.fp16_compute)
     throw Unsupported("fp16 arithmetic needs the cl_khr_fp16 extension, which " + device_.name +
                       " (" + device_.platform_name + ") does not have; use fp16-storage or fp32");

@@ -70,10 +70,9 @@ class Runtime {
   const DeviceInfo& device() const { return device_; }
   cl_context context() const { return context_.get(); }
   cl_command_queue queue() const { return queue_.get(); }
-  // The configuration `auto` picks from the device's capabilities: GPU-class tiles where
-  // the device is a GPU or has dedicated local memory, there CB 4 and image storage when
-  // images are supported, else CB 16 buffers; fma where FMA is native, else mad; fp32.
-  // Then RuntimeOptions::config / env BANET_CONFIG overrides (parseConfigSpec).
+  // The configuration `auto` picks from the device's capabilities (autoConfig(), in
+  // host/runtime/auto_config.h), then RuntimeOptions::config / env BANET_CONFIG overrides
+  // (parseConfigSpec).
   KernelConfig defaultConfig() const;
   // `config` with every kAuto filled in for this device. Throws Unsupported for what the
   // device cannot run (fp16 arithmetic without cl_khr_fp16, images without image support).

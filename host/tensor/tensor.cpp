@@ -146,4 +146,19 @@ runtime::Buffer uploadValues(runtime::Runtime& rt, const std::vector<float>& val
   return buffer;
 }
 
+runtime::Buffer uploadWeights(runtime::Runtime& rt, const std::vector<float>& values,
+                              std::size_t row_blocks, const KernelConfig& config) {
+  const std::size_t row_values = row_blocks * static_cast<std::size_t>(config.cb);
+  if (row_values == 0 || values.empty() || values.size() % row_values != 0)
+    throw InvalidArgument("uploadWeights: " + std::to_string(values.size()) +
+                          " values are not whole rows of " + std::to_string(row_blocks) +
+                          " blocks of " + std::to_string(config.cb));
+  if (config.storage != Storage::kImage) return uploadValues(rt, values, config);
+  const std::size_t rows = values.size() / row_values;
+  runtime::Buffer image = rt.allocateImage(row_blocks, rows, config.halfStorage());
+  const auto bytes = toStorage(values, config.precision);
+  rt.writeImage(image, row_blocks, rows, bytes.data());
+  return image;
+}
+
 }  // namespace banet

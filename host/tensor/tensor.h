@@ -73,5 +73,11 @@ std::vector<float> fromStorage(const std::vector<unsigned char>& bytes, Precisio
 // Device buffer holding `values` in the storage precision of `config` (weights, biases).
 runtime::Buffer uploadValues(runtime::Runtime& rt, const std::vector<float>& values,
                              const KernelConfig& config);
+// Packed weights, rows of `row_blocks` blocks of CB values, as WEIGHTS(w) of
+// cl_kernels/common.clh reads them: with image storage an RGBA image of row_blocks x rows
+// texels (a block per texel), else a buffer as uploadValues. Throws InvalidArgument when the
+// values are not whole rows.
+runtime::Buffer uploadWeights(runtime::Runtime& rt, const std::vector<float>& values,
+                              std::size_t row_blocks, const KernelConfig& config);
 
 }  // namespace banet

@@ -97,8 +97,7 @@ TEST(BilateralSplitErrors, RejectsBadDescriptionsAndArguments) {
   EXPECT_THROW(split.enqueue(cv, a, detail, out_wide), InvalidArgument);
   EXPECT_THROW(split.enqueue(cv, a, cv, smooth), InvalidArgument);      // in place
   EXPECT_THROW(split.enqueue(cv, a, detail, detail), InvalidArgument);  // one output twice
-  KernelConfig other = config;
-  other.cb = config.cb == 4 ? 8 : 4;
+  const KernelConfig other = otherLayout(config);
   DeviceTensor other_layout(rt, {6, 4, 5}, other);
   EXPECT_THROW(split.enqueue(cv, a, detail, other_layout), InvalidArgument);
   split.enqueue(cv, a, detail, smooth);  // and the valid call still works

@@ -92,8 +92,7 @@ TEST(ContextUpsampleErrors, RejectsBadArguments) {
   EXPECT_THROW(upsample.enqueue(d0, logits_off, out), InvalidArgument);
   EXPECT_THROW(upsample.enqueue(d0, logits, out_small), InvalidArgument);
   EXPECT_THROW(upsample.enqueue(d0, logits, out_two), InvalidArgument);
-  KernelConfig other = config;
-  other.cb = config.cb == 4 ? 8 : 4;
+  const KernelConfig other = otherLayout(config);
   DeviceTensor other_layout(rt, {9, 12, 20}, other);
   EXPECT_THROW(upsample.enqueue(d0, other_layout, out), InvalidArgument);
   upsample.enqueue(d0, logits, out);  // and the valid call still works

@@ -106,8 +106,7 @@ TEST(Conv2dErrors, RejectsBadDescriptionsAndArguments) {
   ops::Conv2d square(rt, {4, 4, 3, 1, Activation::kNone}, std::vector<float>(4 * 4 * 9), {},
                      config);
   EXPECT_THROW(square.enqueue(same, same), InvalidArgument);  // in-place would read its output
-  KernelConfig other = config;
-  other.cb = config.cb == 4 ? 8 : 4;
+  const KernelConfig other = otherLayout(config);
   DeviceTensor other_layout(rt, {4, 6, 6}, other);
   EXPECT_THROW(conv.enqueue(other_layout, out), InvalidArgument);
   conv.enqueue(in, out);  // and the valid call still works

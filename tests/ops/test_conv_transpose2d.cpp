@@ -120,8 +120,7 @@ TEST(ConvTranspose2dErrors, RejectsBadDescriptionsAndArguments) {
   DeviceTensor bad_res(rt, {8, 6, 9}, config);
   EXPECT_THROW(deconv.enqueue(in, out, {&bad_res, 0}), InvalidArgument);
   EXPECT_THROW(deconv.enqueue(in, out, {&out, 0}), InvalidArgument);  // residual is the output
-  KernelConfig other = config;
-  other.cb = config.cb == 4 ? 8 : 4;
+  const KernelConfig other = otherLayout(config);
   DeviceTensor other_layout(rt, {4, 3, 5}, other);
   EXPECT_THROW(deconv.enqueue(other_layout, out), InvalidArgument);
   DeviceTensor other_out(rt, {8, 6, 10}, other);

@@ -95,8 +95,7 @@ TEST(CorrelationVolumeErrors, RejectsBadDescriptionsAndArguments) {
   DeviceTensor both(rt, {4, 5, 6}, config);
   EXPECT_THROW(square.enqueue(both, right, both), InvalidArgument);  // output aliases left
   EXPECT_THROW(square.enqueue(left, both, both), InvalidArgument);   // output aliases right
-  KernelConfig other = config;
-  other.cb = config.cb == 4 ? 8 : 4;
+  const KernelConfig other = otherLayout(config);
   DeviceTensor other_layout(rt, {4, 5, 6}, other);
   EXPECT_THROW(corr.enqueue(left, other_layout, out), InvalidArgument);
   corr.enqueue(left, right, out);  // and the valid call still works

@@ -175,8 +175,7 @@ TEST(CropOutputErrors, RejectsBadTensorsSizesAndDestinations) {
   EXPECT_THROW(crop.enqueue(in, 33, 47, 1), InvalidArgument);  // one channel only
   EXPECT_THROW(crop.enqueue(in, 33, 47, -1), InvalidArgument);
   EXPECT_THROW(crop.enqueue(unallocated, 33, 47), InvalidArgument);
-  KernelConfig other = config;
-  other.cb = config.cb == 4 ? 8 : 4;
+  const KernelConfig other = otherLayout(config);
   DeviceTensor other_layout(rt, {1, 64, 64}, other);
   EXPECT_THROW(crop.enqueue(other_layout, 33, 47), InvalidArgument);
 

@@ -119,8 +119,7 @@ TEST(DepthwiseConvErrors, RejectsBadDescriptionsAndArguments) {
   EXPECT_THROW(conv.enqueue(in, out, {&out, 0}), InvalidArgument);  // residual aliases output
   ops::DepthwiseConv3x3 same_size(rt, {8, 1, Activation::kNone}, w, {}, config);
   EXPECT_THROW(same_size.enqueue(in, in), InvalidArgument);  // in-place would read its output
-  KernelConfig other = config;
-  other.cb = config.cb == 4 ? 8 : 4;
+  const KernelConfig other = otherLayout(config);
   DeviceTensor other_layout(rt, {8, 7, 7}, other);
   EXPECT_THROW(conv.enqueue(other_layout, out), InvalidArgument);
   conv.enqueue(in, out);  // and the valid call still works

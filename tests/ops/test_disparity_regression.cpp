@@ -138,8 +138,7 @@ TEST(DisparityRegressionErrors, RejectsBadDescriptionsAndArguments) {
   EXPECT_THROW(regression.enqueue(agg0, agg1, a, a), InvalidArgument);  // output aliases A
   EXPECT_THROW(regression.enqueue(agg0, agg1, a, disparity, &disparity), InvalidArgument);
   EXPECT_THROW(regression.enqueue(agg0, agg1, a, disparity, &a), InvalidArgument);
-  KernelConfig other = config;
-  other.cb = config.cb == 4 ? 8 : 4;
+  const KernelConfig other = otherLayout(config);
   DeviceTensor other_layout(rt, {1, 4, 5}, other);
   EXPECT_THROW(regression.enqueue(agg0, agg1, a, other_layout), InvalidArgument);
   regression.enqueue(agg0, agg1, a, disparity, &confidence);  // the valid calls still work

@@ -107,14 +107,17 @@ TEST(ElementwiseErrors, RejectsBadDescriptionsAndArguments) {
   EXPECT_THROW(mul.enqueue(unallocated, b, out), InvalidArgument);
   EXPECT_THROW(mul.enqueue(a, unallocated, out), InvalidArgument);
   EXPECT_THROW(mul.enqueue(a, b, unallocated), InvalidArgument);
-  KernelConfig other = config;
-  other.cb = config.cb == 4 ? 8 : 4;
+  const KernelConfig other = otherLayout(config);
   DeviceTensor other_layout(rt, {4, 6, 6}, other);
   EXPECT_THROW(mul.enqueue(a, other_layout, out), InvalidArgument);
   EXPECT_THROW(mul.enqueue(a, b, other_layout), InvalidArgument);
   mul.enqueue(a, b, out);  // and the valid call still works, as do the in-place ones
-  mul.enqueue(a, b, a);
-  mul.enqueue(a, a, a);
+  if (config.storage == Storage::kImage) {  // refused there: EpilogueCheck::imageRefuses
+    EXPECT_THROW(mul.enqueue(a, b, a), InvalidArgument);
+  } else {
+    mul.enqueue(a, b, a);
+    mul.enqueue(a, a, a);
+  }
   rt.finish();
 }
 

@@ -168,8 +168,7 @@ TEST(ImageInputErrors, RejectsBadImagesAndOutputs) {
   EXPECT_THROW(op.enqueue(img.image, unpadded), InvalidArgument);
   EXPECT_THROW(op.enqueue(img.image, narrow), InvalidArgument);
   EXPECT_THROW(op.enqueue(img.image, unallocated), InvalidArgument);
-  KernelConfig other = config;
-  other.cb = config.cb == 4 ? 8 : 4;
+  const KernelConfig other = otherLayout(config);
   DeviceTensor other_layout(rt, op.outputShape(33, 47), other);
   EXPECT_THROW(op.enqueue(img.image, other_layout), InvalidArgument);
   EXPECT_THROW(ops::bytesPerPixel(static_cast<PixelFormat>(-1)), InvalidArgument);

@@ -115,8 +115,7 @@ TEST(PointwiseConvErrors, RejectsBadDescriptionsAndArguments) {
   ops::PointwiseConv square(rt, {4, 4, Activation::kNone}, std::vector<float>(4 * 4), {}, config);
   DeviceTensor same(rt, {4, 6, 6}, config);
   EXPECT_THROW(square.enqueue(same, same), InvalidArgument);  // in-place would read its output
-  KernelConfig other = config;
-  other.cb = config.cb == 4 ? 8 : 4;
+  const KernelConfig other = otherLayout(config);
   DeviceTensor other_layout(rt, {4, 6, 6}, other);
   EXPECT_THROW(conv.enqueue(other_layout, out), InvalidArgument);
   conv.enqueue(in, out);  // and the valid call still works

@@ -133,8 +133,7 @@ TEST(ResizeBilinearErrors, RejectsBadDescriptionsAndArguments) {
   EXPECT_THROW(resize.enqueue(in, out, {&bad_res, 0}), InvalidArgument);
   ops::ResizeBilinear same_size(rt, {3, 5}, config);
   EXPECT_THROW(same_size.enqueue(in, in), InvalidArgument);  // in-place would read its output
-  KernelConfig other = config;
-  other.cb = config.cb == 4 ? 8 : 4;
+  const KernelConfig other = otherLayout(config);
   DeviceTensor other_layout(rt, {5, 3, 5}, other);
   EXPECT_THROW(resize.enqueue(other_layout, out), InvalidArgument);
   DeviceTensor other_out(rt, {5, 6, 10}, other);

@@ -62,6 +62,13 @@ void keepTestLifetime(const std::string& key, const std::type_info& type,
 
 }  // namespace detail
 
+KernelConfig otherLayout(const KernelConfig& config) {
+  KernelConfig other = config;
+  other.storage = Storage::kBuffer;
+  other.cb = config.cb == 4 ? 8 : 4;
+  return other;
+}
+
 std::vector<KernelConfig> allConfigs() {
   auto make = [](Precision p, int cb, Storage s, TileClass t, MulAdd m, bool emulated) {
     KernelConfig c;

@@ -54,6 +54,9 @@ auto& testLifetime(const std::string& key, Make make) {
 // Every precision × layout the kernels must serve: fp32 with CB 4 (GPU texel), 8 and 16
 // (CPU vectors), and fp16 storage with CB 8.
 std::vector<KernelConfig> allConfigs();
+// A layout that tensors of `config` must not be mistaken for (another channel block, in
+// buffers, which every device has): for the ops' layout-mismatch checks.
+KernelConfig otherLayout(const KernelConfig& config);
 std::string configName(const ::testing::TestParamInfo<KernelConfig>& info);
 
 std::vector<float> randomValues(std::size_t n, std::uint32_t seed, float lo = -1.0f,
