@@ -33,6 +33,7 @@ Runtime::Runtime(const RuntimeOptions& options)
     : options_(options), binary_cache_(options.cache_dir) {
   options_.kernel_dir = envOr(options.kernel_dir, "BANET_KERNEL_DIR");
   options_.config = envOr(options.config, "BANET_CONFIG");
+  options_.zero_by_write = options.zero_by_write || envOr("", "BANET_ZERO_BY_WRITE") == "1";
   (void)parseConfigSpec(options_.config, {});  // a bad spec fails here, not at first use
   // Neither ocl-icd nor PoCL 3.1 set up platforms, devices and their first context
   // thread-safely (two threads creating their first Runtimes at once: one found no
@@ -76,7 +77,10 @@ cl_program Runtime::program(const std::string& family, const std::string& option
   auto it = programs_.find(key);
   if (it != programs_.end()) return it->second.get();
 
-  const std::string full_options = "-cl-std=CL1.2 " + options;
+  // -w (standard OpenCL): PoCL prints its compiler's warnings on stderr, e.g. -Wpsabi for
+  // float16 on AVX2, "N warnings generated." per program in the users' terminal. The
+  // kernels are held warning-free by clang -Werror in the fp16_offline tests instead.
+  const std::string full_options = "-cl-std=CL1.2 -w " + options;
   ProgramHandle program;
   std::string cache_key;
   if (binary_cache_.enabled()) {
@@ -206,6 +210,12 @@ void Runtime::readImage(const Buffer& image, std::size_t width, std::size_t heig
 }
 
 void Runtime::fillZero(const Buffer& buffer) {
+  if (options_.zero_by_write) {
+    const std::vector<unsigned char> zeros(buffer.bytes(), 0);
+    BANET_CL_CHECK(clEnqueueWriteBuffer(queue_.get(), buffer.get(), CL_TRUE, 0, zeros.size(),
+                                        zeros.data(), 0, nullptr, nullptr));
+    return;
+  }
   const cl_uchar zero = 0;
   BANET_CL_CHECK(clEnqueueFillBuffer(queue_.get(), buffer.get(), &zero, sizeof(zero), 0,
                                      buffer.bytes(), 0, nullptr, nullptr));

@@ -25,6 +25,10 @@ struct RuntimeOptions {
   std::string cache_dir;   // program binaries are kept here across runs; empty = none
   std::string config;      // parseConfigSpec() overrides of defaultConfig(); empty = env
                            // BANET_CONFIG, then none (e.g. "gpu", "cb=4,storage=image")
+  // Zero new and cleared buffers with a host write instead of clEnqueueFillBuffer (also
+  // env BANET_ZERO_BY_WRITE=1): for Oclgrind --uninitialized, whose shadow memory does
+  // not see fills (tests/oclgrind). Slower; nothing else needs it.
+  bool zero_by_write = false;
 };
 
 // What the on-disk binary cache did for this Runtime's programs.

@@ -74,5 +74,55 @@ TEST(ShippedModel, IsTrained) {
   EXPECT_LE(epe, kShippedEpeLimitPx);
 }
 
+// fp16 arithmetic (emulated: every multiply-add, epilogue and store rounded to half) with
+// the trained model, whose activations are larger than the fixture weights', on the golden
+// pair, on it with a flat grey band over the left 40% (textureless: the cost volume is flat
+// and the softmax spreads) and on a pair that is flat everywhere. Every disparity must be
+// finite, and close to the fp32 run of the same input. Measured (PoCL, f16e cb 8 against
+// f32 cb 8, 2026-12-18): max abs 0.12 / 0.35 / 0.11 px, mean abs 0.014 / 0.015 / 0.024 px
+// (golden / flat band / all flat): the trained weights lose less to half's rounding than
+// the untrained fixture weights (Banet2dGoldenF16: up to 2.4 px), and flat input adds no
+// outliers. The limits are about 3x the worst of the three.
+constexpr double kF16ShippedMaxPx = 1.0;
+constexpr double kF16ShippedMeanPx = 0.075;
+
+TEST(ShippedModel, EmulatedFp16IsFiniteAndCloseAlsoOnFlatRegions) {
+  KernelConfig f16 = {Precision::kF16, 8};
+  f16.fp16_emulated = true;
+  Banet2d half = Banet2d::load(test::testRuntime(), shippedModelPath(), f16);
+  Pair banded = goldenPair(), flat = goldenPair();
+  const int band = banded.width * 2 / 5;
+  for (int y = 0; y < banded.height; ++y)
+    for (int x = 0; x < band; ++x)
+      for (int ch = 0; ch < 3; ++ch) {
+        const std::size_t i = (static_cast<std::size_t>(y) * banded.width + x) * 3 + ch;
+        banded.left[i] = banded.right[i] = 128;
+      }
+  std::fill(flat.left.begin(), flat.left.end(), std::uint8_t{128});
+  std::fill(flat.right.begin(), flat.right.end(), std::uint8_t{128});
+
+  struct Case {
+    const char* name;
+    const Pair* pair;
+  };
+  for (const Case& c :
+       {Case{"golden pair", &goldenPair()}, Case{"flat band", &banded}, Case{"all flat", &flat}}) {
+    const std::vector<float> want = runDisparity(shippedModel(), *c.pair);
+    const std::vector<float> got = runDisparity(half, *c.pair);
+    for (float d : got) ASSERT_TRUE(std::isfinite(d)) << c.name << ": fp16 gave " << d;
+    const auto e = errorStats(got, want);
+    double band_max = 0;  // the flat band alone (the first 40% of columns)
+    for (int y = 0; y < c.pair->height; ++y)
+      for (int x = 0; x < band; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * c.pair->width + x;
+        band_max = std::max(band_max, std::fabs(static_cast<double>(got[i]) - want[i]));
+      }
+    std::cout << "[shipped] fp16-emulated vs fp32, " << c.name << ": max abs " << e.max_abs
+              << " px (left 40%: " << band_max << "), mean abs " << e.mean_abs << " px\n";
+    EXPECT_LE(e.max_abs, kF16ShippedMaxPx) << c.name;
+    EXPECT_LE(e.mean_abs, kF16ShippedMeanPx) << c.name;
+  }
+}
+
 }  // namespace
 }  // namespace banet::model

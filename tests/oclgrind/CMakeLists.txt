@@ -37,14 +37,22 @@ set(BANET_OCLGRIND_DIAGNOSTICS
 # tracking does not support (OCLGRIND FATAL ERROR: Unsupported instruction: freeze).
 set(_oclgrind_checks --build-options -cl-opt-disable --data-races --check-api)
 
-# Per family: name | gtest filter | whether --uninitialized runs. Every family runs its
-# suites by name (Ops/<Family>* and <Family>*), so new cases and configurations join by
-# themselves; all are small shapes (the largest image is 70x100), the label takes about two
-# minutes. Left out, each for a defect of Oclgrind 21.10 that flags correct code:
-#  - *Errors suites: they launch on tensors that only Runtime::allocate's zero fill wrote.
-#    Oclgrind's shadow memory does not see clEnqueueFillBuffer, so every read of such a
-#    tensor is "uninitialized". They can come back once Runtime can zero a buffer by a
-#    write instead (a host/runtime change, not made here).
+# Per family: name | gtest suites | suites left out | whether --uninitialized runs. Every
+# family runs its suites by name (Ops/<Family>* and <Family>*), so new cases and
+# configurations join by themselves; all are small shapes (the largest image is 70x100), the
+# label takes about two minutes. Two work-arounds keep --uninitialized on, for defects of
+# Oclgrind 21.10 that flag correct code:
+#  - Its shadow memory does not see clEnqueueFillBuffer, so a tensor only Runtime::allocate's
+#    zero fill wrote (the *Errors suites launch on such) reads as "uninitialized": the tests
+#    set BANET_ZERO_BY_WRITE=1, and the runtime zeroes buffers by a host write instead.
+#  - Nor does it see host writes to images (clEnqueueWriteImage / clEnqueueFillImage; checked:
+#    Ops/DepthwiseConv*_f32_cb4_img_gpu): image-storage configurations (test names with _img_)
+#    run in a test of their own without --uninitialized, and the uninitialized one sets
+#    BANET_CONFIG=storage=buffer so that defaultConfig() (the *Errors suites') is buffers on
+#    Oclgrind's GPU device. The _images test runs the *Errors suites again in its default
+#    image storage, with DisparityRegressionStability and CropOutputPlane (defaultConfig()
+#    too). Out-of-bounds, races and API misuse are checked everywhere.
+# Left out of --uninitialized, each for an Oclgrind defect still:
 #  - ImageInput *wide_stride*, ImageInputStaging, CropOutputRoundTrip: a strided image goes
 #    up by clEnqueueWriteBufferRect, one host write per row. Oclgrind takes each host write
 #    as the buffer's whole shadow (only the latest write's bytes count as written, and at a
@@ -53,18 +61,18 @@ set(_oclgrind_checks --build-options -cl-opt-disable --data-races --check-api)
 #    half vectors, and that shufflevector crashes the --uninitialized plugin (SIGSEGV in
 #    Uninitialized::instructionExecuted; `(float8)(a.lo, a.hi)` alone reproduces it).
 set(BANET_OCLGRIND_FAMILIES
-    "Conv2d|Ops/Conv2d*:Conv2d*:-*Errors.*|uninit"
-    "PointwiseConv|Ops/PointwiseConv*:PointwiseConv*:-*Errors.*|uninit"
-    "DepthwiseConv|Ops/DepthwiseConv*:DepthwiseConv*:-*Errors.*|uninit"
-    "ConvTranspose2d|Ops/ConvTranspose2d*:ConvTranspose2d*:-*Errors.*|uninit"
-    "CorrelationVolume|Ops/CorrelationVolume*:CorrelationVolume*:-*Errors.*|no-uninit"
-    "DisparityRegression|Ops/DisparityRegression*:DisparityRegression*:-*Errors.*:DisparityRegressionStability.*|uninit"
-    "ContextUpsample|Ops/ContextUpsample*:ContextUpsample*:-*Errors.*|uninit"
-    "BilateralSplit|Ops/BilateralSplit*:BilateralSplit*:-*Errors.*|uninit"
-    "Elementwise|Ops/Elementwise*:Elementwise*:-*Errors.*|uninit"
-    "ResizeBilinear|Ops/ResizeBilinear*:ResizeBilinear*:-*Errors.*|uninit"
-    "CropOutput|Ops/CropOutput*:CropOutput*:-*Errors.*:*CropOutputRoundTrip.*:CropOutputPlane.*|uninit"
-    "ImageInput|Ops/ImageInput*:ImageInput*:-*Errors.*:*wide_stride*:ImageInputStaging.*|uninit")
+    "Conv2d|Ops/Conv2d*:Conv2d*||uninit"
+    "PointwiseConv|Ops/PointwiseConv*:PointwiseConv*||uninit"
+    "DepthwiseConv|Ops/DepthwiseConv*:DepthwiseConv*||uninit"
+    "ConvTranspose2d|Ops/ConvTranspose2d*:ConvTranspose2d*||uninit"
+    "CorrelationVolume|Ops/CorrelationVolume*:CorrelationVolume*||no-uninit"
+    "DisparityRegression|Ops/DisparityRegression*:DisparityRegression*|DisparityRegressionStability.*|uninit"
+    "ContextUpsample|Ops/ContextUpsample*:ContextUpsample*||uninit"
+    "BilateralSplit|Ops/BilateralSplit*:BilateralSplit*||uninit"
+    "Elementwise|Ops/Elementwise*:Elementwise*||uninit"
+    "ResizeBilinear|Ops/ResizeBilinear*:ResizeBilinear*||uninit"
+    "CropOutput|Ops/CropOutput*:CropOutput*|*CropOutputRoundTrip.*:CropOutputPlane.*|uninit"
+    "ImageInput|Ops/ImageInput*:ImageInput*|*wide_stride*:ImageInputStaging.*|uninit")
 
 # Oclgrind is the only platform under its launcher: 0:0, named so a BANET_DEVICE of the
 # caller's cannot pick another index.
@@ -73,28 +81,28 @@ set(_oclgrind_env "${BANET_TEST_ENV}" "BANET_DEVICE=0:0")
 foreach(entry IN LISTS BANET_OCLGRIND_FAMILIES)
   string(REPLACE "|" ";" fields "${entry}")
   list(GET fields 0 family)
-  list(GET fields 1 filter)
-  list(GET fields 2 mode)
+  list(GET fields 1 suites)
+  list(GET fields 2 left_out)
+  list(GET fields 3 mode)
   set(checks ${_oclgrind_checks})
   if(mode STREQUAL "uninit")
     list(APPEND checks --uninitialized)
   endif()
-  # Image-storage configurations (test names with _img_) run in a test of their own without
-  # --uninitialized: Oclgrind 21.10's shadow memory does not see host writes to images
-  # (clEnqueueWriteImage / clEnqueueFillImage), so every read_imagef of an uploaded tensor
-  # is "uninitialized" (checked: Ops/DepthwiseConv*_f32_cb4_img_gpu). Out-of-bounds, races
-  # and API misuse are still checked for them. DisparityRegressionStability and
-  # CropOutputPlane run there too: they use every config or defaultConfig(), which is image
-  # storage on Oclgrind's GPU device.
+  set(negative "*_img_*")
+  if(left_out)
+    string(APPEND negative ":${left_out}")
+  endif()
   add_test(NAME Oclgrind.${family}
            COMMAND ${BANET_OCLGRIND} ${checks} $<TARGET_FILE:banet_tests>
-                   --gtest_filter=${filter}:*_img_*)
+                   --gtest_filter=${suites}:-${negative})
+  set_tests_properties(Oclgrind.${family} PROPERTIES
+    ENVIRONMENT "${_oclgrind_env};BANET_ZERO_BY_WRITE=1;BANET_CONFIG=storage=buffer")
   add_test(NAME Oclgrind.${family}_images
            COMMAND ${BANET_OCLGRIND} ${_oclgrind_checks} $<TARGET_FILE:banet_tests>
-                   --gtest_filter=Ops/${family}*_img_*:${family}Stability.*:${family}Plane.*)
+                   --gtest_filter=Ops/${family}*_img_*:${family}Errors.*:${family}Stability.*:${family}Plane.*)
+  set_tests_properties(Oclgrind.${family}_images PROPERTIES ENVIRONMENT "${_oclgrind_env}")
   set_tests_properties(Oclgrind.${family} Oclgrind.${family}_images PROPERTIES
-    LABELS oclgrind ENVIRONMENT "${_oclgrind_env}" TIMEOUT 600
-    FAIL_REGULAR_EXPRESSION "${BANET_OCLGRIND_DIAGNOSTICS}")
+    LABELS oclgrind TIMEOUT 600 FAIL_REGULAR_EXPRESSION "${BANET_OCLGRIND_DIAGNOSTICS}")
 endforeach()
 
 # Canaries: a kernel that does each wrong thing on purpose must be caught by the very

@@ -165,6 +165,23 @@ TEST(Buffers, AllocateZeroedAndBoundsChecked) {
   EXPECT_THROW(rt.write(buf, nullptr, 8), InvalidArgument);
 }
 
+// The zeroing Oclgrind's --uninitialized sees (tests/oclgrind): a host write, also over a
+// buffer that held other bytes.
+TEST(Buffers, ZeroByWriteZeroesNewAndUsedBuffers) {
+  RuntimeOptions options;
+  options.zero_by_write = true;
+  Runtime rt(options);
+  const Buffer buf = rt.allocate(1000);
+  std::vector<unsigned char> bytes(1000, 0xff);
+  rt.read(buf, bytes.data(), bytes.size());
+  for (unsigned char b : bytes) ASSERT_EQ(b, 0);
+  std::fill(bytes.begin(), bytes.end(), 0x5a);
+  rt.write(buf, bytes.data(), bytes.size());
+  rt.fillZero(buf);
+  rt.read(buf, bytes.data(), bytes.size());
+  for (unsigned char b : bytes) ASSERT_EQ(b, 0);
+}
+
 TEST(Launch, ProfilingRecordsEveryLaunchWithItsLabel) {
   RuntimeOptions options;
   options.profiling = true;
