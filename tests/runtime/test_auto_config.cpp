@@ -28,38 +28,33 @@ DeviceInfo llvmpipeLike() {
 
 // A mobile GPU as Adreno reports itself: GPU type, dedicated local memory, images.
 DeviceInfo mobileGpuLike() {
-  DeviceInfo d;
+  DeviceInfo d = poclLike();
   d.type = CL_DEVICE_TYPE_GPU;
-  d.image_support = true;
-  d.fma_native = true;
   d.local_mem_dedicated = true;
   d.native_float_width = 1;
   return d;
 }
 
-TEST(AutoConfig, VectorisingCpuDriverGetsWideBlockedBuffers) {
-  const KernelConfig c = autoConfig(poclLike());
-  EXPECT_EQ(c.cb, 16);
-  EXPECT_EQ(c.storage, Storage::kBuffer);
-  EXPECT_EQ(c.tiles, TileClass::kCpu);
-  EXPECT_EQ(c.muladd, MulAdd::kFma);
+// What autoConfig must give, field by field (fp32 always).
+void expectConfig(const KernelConfig& c, int cb, Storage storage, TileClass tiles, MulAdd muladd) {
+  EXPECT_EQ(c.cb, cb);
+  EXPECT_EQ(c.storage, storage);
+  EXPECT_EQ(c.tiles, tiles);
+  EXPECT_EQ(c.muladd, muladd);
   EXPECT_EQ(c.precision, Precision::kF32);
 }
 
+TEST(AutoConfig, VectorisingCpuDriverGetsWideBlockedBuffers) {
+  expectConfig(autoConfig(poclLike()), 16, Storage::kBuffer, TileClass::kCpu, MulAdd::kFma);
+}
+
+// A few CPU threads: big register tiles; fma() is emulated in software there, so mad.
 TEST(AutoConfig, CpuDriverWithSimdWorkItemsGetsImagesAndCpuTiles) {
-  const KernelConfig c = autoConfig(llvmpipeLike());
-  EXPECT_EQ(c.cb, 4);
-  EXPECT_EQ(c.storage, Storage::kImage);
-  EXPECT_EQ(c.tiles, TileClass::kCpu);  // a few CPU threads: big register tiles
-  EXPECT_EQ(c.muladd, MulAdd::kMad);    // fma() is emulated in software there
+  expectConfig(autoConfig(llvmpipeLike()), 4, Storage::kImage, TileClass::kCpu, MulAdd::kMad);
 }
 
 TEST(AutoConfig, GpuGetsImagesAndGpuTiles) {
-  const KernelConfig c = autoConfig(mobileGpuLike());
-  EXPECT_EQ(c.cb, 4);
-  EXPECT_EQ(c.storage, Storage::kImage);
-  EXPECT_EQ(c.tiles, TileClass::kGpu);
-  EXPECT_EQ(c.muladd, MulAdd::kFma);
+  expectConfig(autoConfig(mobileGpuLike()), 4, Storage::kImage, TileClass::kGpu, MulAdd::kFma);
 }
 
 TEST(AutoConfig, DedicatedLocalMemoryCountsAsGpuEvenWhenTypedOtherwise) {
