@@ -46,6 +46,8 @@ list(APPEND _groups
   "model.golden_f32|banet_tests|Fixtures/Banet2dGolden.DisparityMatchesPyTorch/pair_64x96:Fixtures/Banet2dGolden.IntermediatesMatchPyTorch/pair_64x96"
   "model.golden_f32_padded|banet_tests|Fixtures/Banet2dGolden.DisparityMatchesPyTorch/pair_70x100"
   "model.golden_f16|banet_tests|Fixtures/Banet2dGolden.F16StorageDisparityIsClose/pair_64x96"
+  # Emulated fp16 arithmetic in each fp16 configuration (buffers cb 8, images cb 4).
+  "model.golden_f16e|banet_tests|Configs/Banet2dGoldenF16.*_pair_64x96"
   "model.layouts|banet_tests|Configs/Banet2dGoldenLayouts.*"
   "model.shipped|banet_tests|ShippedModel.DisparityMatchesPyTorch"
   # The loader's checks; RunsAnyInputSize (three sizes, 80 s) and ModulePrefixedKeys (two
