@@ -7,11 +7,9 @@
 #include <cmath>
 #include <cstddef>
 #include <cstring>
-#include <filesystem>
 #include <memory>
 #include <new>
 #include <string>
-#include <system_error>
 
 #include "banet/banet.h"
 #include "host/api/arguments.h"
@@ -160,10 +158,6 @@ banet_status banet_create(const char* model_path, const banet_options* options,
       throw banet::InvalidArgument("context is NULL (it receives the new one)");
     if (model_path == nullptr) throw banet::InvalidArgument("model_path is NULL");
     const banet::api::ContextOptions parsed = banet::api::contextOptions(options);
-    // A directory opens like a file on POSIX but has no bytes to read.
-    std::error_code ec;
-    if (std::filesystem::is_directory(model_path, ec))
-      throw banet::ModelFileError(std::string("model path '") + model_path + "' is a directory");
     return banet::api::createContext(banet::model::SafeTensors::fromFile(model_path), parsed,
                                      context);
   });

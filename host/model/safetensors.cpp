@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <system_error>
 
 #include "host/tensor/half.h"
 
@@ -60,6 +62,16 @@ std::string shapeString(const std::vector<std::int64_t>& shape) {
 }
 
 SafeTensors SafeTensors::fromFile(const std::string& path) {
+  // Only a regular file (or a link to one): a directory opens like a file on POSIX but has
+  // no bytes, and opening a FIFO blocks until a writer comes, possibly forever.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw ModelFileError("model path '" + path + "' is " +
+                         (std::filesystem::is_directory(status) ? "a directory"
+                          : std::filesystem::is_fifo(status)    ? "a FIFO"
+                                                                : "not a regular file") +
+                         ", not a model file");
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw ModelFileError("cannot open model file '" + path + "'");
   const std::streamoff size = in.tellg();

@@ -33,6 +33,14 @@ class Unsupported : public Error {
   using Error::Error;
 };
 
+// The OpenCL C sources the library builds could not be had: a kernel override directory
+// (BANET_KERNEL_DIR, RuntimeOptions::kernel_dir) that is missing or lacks a file. A set-up
+// problem of the machine, not of the caller's arguments (C API: BANET_OPENCL_ERROR).
+class KernelSourceError : public Error {
+ public:
+  using Error::Error;
+};
+
 class ClError : public Error {
  public:
   ClError(cl_int code, std::string call, std::string build_log = {});

@@ -129,9 +129,11 @@ std::vector<DeviceInfo> discoverDevices() {
 
 DeviceInfo selectDevice(const std::string& spec_arg) {
   std::string spec = spec_arg;
+  bool from_env = false;
   if (spec.empty()) {
     const char* env = std::getenv("BANET_DEVICE");
-    spec = (env != nullptr && *env != '\0') ? env : "auto";
+    from_env = env != nullptr && *env != '\0';
+    spec = from_env ? env : "auto";
   }
   const std::vector<DeviceInfo> devices = discoverDevices();
   auto firstOf = [&](bool (DeviceInfo::*is)() const) -> const DeviceInfo* {
@@ -151,9 +153,13 @@ DeviceInfo selectDevice(const std::string& spec_arg) {
   } else {
     int p = -1, d = -1;
     char tail = '\0';
-    if (std::sscanf(spec.c_str(), "%d:%d%c", &p, &d, &tail) != 2 || p < 0 || d < 0)
-      throw InvalidArgument("device spec '" + spec +
-                            "' is not one of auto, gpu, cpu or PLATFORM:DEVICE (e.g. 0:0)");
+    if (std::sscanf(spec.c_str(), "%d:%d%c", &p, &d, &tail) != 2 || p < 0 || d < 0) {
+      const std::string problem = "' is not one of auto, gpu, cpu or PLATFORM:DEVICE (e.g. 0:0)";
+      // The caller's own argument is a bad argument; the environment's is a device set-up
+      // problem of the machine the caller cannot fix by changing its call.
+      if (from_env) throw DeviceNotFound("environment variable BANET_DEVICE='" + spec + problem);
+      throw InvalidArgument("device spec '" + spec + problem);
+    }
     for (const auto& dev : devices)
       if (dev.platform_index == p && dev.device_index == d) found = &dev;
   }

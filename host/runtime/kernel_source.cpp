@@ -19,7 +19,10 @@ std::string embeddedText(const std::string& file) {
 
 std::string fileText(const std::string& dir, const std::string& file) {
   std::ifstream in(dir + "/" + file, std::ios::binary);
-  if (!in) throw InvalidArgument("cannot read kernel override " + dir + "/" + file);
+  if (!in)
+    throw KernelSourceError("cannot read kernel override " + dir + "/" + file +
+                            " (BANET_KERNEL_DIR / RuntimeOptions::kernel_dir names the folder "
+                            "of the cl_kernels sources; unset it to use the built-in ones)");
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();

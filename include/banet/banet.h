@@ -50,8 +50,9 @@ typedef enum banet_status {
   BANET_INVALID_ARGUMENT = 1, /* NULL pointer, bad size, stride, format, mismatched pair */
   BANET_MODEL_FILE = 2,       /* the model file is missing or unreadable */
   BANET_MODEL_FORMAT = 3,     /* not a valid model: header, keys, shapes, dtypes, NaN, D */
-  BANET_DEVICE_NOT_FOUND = 4, /* no OpenCL device matches the options */
-  BANET_OPENCL_ERROR = 5,     /* an OpenCL call failed (message names call and error) */
+  BANET_DEVICE_NOT_FOUND = 4, /* no OpenCL device matches the options (or env BANET_DEVICE) */
+  BANET_OPENCL_ERROR = 5,     /* an OpenCL call failed (message names call and error), or
+                                 the kernel sources could not be read (BANET_KERNEL_DIR) */
   BANET_OUT_OF_MEMORY = 6,    /* host or device allocation failed */
   BANET_BUSY = 7,             /* the context is in use by another thread */
   BANET_INTERNAL = 8,         /* a bug: please report the message */
@@ -77,7 +78,8 @@ typedef enum banet_precision {
 
 /* Where tensors live (the "auto" choice: banet_devices prints it per device). */
 typedef enum banet_storage {
-  BANET_STORAGE_AUTO = 0,   /* images on GPU-class devices that have them, else buffers */
+  BANET_STORAGE_AUTO = 0,   /* images where work-items are SIMD lanes (GPUs, llvmpipe) and
+                               the device has images, else buffers */
   BANET_STORAGE_BUFFER = 1, /* channel-blocked buffers */
   BANET_STORAGE_IMAGE = 2   /* RGBA image2d, 4 channels per texel: channel block 4 */
 } banet_storage;

@@ -338,5 +338,25 @@ TEST(ApiConfig, FirstReleaseStructSizesAreAccepted) {
   }
 }
 
+// The machine's set-up, not the call, is wrong: a device status (the CLI exits 5), not
+// BANET_INVALID_ARGUMENT (the CLI's "input file" exit 3).
+TEST(ApiConfig, BadEnvironmentIsADeviceStatus) {
+  banet_context* context = nullptr;
+  for (const char* spec : {"nonsense", "0:-1"}) {
+    const ScopedEnv env("BANET_DEVICE", spec);
+    EXPECT_EQ(banet_create(weightsPath().c_str(), nullptr, &context), BANET_DEVICE_NOT_FOUND)
+        << spec;
+    EXPECT_NE(std::string(banet_last_error()).find("BANET_DEVICE='" + std::string(spec) + "'"),
+              std::string::npos)
+        << banet_last_error();
+    EXPECT_EQ(context, nullptr);
+  }
+  const ScopedEnv env("BANET_KERNEL_DIR", "/nonexistent/banet-kernels");
+  EXPECT_EQ(banet_create(weightsPath().c_str(), nullptr, &context), BANET_OPENCL_ERROR);
+  EXPECT_NE(std::string(banet_last_error()).find("cannot read kernel override"), std::string::npos)
+      << banet_last_error();
+  EXPECT_EQ(context, nullptr);
+}
+
 }  // namespace
 }  // namespace banet_api_test

@@ -70,6 +70,21 @@ banet_cli_test(CliExit.UnknownOptionIsUsage RC 2 COMMAND ${_tool} --frobnicate
   OUTPUT "unknown argument '--frobnicate'")
 banet_cli_test(CliExit.MissingValueIsUsage RC 2 COMMAND ${_tool} --left a.png --right
   OUTPUT "--right needs a value")
+# The machine's set-up is wrong, not the command line nor the files: the device exit code.
+banet_cli_test(CliExit.BadDeviceEnvironmentIsDevice RC 5 NEEDS cli_inputs
+  COMMAND ${CMAKE_COMMAND} -E env BANET_DEVICE=0:-1
+          ${_tool} --model ${_weights} --left f64_left.png --right f64_right.png --output d.pfm
+  OUTPUT "BANET_DEVICE_NOT_FOUND: .*BANET_DEVICE='0:-1'")
+banet_cli_test(CliExit.MissingKernelDirIsDevice RC 5 NEEDS cli_inputs
+  COMMAND ${CMAKE_COMMAND} -E env BANET_KERNEL_DIR=/nonexistent/banet-kernels
+          ${_tool} --model ${_weights} --left f64_left.png --right f64_right.png --output d.pfm
+  OUTPUT "BANET_OPENCL_ERROR: .*cannot read kernel override")
+banet_cli_test(CliExit.FifoModelIsModel RC 4 NEEDS cli_inputs cli_fifo
+  COMMAND ${_tool} --model model.fifo --left f64_left.png --right f64_right.png --output d.pfm
+  OUTPUT "model.fifo' is a FIFO")
+banet_cli_test(CliSetup.Fifo RC 0 GIVES cli_fifo
+  COMMAND sh -c "rm -f model.fifo && mkfifo model.fifo")
+set_tests_properties(CliExit.FifoModelIsModel PROPERTIES TIMEOUT 60)  # it hung before
 banet_cli_test(CliExit.BadDeviceSpecIsUsage RC 2
   COMMAND ${_tool} --left a.png --right b.png --output d.pfm --device fast
   OUTPUT "--device needs auto, cpu, gpu or PLATFORM:DEVICE")

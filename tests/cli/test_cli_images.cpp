@@ -1,5 +1,7 @@
 // Picture conversions and pair loading of banet_stereo: KITTI PNG, 8-bit planes, depth,
 // size checks and --scale.
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -79,6 +81,23 @@ TEST(CliPair, GrayIsReplicatedAndTooSmallAfterScaleFails) {
     EXPECT_EQ(e.code(), kExitInput);
     EXPECT_NE(std::string(e.what()).find("20x20 after --scale"), std::string::npos) << e.what();
   }
+}
+
+// An image the user may not read is a permission problem, not "not an image".
+TEST(CliPair, UnreadableImageNamesThePermission) {
+  if (geteuid() == 0) GTEST_SKIP() << "root reads any file, so no permission error can occur";
+  const std::string g = tempPath("secret.png");
+  ASSERT_TRUE(cv::imwrite(g, cv::Mat(40, 40, CV_8UC1, cv::Scalar(77))));
+  std::filesystem::permissions(g, std::filesystem::perms::none);
+  try {
+    readImage(g);
+    ADD_FAILURE() << "an unreadable file was read";
+  } catch (const ToolError& e) {
+    EXPECT_EQ(e.code(), kExitInput);
+    EXPECT_NE(std::string(e.what()).find("cannot open: Permission denied"), std::string::npos)
+        << e.what();
+  }
+  std::filesystem::permissions(g, std::filesystem::perms::owner_all);
 }
 
 }  // namespace

@@ -2,10 +2,15 @@
 // malformed file is rejected with a ModelFormatError that names the problem.
 #include "host/model/safetensors.h"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <filesystem>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "host/tensor/half.h"
 
@@ -128,6 +133,27 @@ TEST(SafeTensors, NonFloatTensorsAreListedButNotConverted) {
 
 TEST(SafeTensors, MissingFileIsAFileError) {
   EXPECT_THROW(SafeTensors::fromFile("/nonexistent/banet.safetensors"), ModelFileError);
+}
+
+// Neither may be opened: a directory has no bytes, and opening a FIFO blocks until a writer
+// comes (banet_stereo --model FIFO hung until killed).
+TEST(SafeTensors, DirectoryAndFifoAreFileErrorsWithoutBlocking) {
+  const std::string dir = ::testing::TempDir() + "banet-safetensors-" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  const std::string fifo = dir + "/model.safetensors";
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  for (const std::string& path : {dir, fifo}) {
+    try {
+      SafeTensors::fromFile(path);
+      ADD_FAILURE() << path << " was read";
+    } catch (const ModelFileError& e) {
+      EXPECT_NE(std::string(e.what()).find(path == dir ? "a directory" : "a FIFO"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(SafeTensors, ReadsTheFixtureWeights) {

@@ -72,6 +72,14 @@ TEST(Device, RejectsBadAndUnmatchedSpecs) {
   }
 }
 
+// A bad spec in the environment is a device problem; the same as an argument is a bad
+// argument (tests/api: BANET_DEVICE_NOT_FOUND against BANET_INVALID_ARGUMENT).
+TEST(Device, BadSpecInTheEnvironmentIsDeviceNotFound) {
+  const ScopedEnv env("BANET_DEVICE", "0:-1");
+  EXPECT_THROW(selectDevice(), DeviceNotFound);
+  EXPECT_THROW(selectDevice("0:-1"), InvalidArgument);
+}
+
 TEST(Device, EnvironmentIsTheDefaultAndAnExplicitSpecWins) {
   const auto devices = discoverDevices();
   ASSERT_FALSE(devices.empty());

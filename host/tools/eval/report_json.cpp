@@ -6,6 +6,7 @@
 #include <opencv2/core/version.hpp>
 
 #include "banet/banet.h"
+#include "stereo/atomic_file.h"
 #include "stereo/exit_codes.h"
 #include "stereo/image_io.h"
 
@@ -129,11 +130,13 @@ json reportJson(const EvalRun& run, const EvalOptions& o) {
 
 void writeJson(const std::string& path, const json& report) {
   stereo::createParentFolders(path);
-  std::ofstream out(path);
-  if (!out) throw stereo::ToolError(stereo::kExitInput, path + ": cannot open for writing");
-  out << report.dump(2) << '\n';
-  out.close();
-  if (!out) throw stereo::ToolError(stereo::kExitInput, path + ": write failed (disk full?)");
+  stereo::writeAtomically(path, [&](const std::string& file) {
+    std::ofstream out(file);
+    if (!out) throw stereo::ToolError(stereo::kExitInput, path + ": cannot open for writing");
+    out << report.dump(2) << '\n';
+    out.close();
+    if (!out) throw stereo::ToolError(stereo::kExitInput, path + ": write failed (disk full?)");
+  });
 }
 
 }  // namespace banet::eval

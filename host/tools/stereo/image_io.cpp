@@ -1,13 +1,17 @@
 #include "stereo/image_io.h"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <system_error>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "stereo/atomic_file.h"
 #include "stereo/exit_codes.h"
 
 namespace banet::stereo {
@@ -23,6 +27,12 @@ cv::Mat readImage(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw ToolError(kExitInput, path + ": no such file");
+  // imread says only "empty" for a file it may not open: name the reason first.
+  if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
+    std::fclose(f);
+  } else {
+    throw ToolError(kExitInput, path + ": cannot open: " + std::strerror(errno));
+  }
   cv::Mat image;
   try {
     // Pixels as stored: a stereo pair is rectified as stored, so no EXIF rotation.
@@ -85,14 +95,17 @@ void createParentFolders(const std::string& path) {
 
 void writeImage(const std::string& path, const cv::Mat& image) {
   createParentFolders(path);
-  bool written = false;
-  try {
-    written = cv::imwrite(path, image);
-  } catch (const cv::Exception& e) {
-    throw ToolError(kExitInput, path + ": cannot write: " + e.what());
-  }
-  if (!written)
-    throw ToolError(kExitInput, path + ": cannot write (unknown extension or unwritable place)");
+  writeAtomically(path, [&](const std::string& file) {
+    bool written = false;
+    try {
+      written = cv::imwrite(file, image);
+    } catch (const cv::Exception& e) {
+      throw ToolError(kExitInput, path + ": cannot write: " + e.what());
+    }
+    if (!written)
+      throw ToolError(kExitInput,
+                      path + ": cannot write (unknown extension, unwritable place or disk full)");
+  });
 }
 
 cv::Mat kittiDisparity(const cv::Mat& disparity) {

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <vector>
 
+#include "stereo/atomic_file.h"
 #include "stereo/exit_codes.h"
 #include "stereo/image_io.h"
 
@@ -28,17 +29,19 @@ std::uint32_t byteSwap(std::uint32_t v) {
 void writePfm(const std::string& path, const cv::Mat& plane) {
   CV_Assert(plane.type() == CV_32FC1);
   createParentFolders(path);
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw ToolError(kExitInput, path + ": cannot open for writing");
-  // The scale's sign gives the byte order; the values are written in the host's order.
-  out << "Pf\n"
-      << plane.cols << ' ' << plane.rows << '\n'
-      << (hostIsLittleEndian() ? "-1.0" : "1.0") << '\n';
-  for (int y = plane.rows - 1; y >= 0; --y)
-    out.write(reinterpret_cast<const char*>(plane.ptr<float>(y)),
-              static_cast<std::streamsize>(plane.cols * sizeof(float)));
-  out.close();
-  if (!out) throw ToolError(kExitInput, path + ": write failed (disk full?)");
+  writeAtomically(path, [&](const std::string& file) {
+    std::ofstream out(file, std::ios::binary);
+    if (!out) throw ToolError(kExitInput, path + ": cannot open for writing");
+    // The scale's sign gives the byte order; the values are written in the host's order.
+    out << "Pf\n"
+        << plane.cols << ' ' << plane.rows << '\n'
+        << (hostIsLittleEndian() ? "-1.0" : "1.0") << '\n';
+    for (int y = plane.rows - 1; y >= 0; --y)
+      out.write(reinterpret_cast<const char*>(plane.ptr<float>(y)),
+                static_cast<std::streamsize>(plane.cols * sizeof(float)));
+    out.close();
+    if (!out) throw ToolError(kExitInput, path + ": write failed (disk full?)");
+  });
 }
 
 cv::Mat readPfm(const std::string& path) {
