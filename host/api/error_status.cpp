@@ -62,6 +62,9 @@ banet_status failWithCurrentException(const char* function) noexcept {
   } catch (const ClError& e) {
     status = isAllocationFailure(e) ? BANET_OUT_OF_MEMORY : BANET_OPENCL_ERROR;
     what = e.what();
+  } catch (const OutOfMemory& e) {
+    status = BANET_OUT_OF_MEMORY;
+    what = e.what();
   } catch (const KernelSourceError& e) {
     status = BANET_OPENCL_ERROR;
     what = e.what();

@@ -1,7 +1,11 @@
 #include "host/model/banet2d.h"
 
+#include <cstdint>
+#include <fstream>
 #include <map>
+#include <new>
 #include <optional>
+#include <string>
 
 #include "host/model/layer_ops.h"
 #include "host/model/tensor_plan.h"
@@ -57,6 +61,19 @@ void ensureTensor(runtime::Runtime& rt, DeviceTensor& t, const Shape& shape,
   if (t && t.shape() == shape) return;
   t = DeviceTensor();  // frees the old one first
   t = DeviceTensor(rt, shape, config);
+}
+
+// A CPU device's memory is the host's: where a cgroup (v2) limits this process's memory
+// below what the device reports, the limit is what there is. UINT64_MAX if none is set.
+std::uint64_t cgroupMemoryLimit() {
+  std::ifstream in("/sys/fs/cgroup/memory.max");
+  std::uint64_t limit = 0;
+  if (in >> limit) return limit;  // "max" (no limit) and a missing file fail the read
+  return UINT64_MAX;
+}
+
+std::string mib(std::uint64_t bytes) {
+  return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB";
 }
 
 std::uint64_t tensorBytesOf(const DeviceTensor& t, const KernelConfig& config) {
@@ -133,15 +150,70 @@ struct Banet2d::Impl {
     confidence_map.padded = DeviceTensor();
     attention_map.padded = DeviceTensor();
     bytes = optional_bytes = 0;
+    const std::string size = std::to_string(padded_w) + "x" + std::to_string(padded_h);
+    requireFits(padded_h, padded_w, size);
     std::vector<DeviceTensor> fresh;
     std::uint64_t total = 0;
-    for (int i : plan.slot_tensor) {
-      const TensorSpec& t = graph.tensors[i];
-      fresh.emplace_back(rt, Shape{t.channels, padded_h / t.scale, padded_w / t.scale}, config);
-      total += fresh.back().paddedElements() * config.storageBytes();
+    try {
+      for (int i : plan.slot_tensor) {
+        fresh.emplace_back(rt, slotShape(i, padded_h, padded_w), config);
+        total += fresh.back().paddedElements() * config.storageBytes();
+      }
+    } catch (const ClError& e) {
+      if (e.code() != CL_MEM_OBJECT_ALLOCATION_FAILURE && e.code() != CL_OUT_OF_RESOURCES &&
+          e.code() != CL_OUT_OF_HOST_MEMORY)
+        throw;
+      throw OutOfMemory("Banet2d: the device ran out of memory allocating the tensors for " + size +
+                        " (" + mib(total) + " of " + mib(plannedBytes(padded_h, padded_w)) +
+                        " allocated): " + e.what());
+    } catch (const std::bad_alloc&) {
+      throw OutOfMemory("Banet2d: host memory ran out allocating the tensors for " + size);
     }
     slots = std::move(fresh);
     bytes = total;
+  }
+
+  Shape slotShape(int tensor, int padded_h, int padded_w) const {
+    const TensorSpec& t = graph.tensors[tensor];
+    return {t.channels, padded_h / t.scale, padded_w / t.scale};
+  }
+
+  // Bytes of every slot at a padded size, as DeviceTensor allocates them.
+  std::uint64_t slotBytes(int tensor, int padded_h, int padded_w) const {
+    const Shape s = slotShape(tensor, padded_h, padded_w);
+    const std::uint64_t blocks = static_cast<std::uint64_t>(ceilDiv(s.c, config.cb));
+    return blocks * config.cb * static_cast<std::uint64_t>(s.h) * s.w * config.storageBytes();
+  }
+  std::uint64_t plannedBytes(int padded_h, int padded_w) const {
+    std::uint64_t total = 0;
+    for (int i : plan.slot_tensor) total += slotBytes(i, padded_h, padded_w);
+    return total;
+  }
+
+  // Refuses, before allocating anything, a size whose tensors cannot fit the device: more
+  // than 90% of its global memory in all (the rest for the weights, the driver and the
+  // rest of the app), or one tensor past CL_DEVICE_MAX_MEM_ALLOC_SIZE. Allocating first
+  // would take the process into the OOM killer or a driver abort instead (PoCL asserts).
+  void requireFits(int padded_h, int padded_w, const std::string& size) const {
+    const runtime::DeviceInfo& d = rt.device();
+    const std::uint64_t planned = plannedBytes(padded_h, padded_w);
+    std::uint64_t memory = d.global_mem_bytes;
+    std::string whose = d.name;
+    if (d.isCpu() && cgroupMemoryLimit() < memory) {
+      memory = cgroupMemoryLimit();
+      whose = "this process's cgroup (memory.max)";
+    }
+    const std::uint64_t budget = memory / 10 * 9;
+    if (planned > budget)
+      throw OutOfMemory("Banet2d: " + size + " needs " + mib(planned) + " of tensors, more than " +
+                        mib(budget) + " (90% of the " + mib(memory) + " of " + whose +
+                        "); use a smaller input (e.g. downscale it)");
+    for (int i : plan.slot_tensor)
+      if (slotBytes(i, padded_h, padded_w) > d.max_alloc_bytes)
+        throw OutOfMemory("Banet2d: " + size + " needs a tensor (" + graph.tensors[i].name +
+                          ") of " + mib(slotBytes(i, padded_h, padded_w)) +
+                          ", more than one allocation may hold on " + d.name + " (" +
+                          mib(d.max_alloc_bytes) + ", CL_DEVICE_MAX_MEM_ALLOC_SIZE)");
   }
 
   // The tensors and ops of the requested optional outputs at the current size.

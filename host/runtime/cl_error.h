@@ -33,6 +33,13 @@ class Unsupported : public Error {
   using Error::Error;
 };
 
+// A request does not fit the device's memory (checked before allocating where possible, or
+// an allocation failed); the message gives the sizes (C API: BANET_OUT_OF_MEMORY).
+class OutOfMemory : public Error {
+ public:
+  using Error::Error;
+};
+
 // The OpenCL C sources the library builds could not be had: a kernel override directory
 // (BANET_KERNEL_DIR, RuntimeOptions::kernel_dir) that is missing or lacks a file. A set-up
 // problem of the machine, not of the caller's arguments (C API: BANET_OPENCL_ERROR).

@@ -53,7 +53,7 @@ typedef enum banet_status {
   BANET_DEVICE_NOT_FOUND = 4, /* no OpenCL device matches the options (or env BANET_DEVICE) */
   BANET_OPENCL_ERROR = 5,     /* an OpenCL call failed (message names call and error), or
                                  the kernel sources could not be read (BANET_KERNEL_DIR) */
-  BANET_OUT_OF_MEMORY = 6,    /* host or device allocation failed */
+  BANET_OUT_OF_MEMORY = 6,    /* the pair does not fit the device, or an allocation failed */
   BANET_BUSY = 7,             /* the context is in use by another thread */
   BANET_INTERNAL = 8,         /* a bug: please report the message */
   BANET_UNSUPPORTED = 9       /* the device lacks what the options ask for (the message names
@@ -248,7 +248,11 @@ BANET_API banet_status banet_create_from_memory(const void* data, size_t size,
                                                 const banet_options* options,
                                                 banet_context** context);
 /* Disparity (and the optional outputs) of a rectified pair of one size. Blocks until the
-   results are written. */
+   results are written. A size within 32 .. 32768 whose tensors do not fit the device
+   (more than 90% of its global memory, on a CPU device also of the process's cgroup
+   memory.max, or one tensor past CL_DEVICE_MAX_MEM_ALLOC_SIZE; about 500 MB at 960x544 in
+   fp32) gets BANET_OUT_OF_MEMORY before anything is allocated, and so does an allocation
+   that fails; the context stays usable for a smaller pair. */
 BANET_API banet_status banet_compute(banet_context* context, const banet_image* left,
                                      const banet_image* right, const banet_outputs* outputs);
 /* Frees everything the context holds; NULL is ignored. */

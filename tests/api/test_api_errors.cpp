@@ -7,6 +7,7 @@
 #include <cstring>
 #include <string>
 
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include "banet/banet.h"
@@ -208,6 +209,48 @@ TEST_F(ApiComputeErrors, SizesStridesFormatsAndMismatchedPairs) {
 }
 
 // BANET_DEVICE_GPU on a machine without a GPU (the test machine's PoCL CPU).
+// Address space that reads as zeros and costs nothing until touched (MAP_NORESERVE): the
+// inputs and output of a pair too large to allocate for real.
+class UntouchedMemory {
+ public:
+  explicit UntouchedMemory(std::size_t bytes) : bytes_(bytes) {
+    void* p = mmap(nullptr, bytes, PROT_READ | PROT_WRITE,
+                   MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+    data_ = p == MAP_FAILED ? nullptr : p;
+  }
+  ~UntouchedMemory() {
+    if (data_ != nullptr) munmap(data_, bytes_);
+  }
+  UntouchedMemory(const UntouchedMemory&) = delete;
+  UntouchedMemory& operator=(const UntouchedMemory&) = delete;
+  void* data() const { return data_; }
+
+ private:
+  std::size_t bytes_;
+  void* data_ = nullptr;
+};
+
+// The documented maximum, 32768 x 32768, needs about 1 TB of tensors: no device has that,
+// and the pair is refused as out of memory before anything is allocated (it was
+// BANET_INVALID_ARGUMENT; 4096^2 in a small memory cgroup was OOM-killed). The context
+// then computes a pair that fits.
+TEST_F(ApiComputeErrors, APairTooLargeForTheDeviceIsOutOfMemoryAndTheContextStaysUsable) {
+  constexpr int kSide = 32768;
+  const std::size_t pixels = static_cast<std::size_t>(kSide) * kSide;
+  const UntouchedMemory in(pixels), out(pixels * sizeof(float));
+  ASSERT_NE(in.data(), nullptr);
+  ASSERT_NE(out.data(), nullptr);
+  const banet_image big{kSide, kSide, kSide, BANET_PIXEL_GRAY8,
+                        static_cast<const uint8_t*>(in.data())};
+  banet_outputs outputs;
+  banet_outputs_init(&outputs);
+  outputs.disparity = {static_cast<float*>(out.data()),
+                       static_cast<ptrdiff_t>(kSide * sizeof(float))};
+  EXPECT_TRUE(fails(banet_compute(context_.get(), &big, &big, &outputs), BANET_OUT_OF_MEMORY,
+                    "of tensors, more than"));
+  EXPECT_EQ(compute(left_, right_), BANET_OK) << banet_last_error();
+}
+
 TEST_F(ApiComputeErrors, GpuRequestWithoutAGpu) {
   banet_device_info info{};
   info.struct_size = sizeof(info);
