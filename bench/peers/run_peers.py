@@ -2,16 +2,19 @@
 """BANet-CL next to its peers, measured in one run at the same sizes.
 
 Peers: PyTorch eager CPU (tools/banet_ref.py with the same weights), ONNX Runtime CPU
-(threads = cores) on an ONNX export of that model, OpenCV DNN (CPU and its OpenCL target)
+(threads = cores) on an ONNX export of that model, OpenVINO's CPU plugin on the same file
+(fp32, and bf16 where the CPU has it; latency hint), OpenCV DNN (CPU and its OpenCL target)
 on the same ONNX file, and OpenCV StereoSGBM. BANet-CL is build/bin/banet_bench run by this
-script in the same session; every peer is printed as a ratio of its median to BANet-CL's.
+script in the same session; every peer is printed as a ratio of its median to BANet-CL's,
+and the networks' outputs by their largest difference from PyTorch's (BANet-CL's is held
+to 1e-3 px by its golden tests).
 
     bench/peers/run_peers.py [--install] [--bench build/bin/banet_bench]
         [--model tests/data/banet2d_fixture_weights.safetensors] [--size WxH ...]
         [--warmup 1] [--runs 3] [--json out.json]
 
 Run it with the tools/ venv (.venv/bin/python: torch, timm, safetensors). --install adds
-onnx and onnxruntime to that interpreter from PyPI and python3-opencv from Debian (OpenCV
+onnx, onnxruntime and openvino to that interpreter from PyPI and python3-opencv from Debian (OpenCV
 4.6; it lives in the system Python, so the OpenCV peers run in /usr/bin/python3 through
 cv_peers.py). A peer that cannot run says why. Never needed by CI.
 """
@@ -58,7 +61,8 @@ def timed(fn, warmup: int, runs: int):
 
 
 def install() -> None:
-    subprocess.run([sys.executable, '-m', 'pip', 'install', 'onnx', 'onnxruntime'], check=False)
+    subprocess.run([sys.executable, '-m', 'pip', 'install', 'onnx', 'onnxruntime', 'openvino'],
+                   check=False)
     subprocess.run(['apt-get', 'install', '-y', 'python3-opencv'], check=False)
 
 
@@ -89,6 +93,52 @@ def torch_inputs(left, right):
     import torch
     to = lambda a: torch.from_numpy(a).permute(2, 0, 1)[None].float().contiguous()
     return to(left), to(right)
+
+
+def first_output(y):
+    """The disparity of a model output (a tensor, or a tuple/list whose first is it)."""
+    y = y[0] if isinstance(y, (tuple, list)) else y
+    return y.detach().numpy() if hasattr(y, 'detach') else y
+
+
+def max_abs(a, reference) -> float:
+    import numpy as np
+    a = np.asarray(a, dtype=np.float64).reshape(-1)
+    b = np.asarray(reference, dtype=np.float64).reshape(-1)
+    return float(np.max(np.abs(a - b))) if a.size == b.size else float('nan')
+
+
+def openvino_peers(onnx_path: str, left, right, reference, warmup: int, runs: int, notes, size):
+    """OpenVINO's CPU plugin on the ONNX export: fp32, and bf16 where the CPU computes it.
+
+    Latency hint, threads = cores, the precision forced by INFERENCE_PRECISION_HINT (the
+    plugin would otherwise pick bf16 on AMX/AVX512-BF16 CPUs on its own)."""
+    try:
+        import openvino as ov
+    except ImportError:
+        notes['openvino_cpu'] = 'openvino not installed (run with --install)'
+        return {}
+    core = ov.Core()
+    capabilities = core.get_property('CPU', 'OPTIMIZATION_CAPABILITIES')
+    precisions = ['f32'] + (['bf16'] if 'BF16' in capabilities else [])
+    if 'BF16' not in capabilities:
+        notes[f'openvino_cpu_bf16_{size}'] = 'this CPU has no bf16 (OPTIMIZATION_CAPABILITIES ' \
+                                             f'{list(capabilities)})'
+    out = {}
+    for precision in precisions:
+        try:
+            compiled = core.compile_model(onnx_path, 'CPU', {
+                'PERFORMANCE_HINT': 'LATENCY', 'INFERENCE_PRECISION_HINT': precision,
+                'INFERENCE_NUM_THREADS': os.cpu_count() or 1})
+            request = compiled.create_infer_request()
+            feed = {'left': left, 'right': right}
+            print(f'{size}: OpenVINO {precision}...', file=sys.stderr)
+            out[precision] = timed(lambda: request.infer(feed), warmup, runs)
+            out[precision]['max_abs_vs_pytorch_px'] = max_abs(
+                request.infer(feed)[compiled.output(0)], reference)
+        except Exception as e:  # noqa: BLE001 - report any plugin failure
+            notes[f'openvino_cpu_{precision}_{size}'] = str(e).splitlines()[0]
+    return out
 
 
 def export_onnx(net, l, r, path: str) -> None:
@@ -133,6 +183,7 @@ def main() -> int:
             print(f'{s}: PyTorch eager...', file=sys.stderr)
             with torch.no_grad():
                 results[s]['pytorch_eager'] = timed(lambda: net(l, r), args.warmup, args.runs)
+                reference = first_output(net(l, r))
             onnx_path = os.path.join(d, f'banet_{s}.onnx')
             try:
                 with torch.no_grad():
@@ -150,10 +201,16 @@ def main() -> int:
                     print(f'{s}: ONNX Runtime...', file=sys.stderr)
                     results[s]['onnxruntime_cpu'] = timed(lambda: sess.run(None, feed),
                                                           args.warmup, args.runs)
+                    results[s]['onnxruntime_cpu']['max_abs_vs_pytorch_px'] = max_abs(
+                        sess.run(None, feed)[0], reference)
                 except ImportError:
                     notes['onnxruntime_cpu'] = 'onnxruntime not installed (run with --install)'
                 except Exception as e:  # noqa: BLE001
                     notes[f'onnxruntime_cpu_{s}'] = str(e).splitlines()[0]
+            if onnx_path:
+                for precision, res in openvino_peers(onnx_path, l.numpy(), r.numpy(), reference,
+                                                   args.warmup, args.runs, notes, s).items():
+                    results[s][f'openvino_cpu_{precision}'] = res
             # The OpenCV peers run in the system Python (Debian's python3-opencv).
             cmd = ['/usr/bin/python3', str(Path(__file__).with_name('cv_peers.py')), '--size', s,
                    '--warmup', str(args.warmup), '--runs', str(args.runs)]
@@ -169,12 +226,15 @@ def main() -> int:
             for k, v in cv.get('notes', {}).items():
                 notes[f'{k}_{s}'] = v
 
-    print(f'{"size":10s} {"peer":22s} {"median ms":>10s} {"min ms":>10s} {"vs BANet-CL":>12s}')
+    print(f'{"size":10s} {"peer":22s} {"median ms":>10s} {"min ms":>10s} {"vs BANet-CL":>12s} '
+          f'{"max |d - PyTorch| px":>22s}')
     for s in sizes:
         base = results[s]['banet_cl']['median_ms']
         for peer, r in results[s].items():
+            diff = r.get('max_abs_vs_pytorch_px')
+            diff_text = f'{diff:22.2e}' if diff is not None else f'{"":22s}'
             print(f'{s:10s} {peer:22s} {r["median_ms"]:10.1f} {r["min_ms"]:10.1f} '
-                  f'{r["median_ms"] / base:11.2f}x')
+                  f'{r["median_ms"] / base:11.2f}x {diff_text}')
     for k, v in notes.items():
         print(f'note: {k}: {v}')
     if args.json:
