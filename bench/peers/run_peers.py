@@ -209,7 +209,7 @@ def main() -> int:
                     notes[f'onnxruntime_cpu_{s}'] = str(e).splitlines()[0]
             if onnx_path:
                 for precision, res in openvino_peers(onnx_path, l.numpy(), r.numpy(), reference,
-                                                   args.warmup, args.runs, notes, s).items():
+                                                     args.warmup, args.runs, notes, s).items():
                     results[s][f'openvino_cpu_{precision}'] = res
             # The OpenCV peers run in the system Python (Debian's python3-opencv).
             cmd = ['/usr/bin/python3', str(Path(__file__).with_name('cv_peers.py')), '--size', s,
