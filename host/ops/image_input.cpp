@@ -99,15 +99,8 @@ void ImageInput::enqueue(const HostImage& image, DeviceTensor& out, const std::s
   // in-order queue runs them after any earlier kernel still reading the staging buffer.
   const std::size_t bytes = row_bytes * static_cast<std::size_t>(image.height);
   if (!staging_ || staging_.bytes() < bytes) staging_ = rt_.allocate(bytes);
-  if (image.stride == static_cast<std::ptrdiff_t>(row_bytes)) {
-    rt_.write(staging_, image.data, bytes);
-  } else {  // pack the rows tightly on the way
-    const std::size_t origin[3] = {0, 0, 0};
-    const std::size_t region[3] = {row_bytes, static_cast<std::size_t>(image.height), 1};
-    BANET_CL_CHECK(clEnqueueWriteBufferRect(
-        rt_.queue(), staging_.get(), CL_TRUE, origin, origin, region, row_bytes, 0,
-        static_cast<std::size_t>(image.stride), 0, image.data, 0, nullptr, nullptr));
-  }
+  rt_.writeRows(staging_, image.data, row_bytes, static_cast<std::size_t>(image.height),
+                static_cast<std::size_t>(image.stride));  // packs the rows tightly
 
   kernel_.setArgs(staging_, image.width, image.height, bpp, offsets.r, offsets.g, offsets.b,
                   out.arg(), pad.left, pad.top);

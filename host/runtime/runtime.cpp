@@ -3,7 +3,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <mutex>
+#include <vector>
 
 #include "host/runtime/auto_config.h"
 #include "host/runtime/cl_error.h"
@@ -33,7 +35,7 @@ Runtime::Runtime(const RuntimeOptions& options)
     : options_(options), binary_cache_(options.cache_dir) {
   options_.kernel_dir = envOr(options.kernel_dir, "BANET_KERNEL_DIR");
   options_.config = envOr(options.config, "BANET_CONFIG");
-  options_.zero_by_write = options.zero_by_write || envOr("", "BANET_ZERO_BY_WRITE") == "1";
+  options_.whole_writes = options.whole_writes || envOr("", "BANET_WHOLE_WRITES") == "1";
   (void)parseConfigSpec(options_.config, {});  // a bad spec fails here, not at first use
   // Neither ocl-icd nor PoCL 3.1 set up platforms, devices and their first context
   // thread-safely (two threads creating their first Runtimes at once: one found no
@@ -210,7 +212,7 @@ void Runtime::readImage(const Buffer& image, std::size_t width, std::size_t heig
 }
 
 void Runtime::fillZero(const Buffer& buffer) {
-  if (options_.zero_by_write) {
+  if (options_.whole_writes) {
     const std::vector<unsigned char> zeros(buffer.bytes(), 0);
     BANET_CL_CHECK(clEnqueueWriteBuffer(queue_.get(), buffer.get(), CL_TRUE, 0, zeros.size(),
                                         zeros.data(), 0, nullptr, nullptr));
@@ -219,6 +221,33 @@ void Runtime::fillZero(const Buffer& buffer) {
   const cl_uchar zero = 0;
   BANET_CL_CHECK(clEnqueueFillBuffer(queue_.get(), buffer.get(), &zero, sizeof(zero), 0,
                                      buffer.bytes(), 0, nullptr, nullptr));
+}
+
+void Runtime::writeRows(const Buffer& dst, const void* src, std::size_t row_bytes, std::size_t rows,
+                        std::size_t src_stride) {
+  if (src == nullptr) throw InvalidArgument("write from a null host pointer");
+  if (src_stride < row_bytes) throw InvalidArgument("row stride less than a row");
+  if (row_bytes * rows > dst.bytes())
+    throw InvalidArgument("write of " + std::to_string(rows) + " rows of " +
+                          std::to_string(row_bytes) + " bytes past a buffer of " +
+                          std::to_string(dst.bytes()));
+  if (options_.whole_writes || src_stride == row_bytes) {
+    std::vector<unsigned char> packed;
+    const void* from = src;
+    if (src_stride != row_bytes) {
+      packed.resize(row_bytes * rows);
+      for (std::size_t y = 0; y < rows; ++y)
+        std::memcpy(packed.data() + y * row_bytes,
+                    static_cast<const unsigned char*>(src) + y * src_stride, row_bytes);
+      from = packed.data();
+    }
+    write(dst, from, row_bytes * rows);
+    return;
+  }
+  const std::size_t origin[3] = {0, 0, 0};
+  const std::size_t region[3] = {row_bytes, rows, 1};
+  BANET_CL_CHECK(clEnqueueWriteBufferRect(queue_.get(), dst.get(), CL_TRUE, origin, origin, region,
+                                          row_bytes, 0, src_stride, 0, src, 0, nullptr, nullptr));
 }
 
 void Runtime::write(const Buffer& dst, const void* src, std::size_t bytes, std::size_t offset) {

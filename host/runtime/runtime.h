@@ -25,10 +25,11 @@ struct RuntimeOptions {
   std::string cache_dir;   // program binaries are kept here across runs; empty = none
   std::string config;      // parseConfigSpec() overrides of defaultConfig(); empty = env
                            // BANET_CONFIG, then none (e.g. "gpu", "cb=4,storage=image")
-  // Zero new and cleared buffers with a host write instead of clEnqueueFillBuffer (also
-  // env BANET_ZERO_BY_WRITE=1): for Oclgrind --uninitialized, whose shadow memory does
-  // not see fills (tests/oclgrind). Slower; nothing else needs it.
-  bool zero_by_write = false;
+  // Every host-to-buffer transfer as one whole clEnqueueWriteBuffer (also env
+  // BANET_WHOLE_WRITES=1): zero fills write zeros, strided uploads are packed on the host
+  // first. For Oclgrind --uninitialized, whose shadow memory sees neither fills nor the
+  // rows of a rectangular write (tests/oclgrind). Slower; nothing else needs it.
+  bool whole_writes = false;
 };
 
 // What the on-disk binary cache did for this Runtime's programs.
@@ -107,6 +108,10 @@ class Runtime {
   void write(const Buffer& dst, const void* src, std::size_t bytes, std::size_t offset = 0);
   void read(const Buffer& src, void* dst, std::size_t bytes, std::size_t offset = 0);
   void fillZero(const Buffer& buffer);
+  // `rows` rows of `row_bytes` bytes, `src_stride` bytes apart in `src`, packed tightly at
+  // the start of `dst` (blocking).
+  void writeRows(const Buffer& dst, const void* src, std::size_t row_bytes, std::size_t rows,
+                 std::size_t src_stride);
 
   // Enqueues without waiting. `cpu_local` is the op's work-group for CPU-class kernels;
   // the local size used is chooseLocalSize()'s (launch_size.h). The global size is rounded

@@ -43,8 +43,11 @@ set(_oclgrind_checks --build-options -cl-opt-disable --data-races --check-api)
 # label takes about two minutes. Two work-arounds keep --uninitialized on, for defects of
 # Oclgrind 21.10 that flag correct code:
 #  - Its shadow memory does not see clEnqueueFillBuffer, so a tensor only Runtime::allocate's
-#    zero fill wrote (the *Errors suites launch on such) reads as "uninitialized": the tests
-#    set BANET_ZERO_BY_WRITE=1, and the runtime zeroes buffers by a host write instead.
+#    zero fill wrote (the *Errors suites launch on such) reads as "uninitialized"; and it
+#    takes each host write as the buffer's whole shadow, so of a strided image that
+#    clEnqueueWriteBufferRect sends up row by row only the last row counts as written. The
+#    tests set BANET_WHOLE_WRITES=1: the runtime zeroes buffers by writing zeros and packs
+#    strided uploads on the host into one write.
 #  - Nor does it see host writes to images (clEnqueueWriteImage / clEnqueueFillImage; checked:
 #    Ops/DepthwiseConv*_f32_cb4_img_gpu): image-storage configurations (test names with _img_)
 #    run in a test of their own without --uninitialized, and the uninitialized one sets
@@ -52,11 +55,7 @@ set(_oclgrind_checks --build-options -cl-opt-disable --data-races --check-api)
 #    Oclgrind's GPU device. The _images test runs the *Errors suites again in its default
 #    image storage, with DisparityRegressionStability and CropOutputPlane (defaultConfig()
 #    too). Out-of-bounds, races and API misuse are checked everywhere.
-# Left out of --uninitialized, each for an Oclgrind defect still:
-#  - ImageInput *wide_stride*, ImageInputStaging, CropOutputRoundTrip: a strided image goes
-#    up by clEnqueueWriteBufferRect, one host write per row. Oclgrind takes each host write
-#    as the buffer's whole shadow (only the latest write's bytes count as written, and at a
-#    non-zero offset not even those), so all rows but the last look uninitialized.
+# Left out of --uninitialized, for an Oclgrind defect still:
 #  - CorrelationVolume runs without --uninitialized: its pairSum builds a vector from two
 #    half vectors, and that shufflevector crashes the --uninitialized plugin (SIGSEGV in
 #    Uninitialized::instructionExecuted; `(float8)(a.lo, a.hi)` alone reproduces it).
@@ -71,8 +70,8 @@ set(BANET_OCLGRIND_FAMILIES
     "BilateralSplit|Ops/BilateralSplit*:BilateralSplit*||uninit"
     "Elementwise|Ops/Elementwise*:Elementwise*||uninit"
     "ResizeBilinear|Ops/ResizeBilinear*:ResizeBilinear*||uninit"
-    "CropOutput|Ops/CropOutput*:CropOutput*|*CropOutputRoundTrip.*:CropOutputPlane.*|uninit"
-    "ImageInput|Ops/ImageInput*:ImageInput*|*wide_stride*:ImageInputStaging.*|uninit")
+    "CropOutput|Ops/CropOutput*:CropOutput*|CropOutputPlane.*|uninit"
+    "ImageInput|Ops/ImageInput*:ImageInput*||uninit")
 
 # Oclgrind is the only platform under its launcher: 0:0, named so a BANET_DEVICE of the
 # caller's cannot pick another index.
@@ -96,7 +95,7 @@ foreach(entry IN LISTS BANET_OCLGRIND_FAMILIES)
            COMMAND ${BANET_OCLGRIND} ${checks} $<TARGET_FILE:banet_tests>
                    --gtest_filter=${suites}:-${negative})
   set_tests_properties(Oclgrind.${family} PROPERTIES
-    ENVIRONMENT "${_oclgrind_env};BANET_ZERO_BY_WRITE=1;BANET_CONFIG=storage=buffer")
+    ENVIRONMENT "${_oclgrind_env};BANET_WHOLE_WRITES=1;BANET_CONFIG=storage=buffer")
   add_test(NAME Oclgrind.${family}_images
            COMMAND ${BANET_OCLGRIND} ${_oclgrind_checks} $<TARGET_FILE:banet_tests>
                    --gtest_filter=Ops/${family}*_img_*:${family}Errors.*:${family}Stability.*:${family}Plane.*)

@@ -167,9 +167,29 @@ TEST(Buffers, AllocateZeroedAndBoundsChecked) {
 
 // The zeroing Oclgrind's --uninitialized sees (tests/oclgrind): a host write, also over a
 // buffer that held other bytes.
-TEST(Buffers, ZeroByWriteZeroesNewAndUsedBuffers) {
+// Strided rows land packed, whether sent as one rectangular write or packed on the host.
+TEST(Buffers, WriteRowsPacksStridedRowsInBothModes) {
+  std::vector<unsigned char> src(5 * 9);
+  for (std::size_t i = 0; i < src.size(); ++i) src[i] = static_cast<unsigned char>(i);
+  for (bool whole : {false, true}) {
+    RuntimeOptions options;
+    options.whole_writes = whole;
+    Runtime rt(options);
+    const Buffer buf = rt.allocate(5 * 7);
+    rt.writeRows(buf, src.data(), 7, 5, 9);
+    std::vector<unsigned char> got(5 * 7);
+    rt.read(buf, got.data(), got.size());
+    for (std::size_t y = 0; y < 5; ++y)
+      for (std::size_t x = 0; x < 7; ++x)
+        ASSERT_EQ(got[y * 7 + x], src[y * 9 + x]) << "row " << y << " whole_writes " << whole;
+    EXPECT_THROW(rt.writeRows(buf, src.data(), 7, 6, 9), InvalidArgument);  // past the end
+    EXPECT_THROW(rt.writeRows(buf, src.data(), 7, 5, 6), InvalidArgument);  // stride < row
+  }
+}
+
+TEST(Buffers, WholeWritesZeroNewAndUsedBuffers) {
   RuntimeOptions options;
-  options.zero_by_write = true;
+  options.whole_writes = true;
   Runtime rt(options);
   const Buffer buf = rt.allocate(1000);
   std::vector<unsigned char> bytes(1000, 0xff);
