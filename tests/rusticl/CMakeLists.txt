@@ -27,7 +27,7 @@ set(_rusticl_env "${BANET_TEST_ENV}" "RUSTICL_ENABLE=llvmpipe"
 # model and API groups keep the small pairs and leave out the tests that run many
 # forwards; what they leave out is device-independent or covered by a group here.
 # The operator groups run every case. On 2 cores with a cold shader cache the label takes
-# about 4.5 minutes (ctest -j2).
+# about 3 minutes (ctest -j2; 349 s of test time, 2026-12-18).
 set(_ops Conv2d PointwiseConv DepthwiseConv ConvTranspose2d CorrelationVolume
          DisparityRegression ContextUpsample BilateralSplit Elementwise ResizeBilinear
          CropOutput ImageInput)
