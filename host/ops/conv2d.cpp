@@ -45,13 +45,9 @@ Conv2d::Conv2d(runtime::Runtime& rt, const Conv2dDesc& desc, const std::vector<f
 }
 
 const runtime::Kernel& Conv2d::kernel(bool residual) const {
-  runtime::Kernel& k = kernels_[residual ? 1 : 0];
-  if (!k) {
-    KernelDefines defines = epilogueDefines(desc_.act, residual);
-    defines.set("KSIZE", desc_.ksize).set("STRIDE", desc_.stride).set("TW", tile_width_);
-    k = rt_.kernel("conv2d", "conv2d", config_, defines);
-  }
-  return k;
+  return kernels_.get(rt_, config_, desc_.act,
+                      {{"KSIZE", desc_.ksize}, {"STRIDE", desc_.stride}, {"TW", tile_width_}},
+                      residual);
 }
 
 Shape Conv2d::outputShape(const Shape& in) const {

@@ -36,7 +36,7 @@ class Conv2d {
   Conv2dDesc desc_;
   KernelConfig config_;
   int tile_width_;
-  mutable runtime::Kernel kernels_[2];  // without / with residual, built on first use
+  EpilogueKernels kernels_{"conv2d", "conv2d"};
   runtime::Buffer weight_;
   runtime::Buffer bias_;
 };

@@ -46,13 +46,8 @@ ConvTranspose2d::ConvTranspose2d(runtime::Runtime& rt, const ConvTranspose2dDesc
 }
 
 const runtime::Kernel& ConvTranspose2d::kernel(bool residual) const {
-  runtime::Kernel& k = kernels_[residual ? 1 : 0];
-  if (!k) {
-    KernelDefines defines = epilogueDefines(desc_.act, residual);
-    defines.set("KSIZE", desc_.ksize).set("TW", tile_width_);
-    k = rt_.kernel("conv_transpose2d", "conv_transpose2d", config_, defines);
-  }
-  return k;
+  return kernels_.get(rt_, config_, desc_.act, {{"KSIZE", desc_.ksize}, {"TW", tile_width_}},
+                      residual);
 }
 
 Shape ConvTranspose2d::outputShape(const Shape& in) const {

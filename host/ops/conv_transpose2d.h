@@ -40,7 +40,7 @@ class ConvTranspose2d {
   ConvTranspose2dDesc desc_;
   KernelConfig config_;
   int tile_width_;
-  mutable runtime::Kernel kernels_[2];  // without / with residual, built on first use
+  EpilogueKernels kernels_{"conv_transpose2d", "conv_transpose2d"};
   runtime::Buffer weight_;
   runtime::Buffer bias_;
 };

@@ -41,13 +41,8 @@ DepthwiseConv3x3::DepthwiseConv3x3(runtime::Runtime& rt, const DepthwiseConvDesc
 }
 
 const runtime::Kernel& DepthwiseConv3x3::kernel(bool residual) const {
-  runtime::Kernel& k = kernels_[residual ? 1 : 0];
-  if (!k) {
-    KernelDefines defines = epilogueDefines(desc_.act, residual);
-    defines.set("STRIDE", desc_.stride).set("TW", tile_width_);
-    k = rt_.kernel("depthwise_conv", "depthwise_conv3x3", config_, defines);
-  }
-  return k;
+  return kernels_.get(rt_, config_, desc_.act, {{"STRIDE", desc_.stride}, {"TW", tile_width_}},
+                      residual);
 }
 
 Shape DepthwiseConv3x3::outputShape(const Shape& in) const {

@@ -38,7 +38,7 @@ class DepthwiseConv3x3 {
   DepthwiseConvDesc desc_;
   KernelConfig config_;
   int tile_width_;
-  mutable runtime::Kernel kernels_[2];  // without / with residual, built on first use
+  EpilogueKernels kernels_{"depthwise_conv", "depthwise_conv3x3"};
   runtime::Buffer weight_;
   runtime::Buffer bias_;
 };

@@ -76,8 +76,15 @@ runtime::TensorArg residualArg(const Epilogue& epi, const DeviceTensor& in) {
   return (epi.residual != nullptr ? *epi.residual : in).arg();
 }
 
-KernelDefines epilogueDefines(Activation act, bool residual) {
-  return {{"ACT", static_cast<long>(act)}, {"HAS_RESIDUAL", residual ? 1 : 0}};
+const runtime::Kernel& EpilogueKernels::get(runtime::Runtime& rt, const KernelConfig& config,
+                                            Activation act, KernelDefines layer,
+                                            bool residual) const {
+  runtime::Kernel& k = kernels_[residual ? 1 : 0];
+  if (!k) {
+    layer.set("ACT", static_cast<long>(act)).set("HAS_RESIDUAL", residual ? 1 : 0);
+    k = rt.kernel(family_, name_, config, layer);
+  }
+  return k;
 }
 
 std::vector<float> biasOrZeros(const std::vector<float>& bias, int channels, int cb) {

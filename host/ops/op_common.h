@@ -45,8 +45,20 @@ void requireBiasCount(const std::string& op, std::size_t got, int channels);
 // and never reads it, but an image argument cannot be NULL, so `in` stands in.
 runtime::TensorArg residualArg(const Epilogue& epi, const DeviceTensor& in);
 
-// ACT and HAS_RESIDUAL of a conv-like op's program (compile-time specialisation).
-KernelDefines epilogueDefines(Activation act, bool residual);
+// The two builds of a conv-like op's kernel, without and with a residual: each made on
+// first use from the layer's own macros (`layer`) plus ACT and HAS_RESIDUAL, so a layer
+// that never adds a residual never compiles that variant.
+class EpilogueKernels {
+ public:
+  EpilogueKernels(const char* family, const char* name) : family_(family), name_(name) {}
+  const runtime::Kernel& get(runtime::Runtime& rt, const KernelConfig& config, Activation act,
+                             KernelDefines layer, bool residual) const;
+
+ private:
+  const char* family_;
+  const char* name_;
+  mutable runtime::Kernel kernels_[2];
+};
 
 // A bias padded to whole blocks, or zeros when there is none (kernels always add one).
 std::vector<float> biasOrZeros(const std::vector<float>& bias, int channels, int cb);

@@ -55,13 +55,8 @@ PointwiseConv::PointwiseConv(runtime::Runtime& rt, const PointwiseConvDesc& desc
 }
 
 const runtime::Kernel& PointwiseConv::kernel(bool residual) const {
-  runtime::Kernel& k = kernels_[residual ? 1 : 0];
-  if (!k) {
-    KernelDefines defines = epilogueDefines(desc_.act, residual);
-    defines.set("TW", tile_.width).set("OB", tile_.out_blocks);
-    k = rt_.kernel("pointwise_conv", "pointwise_conv", config_, defines);
-  }
-  return k;
+  return kernels_.get(rt_, config_, desc_.act, {{"TW", tile_.width}, {"OB", tile_.out_blocks}},
+                      residual);
 }
 
 void PointwiseConv::enqueue(const DeviceTensor& in, DeviceTensor& out, const Epilogue& epi,

@@ -47,7 +47,7 @@ class PointwiseConv {
   PointwiseConvDesc desc_;
   KernelConfig config_;
   PointwiseTile tile_;
-  mutable runtime::Kernel kernels_[2];  // without / with residual, built on first use
+  EpilogueKernels kernels_{"pointwise_conv", "pointwise_conv"};
   runtime::Buffer weight_;
   runtime::Buffer bias_;
 };
