@@ -12,6 +12,7 @@
 #include "banet/banet.h"
 #include "banet/banet.hpp"
 #include "tests/api/api_test_support.h"
+#include "tests/support/scoped_env.h"
 
 namespace banet_api_test {
 namespace {
@@ -62,27 +63,7 @@ banet_options defaults() {
   return o;
 }
 
-// Sets an environment variable for one scope (each test runs in its own process).
-class ScopedEnv {
- public:
-  ScopedEnv(const char* name, const char* value) : name_(name) {
-    const char* old = std::getenv(name);
-    had_ = old != nullptr;
-    if (had_) old_ = old;
-    setenv(name, value, 1);
-  }
-  ~ScopedEnv() {
-    if (had_)
-      setenv(name_, old_.c_str(), 1);
-    else
-      unsetenv(name_);
-  }
-
- private:
-  const char* name_;
-  bool had_ = false;
-  std::string old_;
-};
+using banet::test::ScopedEnv;
 
 TEST(ApiConfig, InitFillsAutoAndTheInfoReportsAResolvedConfig) {
   const banet_options o = defaults();

@@ -7,31 +7,12 @@
 #include <string>
 
 #include "host/runtime/cl_error.h"
+#include "tests/support/scoped_env.h"
 
 namespace banet::runtime {
 namespace {
 
-// Sets an environment variable for one scope and restores it after.
-class ScopedEnv {
- public:
-  ScopedEnv(const char* name, const char* value) : name_(name) {
-    const char* old = std::getenv(name);
-    had_ = old != nullptr;
-    if (had_) old_ = old;
-    ::setenv(name, value, 1);
-  }
-  ~ScopedEnv() {
-    if (had_)
-      ::setenv(name_, old_.c_str(), 1);
-    else
-      ::unsetenv(name_);
-  }
-
- private:
-  const char* name_;
-  bool had_ = false;
-  std::string old_;
-};
+using test::ScopedEnv;
 
 TEST(Device, DiscoversAtLeastOneDeviceWithCapabilities) {
   const auto devices = discoverDevices();
