@@ -199,8 +199,9 @@ struct Banet2d::Impl {
     const std::uint64_t planned = plannedBytes(padded_h, padded_w);
     std::uint64_t memory = d.global_mem_bytes;
     std::string whose = d.name;
-    if (d.isCpu() && cgroupMemoryLimit() < memory) {
-      memory = cgroupMemoryLimit();
+    const std::uint64_t cgroup_limit = d.isCpu() ? cgroupMemoryLimit() : UINT64_MAX;
+    if (cgroup_limit < memory) {
+      memory = cgroup_limit;
       whose = "this process's cgroup (memory.max)";
     }
     const std::uint64_t budget = memory / 10 * 9;

@@ -15,7 +15,7 @@ namespace {
 // "f32_cb16_fma_cpu (fp32, buffer storage, cb 16, fma, cpu tiles)": Runtime::defaultConfig
 // on the device (env BANET_CONFIG included, as the library would use it), resolved; or
 // "n/a (why)" when no runtime can be made there.
-std::string autoConfig(const banet::runtime::DeviceInfo& device) {
+std::string describeAutoConfig(const banet::runtime::DeviceInfo& device) {
   try {
     banet::runtime::RuntimeOptions options;
     options.device = device.id();
@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
     }
     for (const auto& d : devices)
       std::printf("%s  auto config:       %s\n\n", banet::runtime::describeDevice(d).c_str(),
-                  autoConfig(d).c_str());
+                  describeAutoConfig(d).c_str());
     const auto chosen = banet::runtime::selectDevice();
     std::printf("selected: [%s] %s\n", chosen.id().c_str(), chosen.name.c_str());
     return 0;
