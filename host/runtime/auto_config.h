@@ -11,8 +11,9 @@ namespace banet::runtime {
 //   image storage for tensors and weights. Otherwise (PoCL vectorises inside a work-item,
 //   width 8) CB 16 buffers, measured fastest there (docs/layout.md).
 // - Does the device need many work-items? (a GPU or dedicated local memory): then
-//   GPU-class tiles and launch sizes; otherwise CPU-class register tiles, which a driver
-//   with a few CPU threads runs fastest (rusticl too: docs/performance.md).
+//   GPU-class tiles and launch sizes; otherwise CPU-class register tiles, enough
+//   work-items for a few CPU threads (on rusticl both classes measured alike at 224x96:
+//   docs/performance.md).
 // fma where CL_DEVICE_SINGLE_FP_CONFIG says FMA is native, else mad; fp32.
 KernelConfig autoConfig(const DeviceInfo& device);
 
