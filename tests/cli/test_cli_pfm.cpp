@@ -1,4 +1,4 @@
-// PFM writer and reader of banet_stereo against OpenCV's PFM decoder.
+// PFM writer and reader of banet_stereo (host/tools/stereo/pfm.h) against OpenCV's PFM decoder.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,6 +8,8 @@
 #include <iterator>
 #include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -77,19 +79,45 @@ TEST(CliPfm, ReaderRoundTripsAndSwapsBigEndian) {
   EXPECT_EQ(cv::norm(readPfm(big) != m, cv::NORM_L1), 0);
 }
 
+// readPfm leaves the rows to OpenCV (either byte order, divided by |scale|): disparity files
+// have scale -1 or 1, so their values are read as stored.
+TEST(CliPfm, ReaderDividesByTheScaleAsOpenCvDoes) {
+  const std::string path = tempPath("scale2.pfm");
+  std::ofstream out(path, std::ios::binary);
+  const float value = 8.f;
+  out << "Pf\n1 1\n-2.0\n";
+  out.write(reinterpret_cast<const char*>(&value), sizeof value);
+  out.close();
+  EXPECT_EQ(readPfm(path).at<float>(0, 0), 4.f);
+}
+
+// Each bad file gets the reader's own message, and OpenCV prints nothing: the header is
+// checked before OpenCV reads the rows.
 TEST(CliPfm, ReaderRejectsBadFiles) {
-  const std::string truncated = tempPath("truncated.pfm");
-  std::ofstream(truncated, std::ios::binary) << "Pf\n4 4\n-1.0\n0123";
-  const std::string colour = tempPath("colour.pfm");
-  std::ofstream(colour, std::ios::binary) << "PF\n1 1\n-1.0\n012345678901";
-  for (const std::string& path : {truncated, colour, tempPath("absent.pfm")}) {
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"truncated", "Pf\n4 4\n-1.0\n0123"},  {"colour", "PF\n1 1\n-1.0\n012345678901"},
+      {"crlf", "Pf\r\n1 1\r\n-1.0\r\n0123"}, {"two_spaces", "Pf\n1  1\n-1.0\n0123"},
+      {"zero_scale", "Pf\n1 1\n0\n0123"},    {"nan_scale", "Pf\n1 1\nnan\n0123"},
+      {"huge", "Pf\n99999 1\n-1.0\n0123"},   {"negative", "Pf\n-1 1\n-1.0\n0123"},
+      {"header_only", "Pf\n1 1\n-1.0"},      {"empty", ""},
+  };
+  std::vector<std::pair<std::string, std::string>> cases = {
+      {tempPath("absent.pfm"), "cannot open"}};
+  for (const auto& [name, bytes] : files) {
+    const std::string path = tempPath("bad_" + name + ".pfm");
+    std::ofstream(path, std::ios::binary) << bytes;
+    cases.emplace_back(path, name == "truncated" ? "truncated PFM data" : "not a one-channel PFM");
+  }
+  for (const auto& [path, message] : cases) {
+    ::testing::internal::CaptureStderr();
     try {
       readPfm(path);
       ADD_FAILURE() << path << " was accepted";
     } catch (const ToolError& e) {
       EXPECT_EQ(e.code(), kExitInput);
-      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(path + ": " + message), std::string::npos) << e.what();
     }
+    EXPECT_EQ(::testing::internal::GetCapturedStderr(), "") << path;
   }
 }
 

@@ -1,10 +1,14 @@
 #include "stereo/pfm.h"
 
+#include <cctype>
+#include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <sstream>
-#include <vector>
+#include <optional>
+
+#include <opencv2/imgcodecs.hpp>
 
 #include "stereo/atomic_file.h"
 #include "stereo/exit_codes.h"
@@ -20,12 +24,38 @@ bool hostIsLittleEndian() {
   return first == 1;
 }
 
-std::uint32_t byteSwap(std::uint32_t v) {
-  return (v >> 24) | ((v >> 8) & 0xff00u) | ((v << 8) & 0xff0000u) | (v << 24);
+// The next header field as OpenCV's decoder reads it: the bytes up to one whitespace byte,
+// which is consumed. Nothing at the end of the file or past 32 bytes.
+std::optional<std::string> headerField(std::istream& in) {
+  std::string field;
+  for (char c = 0; field.size() <= 32 && in.get(c);) {
+    if (std::isspace(static_cast<unsigned char>(c))) return field;
+    field += c;
+  }
+  return std::nullopt;
+}
+
+bool isSize(const std::optional<std::string>& field, int* value) {
+  if (!field || field->empty() || field->size() > 5) return false;
+  for (char c : *field)
+    if (c < '0' || c > '9') return false;
+  *value = std::atoi(field->c_str());
+  return *value > 0 && *value <= (1 << 16);
+}
+
+// OpenCV divides the values by |scale| as a float: it must be finite and not 0.
+bool isScale(const std::optional<std::string>& field) {
+  if (!field || field->empty()) return false;
+  char* end = nullptr;
+  const float scale = std::strtof(field->c_str(), &end);
+  return end == field->c_str() + field->size() && std::isfinite(scale) && scale != 0.f;
 }
 
 }  // namespace
 
+// Our own writer: OpenCV 4.6's PFM encoder ignores failed writes (with the disk full,
+// imwrite returns true and leaves a truncated file, which writeAtomically would then rename
+// over the earlier output), and imencode goes through a file in /tmp the same way.
 void writePfm(const std::string& path, const cv::Mat& plane) {
   CV_Assert(plane.type() == CV_32FC1);
   createParentFolders(path);
@@ -44,28 +74,30 @@ void writePfm(const std::string& path, const cv::Mat& plane) {
   });
 }
 
+// The header is checked here, in the grammar OpenCV's decoder reads, and the rows must all
+// be there: OpenCV reports a bad file only on stderr (and returns an empty image), and it
+// would read a colour "PF" file too.
 cv::Mat readPfm(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ToolError(kExitInput, path + ": cannot open");
-  std::string magic;
-  long long width = 0, height = 0;
-  double scale = 0;
-  in >> magic >> width >> height >> scale;
-  if (!in || magic != "Pf" || width <= 0 || height <= 0 || width > (1 << 16) ||
-      height > (1 << 16) || scale == 0)
+  char magic[3] = {};
+  int width = 0, height = 0;
+  if (!in.read(magic, sizeof magic) || std::memcmp(magic, "Pf\n", sizeof magic) != 0 ||
+      !isSize(headerField(in), &width) || !isSize(headerField(in), &height) ||
+      !isScale(headerField(in)))
     throw ToolError(kExitInput, path + ": not a one-channel PFM (\"Pf\", size, scale)");
-  in.get();  // the single whitespace character that ends the header
-  cv::Mat plane(static_cast<int>(height), static_cast<int>(width), CV_32FC1);
-  const bool swap = (scale < 0) != hostIsLittleEndian();
-  for (int y = plane.rows - 1; y >= 0; --y) {
-    in.read(reinterpret_cast<char*>(plane.ptr<float>(y)),
-            static_cast<std::streamsize>(plane.cols * sizeof(float)));
-    if (!in) throw ToolError(kExitInput, path + ": truncated PFM data");
-    if (swap) {
-      auto* words = plane.ptr<std::uint32_t>(y);
-      for (int x = 0; x < plane.cols; ++x) words[x] = byteSwap(words[x]);
-    }
+  const std::streamoff rows_at = in.tellg();
+  in.seekg(0, std::ios::end);
+  if (in.tellg() - rows_at < static_cast<std::streamoff>(width) * height * 4)
+    throw ToolError(kExitInput, path + ": truncated PFM data");
+  cv::Mat plane;
+  try {
+    plane = cv::imread(path, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    throw ToolError(kExitInput, path + ": cannot decode: " + e.what());
   }
+  if (plane.type() != CV_32FC1 || plane.cols != width || plane.rows != height)
+    throw ToolError(kExitInput, path + ": OpenCV does not read it as a one-channel PFM");
   return plane;
 }
 
