@@ -86,6 +86,14 @@ if(BANET_SANITIZE)  # the ICDs' own start-up leaks are suppressed there (CliDevi
   target_sources(banet_devices PRIVATE tests/sanitizer/sanitizer_defaults.cpp)
 endif()
 
+# --- the command-line grammar of banet_stereo, banet_eval and banet_bench (host/tools/cli/),
+# on CLI11 (header-only; Debian: libcli11-dev) ----------------------------------------
+find_package(CLI11 2.1 CONFIG REQUIRED)
+add_library(banet_command_line STATIC host/tools/cli/command_line.cpp)
+target_include_directories(banet_command_line PUBLIC ${CMAKE_SOURCE_DIR}/host/tools)
+target_link_libraries(banet_command_line PUBLIC CLI11::CLI11)
+target_compile_options(banet_command_line PRIVATE ${BANET_WARNINGS})
+
 # --- banet_stereo: the command-line tool (public C API only; OpenCV reads and writes
 # the pictures and never links into libbanet) -------------------------------------
 find_package(OpenCV QUIET COMPONENTS core imgcodecs imgproc)
@@ -95,8 +103,8 @@ if(OpenCV_FOUND)
   add_library(banet_stereo_support STATIC ${BANET_STEREO_SOURCES})
   target_include_directories(banet_stereo_support PUBLIC ${CMAKE_SOURCE_DIR}/host/tools
                                                          ${OpenCV_INCLUDE_DIRS})
-  target_link_libraries(banet_stereo_support PUBLIC banet opencv_core opencv_imgcodecs
-                                                    opencv_imgproc)
+  target_link_libraries(banet_stereo_support PUBLIC banet banet_command_line opencv_core
+                                                    opencv_imgcodecs opencv_imgproc)
   target_compile_options(banet_stereo_support PRIVATE ${BANET_WARNINGS})
   # Where the tool looks for its default model: next to its install prefix, then here.
   file(RELATIVE_PATH BANET_DATA_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR}

@@ -11,6 +11,7 @@ packages=(
   libeigen3-dev                                             # CPU reference operators
   libgtest-dev                                              # unit tests
   nlohmann-json3-dev                                        # model headers (safetensors)
+  libcli11-dev                                              # the tools' command lines (CLI11)
   libopencv-dev                                             # banet_stereo: image files
   opencv-doc                                                # the demo's Aloe stereo pair
 )
