@@ -137,6 +137,13 @@ TEST(CliOptions, UsageErrorsNameTheProblem) {
       {{"--left"}, "--left needs a value"},
       {{"--left", ""}, "--left needs a non-empty path"},
       {{"--timings=1"}, "--timings takes no value"},
+      {{"--help=yes"}, "--help takes no value"},
+      {{"--left", "l", "--right"}, "--right needs a value"},
+      // The first problem on the line is the one named.
+      {{"--bogus=1", "--scale", "0"}, "unknown argument '--bogus'"},
+      {{"--scale", "0", "--bogus"}, "--scale needs a number in (0, 8] (got '0')"},
+      {{"--scale", "0", "--scale", "1"}, "--scale needs a number in (0, 8] (got '0')"},
+      {{"stray"}, "unknown argument 'stray'"},
       {{"--scale", "0"}, "--scale needs a number in (0, 8]"},
       {{"--scale", "half"}, "--scale needs a number"},
       {{"--focal", "-3"}, "--focal needs a number > 0"},

@@ -35,8 +35,8 @@ struct EvalParseResult {
   std::string error;  // non-empty: a usage error (exit 2), one line naming the problem
 };
 
-// "--name value" and "--name=value". Checks each value and the combination (--list or all
-// of --left/--right/--gt); --help / --version skip the combination checks.
+// The grammar of host/tools/cli/command_line.h. Checks each value and the combination (--list or
+// all of --left/--right/--gt); --help / --version skip the combination checks.
 EvalParseResult parseEvalArguments(int argc, const char* const* argv);
 
 std::string evalUsageText();

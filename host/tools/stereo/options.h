@@ -3,6 +3,8 @@
 
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "banet/banet.h"
 
@@ -48,25 +50,21 @@ struct ParseResult {
   std::string error;  // non-empty: a usage error (exit 2), the message names the problem
 };
 
-// Accepts "--name value" and "--name=value". Checks each value and the combination
+// The grammar of host/tools/cli/command_line.h. Checks each value and the combination
 // (--list excludes --left/--right/--output; --depth needs --focal and --baseline; at least
 // one output). --help / --version skip the combination checks.
 ParseResult parseArguments(int argc, const char* const* argv);
 
 // "auto", "cpu", "gpu" or "PLATFORM:DEVICE" (indices as banet_devices lists them).
 std::optional<DeviceSpec> parseDeviceSpec(const std::string& text);
+// The --device option of banet_stereo and banet_eval: "" or the usage error's "needs ...".
+std::string storeDeviceSpec(const std::string& text, DeviceSpec* device);
 
-// "fp32", "fp16-storage" (half-precision tensors, fp32 arithmetic) or "fp16" (half
-// arithmetic too, needs cl_khr_fp16).
-std::optional<banet_precision> parsePrecision(const std::string& text);
-constexpr const char* kPrecisionValues = "fp32, fp16-storage or fp16";
+// The --precision values: fp32; fp16-storage (half-precision tensors, fp32 arithmetic);
+// fp16 (half arithmetic too, needs cl_khr_fp16).
+const std::vector<std::pair<std::string, banet_precision>>& precisionChoices();
 
-// The values of --cb, --storage, --muladd and --tiles ("auto" is 0 / the AUTO values).
-std::optional<int> parseChannelBlock(const std::string& text);
-std::optional<banet_storage> parseStorage(const std::string& text);
-std::optional<banet_muladd> parseMulAdd(const std::string& text);
-std::optional<banet_tiles> parseTiles(const std::string& text);
-
+// The help: usage lines, every option with its meaning and default, exit codes.
 std::string usageText();
 
 enum class DisparityFormat { kPfm, kKittiPng, kUnknown };
