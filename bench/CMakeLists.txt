@@ -12,7 +12,7 @@ file(GLOB BANET_BENCH_TOOL_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/banet_bench/*.cpp)
 target_sources(banet_bench PRIVATE ${BANET_BENCH_TOOL_SOURCES})
 target_include_directories(banet_bench PRIVATE ${CMAKE_SOURCE_DIR})
-target_link_libraries(banet_bench PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(banet_bench PRIVATE nlohmann_json::nlohmann_json banet_command_line)
 find_package(OpenCV QUIET COMPONENTS core imgproc imgcodecs)
 if(OpenCV_FOUND)
   target_compile_definitions(banet_bench PRIVATE BANET_BENCH_HAVE_OPENCV)

@@ -1,4 +1,4 @@
-// banet_bench's command line.
+// banet_bench's command line (the grammar of host/tools/cli/command_line.h).
 #pragma once
 
 #include <string>

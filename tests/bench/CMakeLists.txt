@@ -41,3 +41,16 @@ set_tests_properties(BenchSmoke.rejects_a_bad_config PROPERTIES
 add_test(NAME BenchSmoke.rejects_a_bad_size COMMAND banet_bench --size 64by64)
 set_tests_properties(BenchSmoke.rejects_a_bad_size PROPERTIES
   LABELS bench WILL_FAIL TRUE)
+# The command line (host/tools/cli/command_line.h): every option in the help, usage errors
+# with exit code 2 in the tools' words. No device is opened.
+include(${CMAKE_CURRENT_SOURCE_DIR}/../cli/tool_test.cmake)
+set(_work ${CMAKE_CURRENT_BINARY_DIR})
+set(_bench $<TARGET_FILE:banet_bench>)
+banet_tool_test(BenchOptions.HelpListsEveryOption LABEL bench RC 0 COMMAND ${_bench} --help
+  OUTPUT "--model PATH.*--size WxH.*--warmup N.*--runs N.*--json OUT.json.*--plot OUT.png.*--device SPEC.*--config SPEC.*--peak-only.*exit codes: 0 ok, 2 usage")
+banet_tool_test(BenchOptions.UnknownOptionIsUsage LABEL bench RC 2
+  COMMAND ${_bench} --frobnicate OUTPUT "banet_bench: unknown argument '--frobnicate' \\(try --help\\)")
+banet_tool_test(BenchOptions.MissingValueIsUsage LABEL bench RC 2 COMMAND ${_bench} --runs
+  OUTPUT "banet_bench: --runs needs a value")
+banet_tool_test(BenchOptions.BadRunsIsUsage LABEL bench RC 2 COMMAND ${_bench} --runs 0
+  OUTPUT "banet_bench: --runs needs an integer >= 1 \\(got '0'\\)")
