@@ -39,6 +39,15 @@ bool get(std::istream& in, T& value) {
   return static_cast<bool>(in.read(reinterpret_cast<char*>(&value), sizeof(value)));
 }
 
+// Bytes from the read position to the end of the file (0 when it cannot tell).
+std::uint64_t bytesLeft(std::istream& in) {
+  const std::streamoff here = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streamoff end = in.tellg();
+  in.seekg(here);
+  return here < 0 || end < here ? 0 : static_cast<std::uint64_t>(end - here);
+}
+
 }  // namespace
 
 std::string binaryCacheKey(const DeviceInfo& device, const std::string& family,
@@ -72,13 +81,17 @@ std::optional<std::vector<unsigned char>> BinaryCache::load(const std::string& k
   if (!in.read(magic, sizeof(magic)) || std::memcmp(magic, kMagic, sizeof(kMagic)) != 0)
     return reject("not a BANet-CL program binary");
   std::uint32_t key_size = 0;
-  if (!get(in, key_size) || key_size > (1u << 20)) return reject("truncated key");
+  // Length fields are checked against the file before anything of their size is
+  // allocated: a corrupt one must not cost megabytes (or, for the binary, 2 GiB).
+  if (!get(in, key_size) || key_size > (1u << 20) || key_size > bytesLeft(in))
+    return reject("truncated key");
   std::string stored_key(key_size, '\0');
   if (!in.read(stored_key.data(), key_size)) return reject("truncated key");
   if (stored_key != key) return reject("made for another program, device or driver");
   std::uint64_t size = 0;
   if (!get(in, size) || size == 0 || size > (std::uint64_t{1} << 31))
     return reject("bad binary size");
+  if (size + sizeof(std::uint64_t) > bytesLeft(in)) return reject("truncated binary");
   std::vector<unsigned char> binary(static_cast<std::size_t>(size));
   std::uint64_t stored_checksum = 0;
   if (!in.read(reinterpret_cast<char*>(binary.data()), static_cast<std::streamsize>(size)) ||

@@ -4,7 +4,10 @@
 #include "host/runtime/binary_cache.h"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -96,6 +99,38 @@ TEST(BinaryCacheFile, DamagedFilesAreRejectedWithAReason) {
     EXPECT_NE(problem.find(d.reason), std::string::npos) << d.name << ": " << problem;
     EXPECT_NE(problem.find(path.string()), std::string::npos) << d.name << ": " << problem;
   }
+}
+
+long peakRssKib() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss;
+}
+
+// A corrupt length field is rejected before anything of its size is allocated: the reader
+// used to allocate and zero the 2 GiB that a file of 35 bytes claimed (found by
+// fuzz_binary_cache).
+TEST(BinaryCacheFile, ALengthPastTheEndIsRejectedWithoutAllocatingIt) {
+  const BinaryCache cache(freshDir("length").string());
+  std::string problem;
+  ASSERT_TRUE(cache.store("k", kBinary, problem)) << problem;
+  const fs::path path = cache.pathFor("k");
+  std::vector<unsigned char> bytes = fileBytes(path);
+  // The u64 binary size follows the magic (8 bytes), the u32 key length and the key "k".
+  const std::uint64_t claimed = std::uint64_t{1} << 31;
+  std::memcpy(bytes.data() + 8 + 4 + 1, &claimed, sizeof(claimed));
+  writeBytes(path, bytes);
+  const long peak_before = peakRssKib();
+  EXPECT_FALSE(cache.load("k", problem).has_value());
+  EXPECT_NE(problem.find("truncated binary"), std::string::npos) << problem;
+  EXPECT_LT(peakRssKib() - peak_before, 512L * 1024) << "the claimed 2 GiB was allocated";
+
+  // The same for the key length (at most 1 MiB).
+  const std::uint32_t key_claimed = 1u << 20;
+  std::memcpy(bytes.data() + 8, &key_claimed, sizeof(key_claimed));
+  writeBytes(path, bytes);
+  EXPECT_FALSE(cache.load("k", problem).has_value());
+  EXPECT_NE(problem.find("truncated key"), std::string::npos) << problem;
 }
 
 TEST(BinaryCacheFile, AFileOfAnotherKeyIsRejected) {
