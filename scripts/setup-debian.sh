@@ -14,6 +14,7 @@ packages=(
   libcli11-dev                                              # the tools' command lines (CLI11)
   libopencv-dev                                             # banet_stereo: image files
   opencv-doc                                                # the demo's Aloe stereo pair
+  clang libclang-rt-14-dev                                  # fuzz targets (libFuzzer)
 )
 
 missing=()

@@ -1,0 +1,94 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets of tests/fuzz/ with clang into build-fuzz/ and runs each for
+# a fixed time from its seed corpus (tests/fuzz/corpus/<target>/). Inputs that found new
+# coverage go to build-fuzz/fuzz/<target>/corpus/, findings to .../crashes/, the full log
+# to .../log.txt. Prints the executions per target; exits 1 on any finding.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+usage() {
+  cat <<'EOF'
+Usage: scripts/fuzz.sh [--seconds N] [TARGET...]
+  --seconds N  run each target N seconds (default 60)
+  TARGET       safetensors, binary_cache, pfm, image (default: every target built)
+Needs clang with libFuzzer (Debian: clang libclang-rt-14-dev; scripts/setup-debian.sh).
+Reproduce a finding: build-fuzz/bin/fuzz_<target> build-fuzz/fuzz/<target>/crashes/<file>
+EOF
+}
+
+seconds=60
+targets=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --seconds)
+      if [ $# -lt 2 ] || ! [[ "$2" =~ ^[1-9][0-9]*$ ]]; then usage >&2; exit 2; fi
+      seconds=$2
+      shift 2
+      ;;
+    -h | --help) usage; exit 0 ;;
+    -*) usage >&2; exit 2 ;;
+    *) targets+=("$1"); shift ;;
+  esac
+done
+
+# Largest input per target, room for a small valid file of each kind: a few tensors, a
+# 32x32 float plane, a small picture, a cache file of a few KB.
+declare -A max_len=([safetensors]=8192 [binary_cache]=4096 [pfm]=4200 [image]=16384)
+# OpenCV allocates the picture a header claims, up to its cap of 2^30 pixels
+# (CV_IO_MAX_IMAGE_PIXELS), before it finds the data missing: 3 GiB of BGR8 from a file of
+# a few bytes. That is OpenCV's limit, not a finding of ours; one allocation past it is.
+declare -A extra=([image]="-malloc_limit_mb=3300")
+
+jobs=$(nproc 2>/dev/null || echo 2)
+start=$(date +%s)
+# The fuzz build keeps assertions on (no NDEBUG): a failed assert is a finding too.
+CC=clang CXX=clang++ cmake -S . -B build-fuzz -DBANET_FUZZ=ON -DBANET_BUILD_TESTS=OFF \
+  -DBANET_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g" >/dev/null
+cmake --build build-fuzz -j"$jobs" --target banet_fuzz_targets
+
+if [ ${#targets[@]} -eq 0 ]; then
+  for t in safetensors binary_cache pfm image; do
+    if [ -x "build-fuzz/bin/fuzz_$t" ]; then targets+=("$t"); fi
+  done
+fi
+
+export ASAN_OPTIONS="${ASAN_OPTIONS:-abort_on_error=0:detect_leaks=1}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+failed=()
+summary=()
+pid=""
+# The target runs in the background (for its pid), where a script's children ignore ^C.
+trap '[ -n "$pid" ] && kill "$pid" 2>/dev/null; exit 130' INT TERM
+for t in "${targets[@]}"; do
+  bin="build-fuzz/bin/fuzz_$t"
+  if [ ! -x "$bin" ] || [ -z "${max_len[$t]:-}" ]; then echo "fuzz: no target '$t'" >&2; exit 2; fi
+  work="build-fuzz/fuzz/$t"
+  mkdir -p "$work/corpus" "$work/crashes"
+  dict=()
+  [ -f "tests/fuzz/$t.dict" ] && dict=("-dict=tests/fuzz/$t.dict")
+  echo "== fuzz_$t: ${seconds} s"
+  rc=0
+  # shellcheck disable=SC2086  # extra holds separate words
+  "$bin" "$work/corpus" "tests/fuzz/corpus/$t" "${dict[@]}" ${extra[$t]:-} \
+    -max_total_time="$seconds" -max_len="${max_len[$t]}" -timeout=25 -print_final_stats=1 \
+    -artifact_prefix="$work/crashes/" >"$work/log.txt" 2>&1 &
+  pid=$!
+  wait "$pid" || rc=$?
+  # A finding aborts the target before it removes its scratch files (tests/fuzz/
+  # fuzz_input_file.h names them by pid).
+  rm -rf /dev/shm/banet-fuzz-*-"$pid"* "${TMPDIR:-/tmp}"/banet-fuzz-*-"$pid"*
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$work/log.txt" | tail -n 1)
+  result="no finding"
+  if [ "$rc" -ne 0 ]; then
+    unit=$(sed -n 's/.*Test unit written to //p' "$work/log.txt" | tail -n 1)
+    result="FINDING (exit $rc): ${unit:-no input saved}, see $work/log.txt"
+    failed+=("$t")
+    grep -m 5 -E '^fuzz_|^==[0-9]+==ERROR|runtime error|^SUMMARY|libFuzzer: ' "$work/log.txt" || true
+  fi
+  summary+=("$(printf '%-13s %12s executions  %s' "$t" "${execs:-?}" "$result")")
+done
+
+echo "== fuzz summary (${seconds} s per target, $(($(date +%s) - start)) s in all with the build)"
+printf '%s\n' "${summary[@]}"
+[ ${#failed[@]} -eq 0 ] || { echo "fuzz: findings in ${failed[*]}" >&2; exit 1; }
