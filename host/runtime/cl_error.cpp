@@ -1,5 +1,7 @@
 #include "host/runtime/cl_error.h"
 
+#include <CL/cl_ext.h>
+
 namespace banet {
 namespace {
 
@@ -81,6 +83,7 @@ std::string clErrorName(cl_int code) {
     BANET_CL_ERR(CL_INVALID_COMPILER_OPTIONS)
     BANET_CL_ERR(CL_INVALID_LINKER_OPTIONS)
     BANET_CL_ERR(CL_INVALID_DEVICE_PARTITION_COUNT)
+    BANET_CL_ERR(CL_PLATFORM_NOT_FOUND_KHR)  // ocl-icd: no platform installed
 #undef BANET_CL_ERR
     default:
       return "CL_UNKNOWN_ERROR(" + std::to_string(code) + ")";

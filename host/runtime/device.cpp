@@ -1,5 +1,7 @@
 #include "host/runtime/device.h"
 
+#include <CL/cl_ext.h>
+
 #include <cstdlib>
 #include <mutex>
 #include <sstream>
@@ -107,7 +109,8 @@ std::vector<DeviceInfo> discoverDevices() {
   cl_uint num_platforms = 0;
   cl_int err = clGetPlatformIDs(0, nullptr, &num_platforms);
   // ocl-icd reports "no platform" as CL_PLATFORM_NOT_FOUND_KHR (-1001): not an error here.
-  if (err != CL_SUCCESS || num_platforms == 0) return {};
+  if (err == CL_PLATFORM_NOT_FOUND_KHR || (err == CL_SUCCESS && num_platforms == 0)) return {};
+  if (err != CL_SUCCESS) throw ClError(err, "clGetPlatformIDs");
   std::vector<cl_platform_id> platforms(num_platforms);
   BANET_CL_CHECK(clGetPlatformIDs(num_platforms, platforms.data(), nullptr));
 
@@ -115,8 +118,8 @@ std::vector<DeviceInfo> discoverDevices() {
   for (cl_uint pi = 0; pi < num_platforms; ++pi) {
     cl_uint num_devices = 0;
     err = clGetDeviceIDs(platforms[pi], CL_DEVICE_TYPE_ALL, 0, nullptr, &num_devices);
-    if (err == CL_DEVICE_NOT_FOUND || num_devices == 0) continue;
-    BANET_CL_CHECK(err);
+    if (err == CL_DEVICE_NOT_FOUND || (err == CL_SUCCESS && num_devices == 0)) continue;
+    if (err != CL_SUCCESS) throw ClError(err, "clGetDeviceIDs");
     std::vector<cl_device_id> ids(num_devices);
     BANET_CL_CHECK(
         clGetDeviceIDs(platforms[pi], CL_DEVICE_TYPE_ALL, num_devices, ids.data(), nullptr));

@@ -25,7 +25,7 @@ ProgramHandle buildFromSource(cl_context context, cl_device_id device, const std
   const size_t length = source.size();
   cl_int err = CL_SUCCESS;
   ProgramHandle program(clCreateProgramWithSource(context, 1, &text, &length, &err));
-  BANET_CL_CHECK(err);
+  if (err != CL_SUCCESS) throw ClError(err, "clCreateProgramWithSource(" + family + ".cl)");
   err = clBuildProgram(program.get(), 1, &device, options.c_str(), nullptr, nullptr);
   if (err != CL_SUCCESS)
     throw ClError(err, "clBuildProgram(" + family + ".cl, \"" + options + "\")",

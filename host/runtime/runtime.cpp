@@ -48,11 +48,11 @@ Runtime::Runtime(const RuntimeOptions& options)
   cl_context_properties props[] = {CL_CONTEXT_PLATFORM,
                                    reinterpret_cast<cl_context_properties>(device_.platform), 0};
   context_ = ContextHandle(clCreateContext(props, 1, &device_.device, nullptr, nullptr, &err));
-  BANET_CL_CHECK(err);
+  if (err != CL_SUCCESS) throw ClError(err, "clCreateContext");
   const cl_command_queue_properties qprops = options.profiling ? CL_QUEUE_PROFILING_ENABLE : 0;
   // clCreateCommandQueue is the 1.2 entry point; Adreno drivers of that era lack the 2.0 one.
   queue_ = QueueHandle(clCreateCommandQueue(context_.get(), device_.device, qprops, &err));
-  BANET_CL_CHECK(err);
+  if (err != CL_SUCCESS) throw ClError(err, "clCreateCommandQueue");
 }
 
 KernelConfig Runtime::defaultConfig() const {
@@ -151,21 +151,31 @@ Kernel Runtime::kernel(const std::string& family, const std::string& name,
   return Kernel(it->second.handle.get(), name, variant, resolved, it->second.limits);
 }
 
-Buffer Runtime::allocate(std::size_t bytes) {
+Buffer Runtime::createBuffer(std::size_t bytes, cl_mem_flags flags, const void* src) {
   if (bytes == 0) throw InvalidArgument("cannot allocate a zero-byte device buffer");
   if (bytes > device_.max_alloc_bytes)
     throw InvalidArgument("buffer of " + std::to_string(bytes) + " bytes exceeds the device's " +
                           "max allocation of " + std::to_string(device_.max_alloc_bytes));
   cl_int err = CL_SUCCESS;
-  MemHandle mem(clCreateBuffer(context_.get(), CL_MEM_READ_WRITE, bytes, nullptr, &err));
+  MemHandle mem(clCreateBuffer(context_.get(), flags, bytes, const_cast<void*>(src), &err));
   if (err != CL_SUCCESS) throw ClError(err, "clCreateBuffer(" + std::to_string(bytes) + " bytes)");
-  Buffer buffer(std::move(mem), bytes);
-  fillZero(buffer);
   allocated_bytes_ += bytes;
+  return Buffer(std::move(mem), bytes);
+}
+
+Buffer Runtime::allocate(std::size_t bytes) {
+  Buffer buffer = createBuffer(bytes, CL_MEM_READ_WRITE, nullptr);
+  fillZero(buffer);
   return buffer;
 }
 
-Buffer Runtime::allocateImage(std::size_t width, std::size_t height, bool half) {
+Buffer Runtime::upload(const void* src, std::size_t bytes) {
+  if (src == nullptr) throw InvalidArgument("upload from a null host pointer");
+  return createBuffer(bytes, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, src);
+}
+
+Buffer Runtime::createImage(std::size_t width, std::size_t height, bool half, cl_mem_flags flags,
+                            const void* src) {
   if (!device_.image_support)
     throw Unsupported("image storage needs image support, which " + device_.name + " lacks");
   if (width == 0 || height == 0 || width > device_.image2d_max_width ||
@@ -182,18 +192,27 @@ Buffer Runtime::allocateImage(std::size_t width, std::size_t height, bool half) 
   desc.image_width = width;
   desc.image_height = height;
   cl_int err = CL_SUCCESS;
-  MemHandle mem(clCreateImage(context_.get(), CL_MEM_READ_WRITE, &format, &desc, nullptr, &err));
+  MemHandle mem(clCreateImage(context_.get(), flags, &format, &desc, const_cast<void*>(src), &err));
   const std::size_t bytes = width * height * 4 * (half ? 2 : 4);
   if (err != CL_SUCCESS)
     throw ClError(err, "clCreateImage(" + std::to_string(width) + " x " + std::to_string(height) +
                            (half ? " half" : " float") + " RGBA)");
-  Buffer image(std::move(mem), bytes);
+  allocated_bytes_ += bytes;
+  return Buffer(std::move(mem), bytes);
+}
+
+Buffer Runtime::allocateImage(std::size_t width, std::size_t height, bool half) {
+  Buffer image = createImage(width, height, half, CL_MEM_READ_WRITE, nullptr);
   const cl_float4 zero{{0.0f, 0.0f, 0.0f, 0.0f}};
   const std::size_t origin[3] = {0, 0, 0}, region[3] = {width, height, 1};
   BANET_CL_CHECK(
       clEnqueueFillImage(queue_.get(), image.get(), &zero, origin, region, 0, nullptr, nullptr));
-  allocated_bytes_ += bytes;
   return image;
+}
+
+Buffer Runtime::uploadImage(std::size_t width, std::size_t height, bool half, const void* src) {
+  if (src == nullptr) throw InvalidArgument("image upload from a null host pointer");
+  return createImage(width, height, half, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, src);
 }
 
 void Runtime::writeImage(const Buffer& image, std::size_t width, std::size_t height,

@@ -99,9 +99,14 @@ class Runtime {
   bool binaryCacheEnabled() const { return binary_cache_.enabled(); }
 
   Buffer allocate(std::size_t bytes);  // zero-filled
+  // A read-only buffer created holding a copy of `bytes` bytes of `src` (weights): one
+  // call, where allocate + write would be three.
+  Buffer upload(const void* src, std::size_t bytes);
   // An RGBA image2d of CL_FLOAT or CL_HALF_FLOAT texels, zero-filled; its bytes() are
   // width·height·4·(4 or 2). Throws InvalidArgument past the device's image limits.
   Buffer allocateImage(std::size_t width, std::size_t height, bool half);
+  // A read-only image created holding tightly packed texels of `src`.
+  Buffer uploadImage(std::size_t width, std::size_t height, bool half, const void* src);
   // Whole-image transfers of tightly packed texels (row after row).
   void writeImage(const Buffer& image, std::size_t width, std::size_t height, const void* src);
   void readImage(const Buffer& image, std::size_t width, std::size_t height, void* dst);
@@ -128,6 +133,11 @@ class Runtime {
   std::uint64_t allocatedBytes() const { return allocated_bytes_; }
 
  private:
+  // A buffer / image as created, contents as `src` gives them (with CL_MEM_COPY_HOST_PTR)
+  // or undefined; counted in allocatedBytes().
+  Buffer createBuffer(std::size_t bytes, cl_mem_flags flags, const void* src);
+  Buffer createImage(std::size_t width, std::size_t height, bool half, cl_mem_flags flags,
+                     const void* src);
   ProgramHandle programFromCache(const std::string& key, const std::string& options);
   void storeInCache(const std::string& key, cl_program program);
 

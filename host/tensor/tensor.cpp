@@ -141,9 +141,7 @@ std::vector<float> download(runtime::Runtime& rt, const DeviceTensor& tensor) {
 runtime::Buffer uploadValues(runtime::Runtime& rt, const std::vector<float>& values,
                              const KernelConfig& config) {
   const auto bytes = toStorage(values, config.precision);
-  runtime::Buffer buffer = rt.allocate(bytes.size());
-  rt.write(buffer, bytes.data(), bytes.size());
-  return buffer;
+  return rt.upload(bytes.data(), bytes.size());
 }
 
 runtime::Buffer uploadWeights(runtime::Runtime& rt, const std::vector<float>& values,
@@ -155,10 +153,8 @@ runtime::Buffer uploadWeights(runtime::Runtime& rt, const std::vector<float>& va
                           " blocks of " + std::to_string(config.cb));
   if (config.storage != Storage::kImage) return uploadValues(rt, values, config);
   const std::size_t rows = values.size() / row_values;
-  runtime::Buffer image = rt.allocateImage(row_blocks, rows, config.halfStorage());
   const auto bytes = toStorage(values, config.precision);
-  rt.writeImage(image, row_blocks, rows, bytes.data());
-  return image;
+  return rt.uploadImage(row_blocks, rows, config.halfStorage(), bytes.data());
 }
 
 }  // namespace banet

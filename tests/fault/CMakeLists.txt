@@ -1,0 +1,21 @@
+# Tests that watch libbanet's OpenCL calls (tests/fault/): an executable whose own OpenCL
+# entry points wrap the ICD loader's (cl_interposer.cpp), so each call can be failed on
+# purpose (test_fault_sweep.cpp) and the objects and memory alive counted (test_soak.cpp).
+add_executable(banet_fault_tests test_fault_sweep.cpp test_soak.cpp cl_interposer.cpp
+                                 ${CMAKE_CURRENT_SOURCE_DIR}/../api/api_test_support.cpp)
+target_include_directories(banet_fault_tests PRIVATE ${CMAKE_SOURCE_DIR})
+target_compile_definitions(banet_fault_tests PRIVATE CL_TARGET_OPENCL_VERSION=120
+                           BANET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data")
+find_package(Threads REQUIRED)
+target_link_libraries(banet_fault_tests PRIVATE banet GTest::gtest_main
+                                                nlohmann_json::nlohmann_json Threads::Threads
+                                                ${CMAKE_DL_LIBS})
+target_compile_options(banet_fault_tests PRIVATE ${BANET_WARNINGS})
+if(BANET_SANITIZE)
+  target_sources(banet_fault_tests PRIVATE
+                 ${CMAKE_CURRENT_SOURCE_DIR}/../sanitizer/sanitizer_defaults.cpp
+                 ${CMAKE_CURRENT_SOURCE_DIR}/../api/asan_thread_defaults.cpp)  # contexts on threads
+endif()
+gtest_discover_tests(banet_fault_tests
+  PROPERTIES ENVIRONMENT "${BANET_TEST_ENV}" LABELS fault TIMEOUT 1800
+  DISCOVERY_TIMEOUT 60)

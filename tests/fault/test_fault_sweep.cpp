@@ -1,0 +1,314 @@
+// Fault injection over a whole context's life: banet_create + 3 × banet_compute +
+// banet_destroy, run again with one OpenCL call failed. Every such run must end cleanly:
+// a device status (never an input error or a bug) with a message naming the call, no
+// OpenCL object left alive, no crash (and in the sanitizer build no leak or memory error);
+// a compute after the failed one on the same context gives the reference bits.
+//
+// Which calls are failed (env BANET_FAULT_SWEEP):
+//  - "sites" (default, CI): every call site once — the first call from each place in the
+//    library (entry point and return address) in create, in the later computes, in
+//    destroy, and in the first compute where it is not a later compute's site (the lazy
+//    set-up: plan buffers, kernels). Repeats from one site differ only in arguments.
+//  - "all" (by hand: about an hour): every call.
+// A fault in create, the first compute or destroy gets a fresh context. The later
+// computes, whose call sequences the test checks are identical, share one context: each
+// fault there is followed by a compute that must give the reference bits.
+#include <gtest/gtest.h>
+
+#include <CL/cl_ext.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <unistd.h>
+
+#include "banet/banet.h"
+#include "tests/api/api_test_support.h"
+#include "tests/fault/cl_interposer.h"
+
+namespace banet_api_test {
+namespace {
+
+constexpr int kComputes = 3;
+enum Phase { kCreate, kFirstCompute, kLaterComputes, kDestroy };
+const char* const kPhaseNames[] = {"create", "first compute", "later computes", "destroy"};
+
+struct Scenario {
+  std::string name;
+  banet_options options;
+  int input_pad = 0, output_pad = 0;  // bytes per input row, floats per output row
+};
+
+struct Outcome {
+  banet_status status = BANET_OK;
+  std::string error;
+  std::vector<float> disparity;
+};
+
+struct Run {
+  Outcome create;
+  std::vector<Outcome> computes;  // empty when create failed
+  std::size_t live_after_destroy = 0;
+  std::vector<std::size_t> phase_starts;  // call index where each compute and destroy began
+};
+
+// The pair with padded rows in and out, so the strided copies are among the calls.
+class PaddedPair {
+ public:
+  PaddedPair(const Pair& pair, int input_pad) : pair_(pair), row_(pair.width * 3 + input_pad) {
+    left_.resize(static_cast<std::size_t>(row_) * pair.height);
+    right_.resize(left_.size());
+    for (int y = 0; y < pair.height; ++y) {
+      std::memcpy(&left_[y * row_], &pair.left[y * pair.width * 3], pair.width * 3);
+      std::memcpy(&right_[y * row_], &pair.right[y * pair.width * 3], pair.width * 3);
+    }
+  }
+  Outcome compute(banet_context* context, int output_pad) const {
+    banet_image l = pair_.leftImage(), r = pair_.rightImage();
+    l.data = left_.data();
+    r.data = right_.data();
+    l.stride = r.stride = row_;
+    Plane out(pair_.width, pair_.height, output_pad);
+    banet_outputs outputs;
+    banet_outputs_init(&outputs);
+    outputs.disparity = out.plane();
+    Outcome o;
+    o.status = banet_compute(context, &l, &r, &outputs);
+    if (o.status != BANET_OK) o.error = banet_last_error();
+    o.disparity = out.dense();
+    return o;
+  }
+
+ private:
+  const Pair& pair_;
+  int row_;
+  std::vector<std::uint8_t> left_, right_;
+};
+
+Run runLife(const Scenario& scenario, const PaddedPair& pair) {
+  Run run;
+  banet_context* context = nullptr;
+  run.create.status = banet_create(weightsPath().c_str(), &scenario.options, &context);
+  if (run.create.status != BANET_OK) {
+    run.create.error = banet_last_error();
+    run.live_after_destroy = cl_fault::liveObjects();
+    return run;
+  }
+  for (int i = 0; i < kComputes; ++i) {
+    run.phase_starts.push_back(cl_fault::calls().size());
+    run.computes.push_back(pair.compute(context, scenario.output_pad));
+  }
+  run.phase_starts.push_back(cl_fault::calls().size());
+  banet_destroy(context);
+  run.live_after_destroy = cl_fault::liveObjects();
+  return run;
+}
+
+// An OpenCL failure is a device status, never an input error or a bug, and the message
+// names the call; "no platform" / "no device" from the first query of a list may also mean
+// just that (BANET_DEVICE_NOT_FOUND).
+void expectReported(const Outcome& o, const std::string& call) {
+  const cl_int error = cl_fault::injectedError();
+  if ((error == CL_PLATFORM_NOT_FOUND_KHR || error == CL_DEVICE_NOT_FOUND) &&
+      o.status == BANET_DEVICE_NOT_FOUND)
+    return;
+  EXPECT_TRUE(o.status == BANET_OPENCL_ERROR || o.status == BANET_OUT_OF_MEMORY)
+      << o.status << ": " << o.error;
+  EXPECT_NE(o.error.find(call), std::string::npos) << o.error;
+}
+
+// A compute that succeeded gives the reference bits; one that failed was reported.
+// Returns whether it failed.
+bool checkCompute(const Outcome& o, const Outcome& reference, const std::string& call) {
+  if (o.status == BANET_OK) {
+    EXPECT_EQ(o.disparity, reference.disparity);
+    return false;
+  }
+  expectReported(o, call);
+  return true;
+}
+
+struct Tally {
+  int points = 0, failed_creates = 0, failed_computes = 0, absorbed = 0;
+  std::set<std::string> absorbed_calls;  // failed without failing a call of the API
+  void absorb(const std::string& call) {
+    ++absorbed;
+    absorbed_calls.insert(call);
+  }
+};
+
+// One fresh life with call `index` failed.
+void failOneCallOfALife(const Scenario& scenario, const PaddedPair& pair, const Run& reference,
+                        const std::vector<cl_fault::Call>& calls, long index, Tally& tally) {
+  cl_fault::resetCalls();
+  cl_fault::failCall(index);
+  const Run run = runLife(scenario, pair);
+  const std::string& call = cl_fault::injectedCall();
+  SCOPED_TRACE(scenario.name + ": call " + std::to_string(index) + " (" + calls[index].name +
+               ") failed");
+  ++tally.points;
+  ASSERT_EQ(call, calls[index].name) << "the call sequence is not deterministic";
+  EXPECT_EQ(run.live_after_destroy, 0u) << "OpenCL objects leaked";
+  if (run.create.status != BANET_OK) {
+    ++tally.failed_creates;
+    expectReported(run.create, call);
+    return;
+  }
+  int failures = 0;
+  for (int i = 0; i < kComputes; ++i)
+    failures += checkCompute(run.computes[i], reference.computes[i], call) ? 1 : 0;
+  // The fault is one-shot: one compute at most fails, and the next one succeeds.
+  EXPECT_LE(failures, 1);
+  if (failures == 1)
+    ++tally.failed_computes;
+  else
+    tally.absorb(call);
+}
+
+// The given calls of a later compute (indices within it) failed in turn on one context,
+// each followed by a compute that must give the reference bits.
+void failCallsOfALaterCompute(const Scenario& scenario, const PaddedPair& pair,
+                              const Run& reference, const std::vector<long>& indices,
+                              Tally& tally) {
+  banet_context* context = nullptr;
+  ASSERT_EQ(banet_create(weightsPath().c_str(), &scenario.options, &context), BANET_OK)
+      << banet_last_error();
+  ASSERT_EQ(pair.compute(context, scenario.output_pad).status, BANET_OK) << banet_last_error();
+  for (long j : indices) {
+    cl_fault::resetCalls();
+    cl_fault::failCall(j);
+    const Outcome faulty = pair.compute(context, scenario.output_pad);
+    const std::string call = cl_fault::injectedCall();
+    SCOPED_TRACE(scenario.name + ": call " + std::to_string(j) + " of a later compute (" + call +
+                 ") failed");
+    ++tally.points;
+    ASSERT_FALSE(call.empty()) << "the call sequence is not deterministic";
+    if (checkCompute(faulty, reference.computes[1], call))
+      ++tally.failed_computes;
+    else
+      tally.absorb(call);
+    cl_fault::resetCalls();
+    const Outcome next = pair.compute(context, scenario.output_pad);
+    EXPECT_EQ(next.status, BANET_OK) << next.error;
+    EXPECT_EQ(next.disparity, reference.computes[1].disparity);
+  }
+  banet_destroy(context);
+  EXPECT_EQ(cl_fault::liveObjects(), 0u) << "OpenCL objects leaked";
+}
+
+void sweep(const Scenario& scenario) {
+  const PaddedPair pair(fixture("64x96").pair, scenario.input_pad);
+  ASSERT_EQ(cl_fault::liveObjects(), 0u);
+  runLife(scenario, pair);  // warms the kernel cache, if the scenario has one
+  cl_fault::resetCalls();
+  const auto reference_start = std::chrono::steady_clock::now();
+  const Run reference = runLife(scenario, pair);
+  const double life_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - reference_start).count();
+  ASSERT_EQ(reference.create.status, BANET_OK) << reference.create.error;
+  for (const Outcome& c : reference.computes) ASSERT_EQ(c.status, BANET_OK) << c.error;
+  ASSERT_EQ(reference.live_after_destroy, 0u);
+  const std::vector<cl_fault::Call> calls = cl_fault::calls();
+
+  // Call index -> phase.
+  const std::vector<std::size_t>& starts = reference.phase_starts;  // compute 0, 1, 2, destroy
+  auto phaseOf = [&starts](std::size_t i) {
+    if (i < starts[0]) return kCreate;
+    if (i < starts[1]) return kFirstCompute;
+    if (i < starts[kComputes]) return kLaterComputes;
+    return kDestroy;
+  };
+  // The later computes make the same calls from the same places.
+  const std::size_t later_calls = starts[2] - starts[1];
+  ASSERT_EQ(starts[3] - starts[2], later_calls);
+  for (std::size_t j = 0; j < later_calls; ++j)
+    ASSERT_EQ(calls[starts[1] + j], calls[starts[2] + j]) << "call " << j;
+
+  const char* mode_env = std::getenv("BANET_FAULT_SWEEP");
+  const std::string mode = mode_env != nullptr ? mode_env : "sites";
+  ASSERT_TRUE(mode == "sites" || mode == "all") << "BANET_FAULT_SWEEP=" << mode;
+  // The calls to fail: indices of a life, and indices within the second compute.
+  std::set<std::tuple<Phase, std::string, const void*>> sites;
+  std::map<Phase, std::set<std::string>> entry_points;
+  std::vector<long> life_calls, later_compute_calls;
+  std::set<std::pair<std::string, const void*>> later_sites;
+  for (std::size_t i = starts[1]; i < starts[2]; ++i)
+    later_sites.emplace(calls[i].name, calls[i].site);
+  for (std::size_t i = 0; i < calls.size(); ++i) {
+    const Phase phase = phaseOf(i);
+    entry_points[phase].insert(calls[i].name);
+    bool new_site = sites.emplace(phase, calls[i].name, calls[i].site).second;
+    if (phase == kFirstCompute && later_sites.count({calls[i].name, calls[i].site}) != 0)
+      new_site = false;  // failed in a later compute instead
+    if (phase == kLaterComputes) {
+      if (i < starts[2] && (new_site || mode == "all"))
+        later_compute_calls.push_back(static_cast<long>(i - starts[1]));
+    } else if (new_site || mode == "all") {
+      life_calls.push_back(static_cast<long>(i));
+    }
+  }
+  std::printf(
+      "%s: a life (create + %d computes + destroy) makes %zu failable OpenCL calls "
+      "from %zu sites, in %.2f s\n",
+      scenario.name.c_str(), kComputes, calls.size(), sites.size(), life_seconds);
+  for (const auto& [phase, names] : entry_points) {
+    std::printf("  %-15s", kPhaseNames[phase]);
+    for (const std::string& n : names) std::printf(" %s", n.c_str());
+    std::printf("\n");
+  }
+  std::fflush(stdout);
+
+  const auto start = std::chrono::steady_clock::now();
+  Tally tally;
+  for (std::size_t k = 0; k < life_calls.size(); ++k) {
+    if (k % 500 == 499) {
+      std::printf("  %zu of %zu faults in fresh contexts\n", k + 1, life_calls.size());
+      std::fflush(stdout);
+    }
+    failOneCallOfALife(scenario, pair, reference, calls, life_calls[k], tally);
+  }
+  failCallsOfALaterCompute(scenario, pair, reference, later_compute_calls, tally);
+  std::printf(
+      "%s: %s: %d calls failed one at a time (create failed %d, a compute failed %d, "
+      "absorbed %d), %.0f s\n",
+      scenario.name.c_str(), mode.c_str(), tally.points, tally.failed_creates,
+      tally.failed_computes, tally.absorbed,
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  for (const std::string& call : tally.absorbed_calls)
+    std::printf("  absorbed (the results were still right): %s\n", call.c_str());
+}
+
+banet_options defaults() {
+  banet_options options;
+  banet_options_init(&options);
+  return options;
+}
+
+TEST(FaultSweep, BuffersWithoutACache) {
+  sweep(Scenario{"buffers, no cache", defaults(), 5, 3});
+}
+
+// The other paths: program binaries read from (and written to) the kernel cache, profiling
+// events, and image tensors with their fills, writes and reads.
+TEST(FaultSweep, ImagesWithTheKernelCacheAndProfiling) {
+  const std::filesystem::path cache =
+      std::filesystem::temp_directory_path() / ("banet_fault_cache_" + std::to_string(getpid()));
+  banet_options options = defaults();
+  const std::string cache_dir = cache.string();
+  options.cache_dir = cache_dir.c_str();
+  options.profiling = 1;
+  options.storage = BANET_STORAGE_IMAGE;
+  sweep(Scenario{"images, kernel cache, profiling", options, 0, 0});
+  std::filesystem::remove_all(cache);
+}
+
+}  // namespace
+}  // namespace banet_api_test

@@ -1,0 +1,191 @@
+// Soak: many frames through one context, with the size changing (and some invalid calls
+// between), must not grow the process or the device memory, and a repeated input must
+// give the same bits every time; contexts on several threads at once agree bit for bit.
+// The OpenCL memory alive is counted by the interposer (cl_interposer.h), not by the
+// library. Env BANET_SOAK_FRAMES (default 1000) and BANET_SOAK_SIZE (the generated pair's
+// size, default 40x56; 512x512 for the run recorded in docs/reliability.md).
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "banet/banet.h"
+#include "tests/api/api_test_support.h"
+#include "tests/fault/cl_interposer.h"
+
+namespace banet_api_test {
+namespace {
+
+long envLong(const char* name, long fallback) {
+  const char* v = std::getenv(name);
+  return v != nullptr && *v != '\0' ? std::atol(v) : fallback;
+}
+
+std::size_t residentBytes() {
+  std::ifstream statm("/proc/self/statm");
+  std::size_t pages = 0, resident = 0;
+  statm >> pages >> resident;
+  return resident * static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+}
+
+// A random-texture pair whose right view is the left shifted by 3 pixels.
+Pair generatedPair(int width, int height) {
+  Pair p;
+  p.width = width;
+  p.height = height;
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> byte(0, 255);
+  p.left.resize(static_cast<std::size_t>(width) * height * 3);
+  for (auto& v : p.left) v = static_cast<std::uint8_t>(byte(rng));
+  p.right.assign(p.left.size(), 0);
+  for (int y = 0; y < height; ++y)
+    for (int x = 3; x < width; ++x)
+      for (int c = 0; c < 3; ++c)
+        p.right[(y * width + x - 3) * 3 + c] = p.left[(y * width + x) * 3 + c];
+  return p;
+}
+
+struct Frame {
+  std::string name;
+  const Pair* left_of;     // the pair the left image comes from
+  const Pair* right_of;    // and the right; another size: a mismatched (invalid) pair
+  int width_override = 0;  // nonzero: claim this width (invalid below 32)
+};
+
+banet_status compute(banet_context* context, const Frame& f, std::vector<float>& out,
+                     std::string& error) {
+  banet_image l = f.left_of->leftImage(), r = f.right_of->rightImage();
+  if (f.width_override != 0) l.width = r.width = f.width_override;
+  Plane plane(f.left_of->width, f.left_of->height);
+  banet_outputs outputs;
+  banet_outputs_init(&outputs);
+  outputs.disparity = plane.plane();
+  const banet_status s = banet_compute(context, &l, &r, &outputs);
+  error = s == BANET_OK ? "" : banet_last_error();
+  out = plane.dense();
+  return s;
+}
+
+TEST(Soak, ThousandFramesOfChangingSizesStayFlatAndRepeatBitForBit) {
+  const long frames = envLong("BANET_SOAK_FRAMES", 1000);
+  int gw = 40, gh = 56;
+  if (const char* s = std::getenv("BANET_SOAK_SIZE")) {
+    ASSERT_EQ(std::sscanf(s, "%dx%d", &gw, &gh), 2) << "BANET_SOAK_SIZE=" << s;
+  }
+  cl_fault::recordCalls(false);  // a million calls: count, do not keep
+  const Pair& small = fixture("64x96").pair;
+  const Pair& padded = fixture("75x209").pair;
+  const Pair generated = generatedPair(gw, gh);
+  const std::vector<Frame> cycle = {
+      {"64x96", &small, &small},
+      {"75x209", &padded, &padded},
+      {"generated", &generated, &generated},
+      {"31 wide (invalid)", &small, &small, 31},
+      {"64x96", &small, &small},
+      {"mismatched sizes (invalid)", &small, &padded},
+      {"generated", &generated, &generated},
+      {"75x209", &padded, &padded},
+  };
+  ContextPtr context = createContext();
+  ASSERT_TRUE(context);
+  std::map<std::string, std::vector<float>> first;  // first output per valid input
+  const long warm_up = static_cast<long>(cycle.size()) * 4;
+  std::size_t warm_rss = 0, warm_device = 0, peak_rss = 0, peak_device = 0;
+  int invalid = 0;
+  std::printf("frame    RSS (MiB)   OpenCL memory alive (MiB)\n");
+  for (long i = 0; i < frames; ++i) {
+    const Frame& f = cycle[static_cast<std::size_t>(i) % cycle.size()];
+    std::vector<float> out;
+    std::string error;
+    const banet_status s = compute(context.get(), f, out, error);
+    const bool expect_invalid = f.width_override != 0 || f.left_of != f.right_of;
+    if (expect_invalid) {
+      ASSERT_EQ(s, BANET_INVALID_ARGUMENT) << "frame " << i << " " << f.name << ": " << error;
+      ++invalid;
+    } else {
+      ASSERT_EQ(s, BANET_OK) << "frame " << i << " " << f.name << ": " << error;
+      auto [it, inserted] = first.emplace(f.name, out);
+      if (!inserted) {
+        ASSERT_TRUE(it->second == out) << "frame " << i << " " << f.name << " changed";
+      }
+    }
+    // Compared at the same place in the cycle: the plan held is the same size there.
+    if ((i + 1) % static_cast<long>(cycle.size()) != 0) continue;
+    const std::size_t rss = residentBytes(), device = cl_fault::liveMemoryBytes();
+    if (i + 1 == warm_up) {
+      warm_rss = rss;
+      warm_device = device;
+    }
+    if (i + 1 > warm_up) {
+      peak_rss = std::max(peak_rss, rss);
+      peak_device = std::max(peak_device, device);
+    }
+    if ((i + 1) % 200 == 0 || i + 1 == warm_up)
+      std::printf("%5ld    %9.1f   %9.3f\n", i + 1, rss / 1048576.0, device / 1048576.0);
+  }
+  std::fflush(stdout);
+  cl_fault::recordCalls(true);
+  ASSERT_GT(frames, warm_up) << "BANET_SOAK_FRAMES must exceed the warm-up of " << warm_up;
+  std::printf("%ld frames, %d of them invalid and refused\n", frames, invalid);
+  // Device memory: the same plan at the same point of the cycle, to the byte.
+  EXPECT_EQ(peak_device, warm_device);
+  // Host memory: glibc's arenas and the drivers' command pools settle within a few MiB
+  // (4 MiB is a leak of 4 kB per frame over the run's 1000 frames).
+  EXPECT_LE(peak_rss, warm_rss + (4u << 20))
+      << "RSS grew from " << warm_rss / 1048576.0 << " MiB to " << peak_rss / 1048576.0;
+}
+
+// Four threads, each with a context of its own, 100 frames each, at once: the same bits as
+// a run on the main thread.
+TEST(Soak, FourContextsOnFourThreadsAgreeBitForBit) {
+  const Pair& p = fixture("64x96").pair;
+  ContextPtr main_context = createContext();
+  ASSERT_TRUE(main_context);
+  const std::vector<float> expected = disparity(main_context.get(), p);
+  main_context.reset();
+  constexpr int kThreads = 4, kFrames = 100;
+  std::vector<int> mismatches(kThreads, 0), failures(kThreads, 0);
+  std::vector<std::string> errors(kThreads);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t)
+    threads.emplace_back([&, t] {
+      banet_options options;
+      banet_options_init(&options);
+      banet_context* context = nullptr;
+      if (banet_create(weightsPath().c_str(), &options, &context) != BANET_OK) {
+        errors[t] = banet_last_error();
+        failures[t] = kFrames;
+        return;
+      }
+      const Frame f{"64x96", &p, &p};
+      for (int i = 0; i < kFrames; ++i) {
+        std::vector<float> out;
+        std::string error;
+        if (compute(context, f, out, error) != BANET_OK) {
+          ++failures[t];
+          errors[t] = error;
+        } else if (out != expected) {
+          ++mismatches[t];
+        }
+      }
+      banet_destroy(context);
+    });
+  for (auto& thread : threads) thread.join();
+  for (int t = 0; t < kThreads; ++t) {
+    EXPECT_EQ(failures[t], 0) << "thread " << t << ": " << errors[t];
+    EXPECT_EQ(mismatches[t], 0) << "thread " << t;
+  }
+  EXPECT_EQ(cl_fault::liveObjects(), 0u);
+}
+
+}  // namespace
+}  // namespace banet_api_test
