@@ -83,6 +83,16 @@ TEST(CliPair, GrayIsReplicatedAndTooSmallAfterScaleFails) {
   }
 }
 
+// A one-channel PFM as input: OpenCV's reader keeps its one channel whatever it is asked
+// for, so readImage replicates it as for grey PNGs.
+TEST(CliPair, GreyPfmBecomesBgr) {
+  const std::string f = tempPath("grey.pfm");
+  ASSERT_TRUE(cv::imwrite(f, cv::Mat(40, 40, CV_32FC1, cv::Scalar(0.5))));
+  const cv::Mat image = readImage(f);
+  EXPECT_EQ(image.type(), CV_8UC3);
+  EXPECT_EQ(image.size(), cv::Size(40, 40));
+}
+
 // An image the user may not read is a permission problem, not "not an image".
 TEST(CliPair, UnreadableImageNamesThePermission) {
   if (geteuid() == 0) GTEST_SKIP() << "root reads any file, so no permission error can occur";

@@ -42,6 +42,12 @@ cv::Mat readImage(const std::string& path) {
   }
   if (image.empty())
     throw ToolError(kExitInput, path + ": not an image OpenCV can read (PNG, JPEG, PPM, ...)");
+  // IMREAD_COLOR gives 8-bit BGR for every format but a one-channel PFM, which OpenCV 4.6
+  // returns as one 8-bit channel (found by tests/fuzz/fuzz_image.cpp).
+  if (image.channels() == 1) cv::cvtColor(image, image, cv::COLOR_GRAY2BGR);
+  if (image.type() != CV_8UC3)
+    throw ToolError(kExitInput, path + ": decoded as " + cv::typeToString(image.type()) +
+                                    ", not as an 8-bit colour picture");
   return image;
 }
 
