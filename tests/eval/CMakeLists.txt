@@ -156,6 +156,23 @@ banet_eval_test(EvalOutput.Png8UnknownSkipped RC 0 NEEDS eval_png8
 banet_eval_test(EvalOutput.SgbmFindsTheShift RC 0 NEEDS eval_png8
   COMMAND ${_check} json-range run/shift.json /totals/sgbm/pixel_weighted/epe 0 0.25)
 
+# --- --sgbm auto (the default) and fixed on the 6 px shift: auto reports the six
+# configurations, numDisparities 16 from the ground truth's maximum (6 px), and its choice.
+banet_eval_test(EvalRun.SgbmAutoReportsEveryConfiguration RC 0 NEEDS eval_inputs GIVES eval_auto
+  COMMAND ${_tool} --left shift_left.png --right shift_right.png --gt shift_gt4.png
+          --gt-scale 4 --json run/auto.json
+  OUTPUT "StereoSGBM configurations tried.*shift_left +block 3, SGBM, 16 disparities .*block 3, HH, 16 disparities .*block 5, SGBM, .*block 5, HH, .*block 7, SGBM, .*block 7, HH, 16 disparities .*chosen.*\nall +block 3, SGBM .*lowest EPE overall")
+banet_eval_test(EvalOutput.SgbmAutoChoiceFindsTheShift RC 0 NEEDS eval_auto
+  COMMAND ${_check} json-range run/auto.json /totals/sgbm/pixel_weighted/epe 0 0.25)
+banet_eval_test(EvalOutput.SgbmAutoJsonListsTheTrials RC 0 NEEDS eval_auto
+  COMMAND ${_check} json-equals run/auto.json /pairs/0/sgbm_trials/5/mode "\"MODE_HH\"")
+banet_eval_test(EvalRun.SgbmFixed RC 0 NEEDS eval_inputs GIVES eval_fixed
+  COMMAND ${_tool} --left shift_left.png --right shift_right.png --gt shift_gt4.png
+          --gt-scale 4 --sgbm fixed --sgbm-disparities 16 --json run/fixed.json
+  OUTPUT "OpenCV StereoSGBM" FORBID "configurations tried")
+banet_eval_test(EvalOutput.SgbmFixedIsGrey3Way RC 0 NEEDS eval_fixed
+  COMMAND ${_check} json-equals run/fixed.json /sgbm_parameters/mode "\"MODE_SGBM_3WAY\"")
+
 # --- the default model (docs/cli.md, "Default model"): the shipped one when the source tree
 # has it, else the fixture weights with the UNTRAINED warning (the report says which).
 if(EXISTS ${_shipped})

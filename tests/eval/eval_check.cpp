@@ -102,6 +102,8 @@ int checkFields(const std::string& path, bool sgbm) {
     for (const auto& m : metric) need.push_back(p + "/banet" + m);
     if (sgbm) {
       need.push_back(p + "/sgbm/density");
+      need.push_back(p + "/sgbm_trials/0/score/epe");
+      need.push_back(p + "/sgbm_trials/0/chosen");
       for (const auto& m : metric) need.push_back(p + "/sgbm" + m);
     }
   }

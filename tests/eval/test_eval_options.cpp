@@ -40,8 +40,24 @@ TEST(EvalOptions, DefaultsForASinglePair) {
   EXPECT_EQ(r.options.gt_format, GtFormat::kAuto);
   EXPECT_EQ(r.options.scale, 1.0);
   EXPECT_TRUE(r.options.sgbm);
-  EXPECT_EQ(r.options.sgbm_disparities, 192);
+  EXPECT_EQ(r.options.sgbm_choice, SgbmChoice::kAuto);  // the fair baseline by default
+  EXPECT_EQ(r.options.sgbm_disparities, 0);             // 0: by --sgbm's rule
+  EXPECT_EQ(r.options.max_disparity, 0.0);
   EXPECT_FALSE(r.options.per_pair);
+}
+
+TEST(EvalOptions, SgbmChoiceAndRange) {
+  const EvalParseResult fixed =
+      parse({"--list", "p", "--sgbm", "fixed", "--sgbm-disparities", "64"});
+  ASSERT_EQ(fixed.error, "");
+  EXPECT_EQ(fixed.options.sgbm_choice, SgbmChoice::kFixed);
+  EXPECT_EQ(fixed.options.sgbm_disparities, 64);
+  const EvalParseResult automatic = parse({"--list", "p", "--sgbm=auto", "--max-disp", "211"});
+  ASSERT_EQ(automatic.error, "");
+  EXPECT_EQ(automatic.options.sgbm_choice, SgbmChoice::kAuto);
+  EXPECT_EQ(automatic.options.max_disparity, 211.0);
+  EXPECT_STREQ(sgbmChoiceName(SgbmChoice::kFixed), "fixed");
+  EXPECT_STREQ(sgbmChoiceName(SgbmChoice::kAuto), "auto");
 }
 
 TEST(EvalOptions, UsageErrorsNameTheProblem) {
@@ -55,6 +71,8 @@ TEST(EvalOptions, UsageErrorsNameTheProblem) {
       {{"--list", "p", "--gt-scale", "-1"}, "--gt-scale needs a number > 0"},
       {{"--list", "p", "--gt-format", "kitti", "--gt-scale", "4"}, "--gt-scale applies to 8-bit"},
       {{"--list", "p", "--sgbm-disparities", "100"}, "needs a multiple of 16"},
+      {{"--list", "p", "--sgbm", "best"}, "--sgbm needs auto or fixed"},
+      {{"--list", "p", "--max-disp", "0"}, "--max-disp needs a number in (0, 4096]"},
       {{"--list", "p", "--device", "fast"}, "--device needs auto, cpu, gpu"},
       {{"--list", "p", "--precision", "int8"}, "--precision needs fp32, fp16-storage or fp16"},
       {{"--list", "p", "--frobnicate"}, "unknown argument '--frobnicate'"},
@@ -84,6 +102,8 @@ TEST(EvalOptions, HelpSkipsTheCombinationCheck) {
                              "--cache-dir",
                              "--no-sgbm",
                              "--sgbm-disparities",
+                             "--sgbm ",
+                             "--max-disp",
                              "--per-pair",
                              "--json",
                              "--error-map",

@@ -85,6 +85,15 @@ void defineOptions(CLI::App& app, EvalOptions& o) {
   app.option_defaults()->group("baseline");
   app.add_flag_callback(
       "--no-sgbm", [&o] { o.sgbm = false; }, "skip the OpenCV StereoSGBM column");
+  cli::addChoice(app, "--sgbm", &o.sgbm_choice,
+                 {{"auto", SgbmChoice::kAuto}, {"fixed", SgbmChoice::kFixed}},
+                 "auto (default): per pair, the lowest-EPE of blocks 3/5/7 x\n"
+                 "MODE_SGBM/HH on colour, P1 8*3*b^2, P2 32*3*b^2, uniqueness 10,\n"
+                 "speckle 100/2, numDisparities from --max-disp or the gt's\n"
+                 "maximum (the next multiple of 16 above it); every one tried is\n"
+                 "reported. fixed: grey, 192 disparities, blockSize 5, P1 200,\n"
+                 "P2 800, MODE_SGBM_3WAY. Both: invalid pixels are filled from the\n"
+                 "smaller valid row neighbour before scoring");
   auto disparities = [&o](const std::string& v) {
     double n = 0;
     if (!cli::parseNumber(v, &n) || n < 16 || n > 1024 || n != static_cast<int>(n) ||
@@ -94,9 +103,16 @@ void defineOptions(CLI::App& app, EvalOptions& o) {
     return std::string();
   };
   cli::addValue(app, "--sgbm-disparities", "N", disparities,
-                "StereoSGBM numDisparities (default 192, a multiple of 16);\n"
-                "blockSize 5, P1 200, P2 800, MODE_SGBM_3WAY; its invalid pixels\n"
-                "are filled from the smaller valid row neighbour before scoring");
+                "StereoSGBM numDisparities, a multiple of 16, for either --sgbm\n"
+                "(default: fixed 192; auto by --max-disp or the ground truth)");
+  auto max_disparity = [&o](const std::string& v) {
+    if (!cli::parseNumber(v, &o.max_disparity) || !(o.max_disparity > 0) || o.max_disparity > 4096)
+      return std::string("needs a number in (0, 4096]");
+    return std::string();
+  };
+  cli::addValue(app, "--max-disp", "D", max_disparity,
+                "the largest disparity of the pairs, px as read (x --scale like\n"
+                "the ground truth): --sgbm auto searches up to it");
 
   app.option_defaults()->group("outputs");
   app.add_flag("--per-pair", o.per_pair, "a table row per pair (default: the totals only)");
@@ -126,6 +142,10 @@ const char* gtFormatName(GtFormat format) {
       break;
   }
   return "auto";
+}
+
+const char* sgbmChoiceName(SgbmChoice choice) {
+  return choice == SgbmChoice::kFixed ? "fixed" : "auto";
 }
 
 EvalParseResult parseEvalArguments(int argc, const char* const* argv) {

@@ -10,6 +10,10 @@ namespace banet::eval {
 
 enum class GtFormat { kAuto, kPfm, kKitti, kPng8 };
 
+// --sgbm: auto tries the standard configurations and keeps the best per pair; fixed is
+// the single cv_peers.py configuration of earlier reports.
+enum class SgbmChoice { kAuto, kFixed };
+
 struct EvalOptions {
   std::string list;             // "left right gt" lines, or the single pair below
   std::string left, right, gt;  // a single pair
@@ -19,13 +23,15 @@ struct EvalOptions {
   std::string model;      // empty: the default model (stereo/model_path.h)
   stereo::DeviceSpec device;
   banet_precision precision = BANET_PRECISION_FP32;
-  std::string cache_dir;       // --cache-dir: compiled kernels kept across runs
-  bool sgbm = true;            // the OpenCV StereoSGBM baseline column
-  int sgbm_disparities = 192;  // StereoSGBM's numDisparities (a multiple of 16)
-  std::string json;            // the JSON report, if given
-  std::string error_map;       // folder of the error and disparity pictures, if given
-  bool per_pair = false;       // a table row per pair, not only the totals
-  bool quiet = false;          // no progress on stderr
+  std::string cache_dir;  // --cache-dir: compiled kernels kept across runs
+  bool sgbm = true;       // the OpenCV StereoSGBM baseline column
+  SgbmChoice sgbm_choice = SgbmChoice::kAuto;
+  int sgbm_disparities = 0;  // StereoSGBM's numDisparities (a multiple of 16); 0: by --sgbm
+  double max_disparity = 0;  // --max-disp, px in the files as read; 0: not given
+  std::string json;          // the JSON report, if given
+  std::string error_map;     // folder of the error and disparity pictures, if given
+  bool per_pair = false;     // a table row per pair, not only the totals
+  bool quiet = false;        // no progress on stderr
   bool help = false;
   bool version = false;
 };
@@ -43,5 +49,8 @@ std::string evalUsageText();
 
 // "auto", "pfm", "kitti", "png8" (the --gt-format values).
 const char* gtFormatName(GtFormat format);
+
+// "auto", "fixed" (the --sgbm values).
+const char* sgbmChoiceName(SgbmChoice choice);
 
 }  // namespace banet::eval

@@ -1,6 +1,7 @@
 #include "eval/evaluation.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <set>
 #include <utility>
@@ -31,8 +32,7 @@ MethodScore scoreOf(const cv::Mat& disparity, const cv::Mat& gt, double ms) {
 using SizeSet = std::set<std::pair<int, int>>;
 
 PairScore scorePair(const EvalOptions& o, const EvalPair& p, const std::string& stem,
-                    const SgbmParameters& sgbm_parameters, stereo::StereoNet& net,
-                    SizeSet& warm_sizes) {
+                    stereo::StereoNet& net, SizeSet& warm_sizes) {
   PairScore score;
   score.pair = p;
   score.stem = stem;
@@ -54,10 +54,10 @@ PairScore scorePair(const EvalOptions& o, const EvalPair& p, const std::string& 
 
   cv::Mat sgbm_filled;
   if (o.sgbm) {
-    const SgbmResult sgbm = runSgbm(images.left, images.right, sgbm_parameters);
-    score.sgbm = scoreOf(sgbm.filled, gt_eval, sgbm.milliseconds);
-    score.sgbm->density = sgbm.density;
-    sgbm_filled = sgbm.filled;
+    score.sgbm_trials = runSgbmTrials(images.left, images.right, gt_eval,
+                                      sgbmConfigurationsFor(o, gt_eval), &sgbm_filled);
+    score.sgbm_chosen = lowestEpe(score.sgbm_trials);
+    score.sgbm = score.sgbm_trials[score.sgbm_chosen].score;
   }
   if (!o.error_map.empty())
     writeErrorMaps(o.error_map, stem, gt_eval, result.disparity, sgbm_filled);
@@ -84,7 +84,85 @@ MethodTotals totalsOf(const std::vector<PairScore>& pairs, bool sgbm) {
   return t;
 }
 
+// Label without the numDisparities, which the ground-truth rule may vary by pair.
+std::string candidateLabel(const SgbmParameters& p) {
+  return "block " + std::to_string(p.block_size) + ", " + sgbmModeName(p.mode);
+}
+
+template <typename T, typename EpeOf>
+int lowestEpeOf(const std::vector<T>& items, EpeOf epe_of) {
+  int best = -1;
+  for (size_t i = 0; i < items.size(); ++i) {
+    const double epe = epe_of(items[i]);
+    if (best < 0 || (std::isnan(epe_of(items[best])) && !std::isnan(epe)) ||
+        epe < epe_of(items[best]))
+      best = static_cast<int>(i);
+  }
+  return best;
+}
+
 }  // namespace
+
+int lowestEpe(const std::vector<SgbmTrial>& trials) {
+  return lowestEpeOf(trials, [](const SgbmTrial& t) { return t.score.metrics.epe; });
+}
+
+int lowestEpe(const std::vector<SgbmCandidateTotals>& candidates) {
+  return lowestEpeOf(candidates, [](const SgbmCandidateTotals& c) { return c.pixel_weighted.epe; });
+}
+
+std::vector<SgbmCandidateTotals> sgbmCandidateTotals(const std::vector<PairScore>& pairs) {
+  std::vector<SgbmCandidateTotals> totals;
+  if (pairs.empty()) return totals;
+  const size_t n = pairs.front().sgbm_trials.size();
+  for (size_t i = 0; i < n; ++i) {
+    SgbmCandidateTotals t;
+    t.label = candidateLabel(pairs.front().sgbm_trials[i].parameters);
+    ErrorCounts sum;
+    for (const PairScore& p : pairs) {
+      sum += p.sgbm_trials[i].score.counts;
+      t.mean_density += p.sgbm_trials[i].score.density / static_cast<double>(pairs.size());
+      t.pairs_won += p.sgbm_chosen == static_cast<int>(i);
+    }
+    t.pixel_weighted = metricsOf(sum);
+    totals.push_back(t);
+  }
+  return totals;
+}
+
+std::vector<SgbmParameters> sgbmConfigurationsFor(const EvalOptions& o, const cv::Mat& gt) {
+  if (o.sgbm_choice == SgbmChoice::kFixed)
+    return {fixedSgbmParameters(o.sgbm_disparities > 0 ? o.sgbm_disparities : 192)};
+  int disparities = o.sgbm_disparities;
+  if (disparities == 0 && o.max_disparity > 0)
+    disparities = disparitiesCovering(o.max_disparity * o.scale);
+  if (disparities == 0) {
+    double gt_max = std::nan("");
+    for (int y = 0; y < gt.rows; ++y)
+      for (int x = 0; x < gt.cols; ++x) {
+        const float g = gt.at<float>(y, x);
+        if (knownGroundTruth(g) && (std::isnan(gt_max) || g > gt_max)) gt_max = g;
+      }
+    disparities = disparitiesCovering(gt_max);
+  }
+  return standardSgbmCandidates(disparities);
+}
+
+std::vector<SgbmTrial> runSgbmTrials(const cv::Mat& left, const cv::Mat& right, const cv::Mat& gt,
+                                     const std::vector<SgbmParameters>& configurations,
+                                     cv::Mat* best_filled) {
+  std::vector<SgbmTrial> trials;
+  for (const SgbmParameters& p : configurations) {
+    const SgbmResult sgbm = runSgbm(left, right, p);
+    SgbmTrial trial{p, scoreOf(sgbm.filled, gt, sgbm.milliseconds)};
+    trial.score.density = sgbm.density;
+    trials.push_back(trial);
+    // Keep only the best map so far: one map per pair, not one per configuration.
+    if (best_filled != nullptr && lowestEpe(trials) == static_cast<int>(trials.size()) - 1)
+      *best_filled = sgbm.filled;
+  }
+  return trials;
+}
 
 std::string pairSummary(const PairScore& s) {
   char text[256];
@@ -109,7 +187,7 @@ EvalRun evaluate(const EvalOptions& options, const std::vector<EvalPair>& pairs,
   SizeSet warm_sizes;
   for (size_t i = 0; i < pairs.size(); ++i) {
     try {
-      run.pairs.push_back(scorePair(options, pairs[i], stems[i], run.info.sgbm, net, warm_sizes));
+      run.pairs.push_back(scorePair(options, pairs[i], stems[i], net, warm_sizes));
     } catch (const stereo::ToolError& e) {
       progress.finish();
       throw stereo::ToolError(e.code(), pairLocation(options, pairs[i]) + e.what());
@@ -118,7 +196,16 @@ EvalRun evaluate(const EvalOptions& options, const std::vector<EvalPair>& pairs,
   }
   progress.finish();
   run.banet = totalsOf(run.pairs, false);
-  if (options.sgbm) run.sgbm = totalsOf(run.pairs, true);
+  if (!options.sgbm) return run;
+  run.sgbm = totalsOf(run.pairs, true);
+  if (!run.pairs.empty()) {
+    const PairScore& last = run.pairs.back();
+    run.info.sgbm = last.sgbm_trials[last.sgbm_chosen].parameters;
+  }
+  if (options.sgbm_choice == SgbmChoice::kAuto) {
+    run.sgbm_candidates = sgbmCandidateTotals(run.pairs);
+    run.sgbm_best_overall = lowestEpe(run.sgbm_candidates);
+  }
   return run;
 }
 

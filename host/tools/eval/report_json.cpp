@@ -52,9 +52,48 @@ json deviceSpecJson(const stereo::DeviceSpec& d) {
   }
 }
 
-json sgbmJson(const SgbmParameters& p) {
+json configurationJson(const SgbmParameters& p) {
+  return {{"numDisparities", p.num_disparities},
+          {"blockSize", p.block_size},
+          {"P1", p.p1},
+          {"P2", p.p2},
+          {"mode", std::string("MODE_") + sgbmModeName(p.mode)},
+          {"colour_input", p.colour_input}};
+}
+
+json trialsJson(const PairScore& p) {
+  json trials = json::array();
+  for (size_t i = 0; i < p.sgbm_trials.size(); ++i) {
+    json j = configurationJson(p.sgbm_trials[i].parameters);
+    j["score"] = scoreJson(p.sgbm_trials[i].score, true);
+    j["chosen"] = static_cast<int>(i) == p.sgbm_chosen;
+    trials.push_back(std::move(j));
+  }
+  return trials;
+}
+
+json candidatesJson(const EvalRun& run) {
+  json candidates = json::array();
+  for (size_t i = 0; i < run.sgbm_candidates.size(); ++i) {
+    const SgbmCandidateTotals& c = run.sgbm_candidates[i];
+    candidates.push_back({{"configuration", c.label},
+                          {"pixel_weighted", metricsJson(c.pixel_weighted)},
+                          {"mean_density", c.mean_density},
+                          {"pairs_chosen", c.pairs_won},
+                          {"lowest_epe_overall", static_cast<int>(i) == run.sgbm_best_overall}});
+  }
+  return candidates;
+}
+
+json sgbmJson(const SgbmParameters& p, SgbmChoice choice) {
   return {{"implementation", std::string("OpenCV ") + CV_VERSION + " cv::StereoSGBM"},
-          {"input", "grey (cv::COLOR_BGR2GRAY) of the evaluated pair"},
+          {"selection",
+           choice == SgbmChoice::kAuto
+               ? "auto: per pair, the lowest-EPE of blocks 3/5/7 x MODE_SGBM/MODE_HH (each "
+                 "pair's sgbm_trials); the parameters below are the last pair's choice"
+               : "fixed: one configuration"},
+          {"input", p.colour_input ? "colour (BGR) of the evaluated pair"
+                                   : "grey (cv::COLOR_BGR2GRAY) of the evaluated pair"},
           {"minDisparity", p.min_disparity},
           {"numDisparities", p.num_disparities},
           {"blockSize", p.block_size},
@@ -65,7 +104,7 @@ json sgbmJson(const SgbmParameters& p) {
           {"uniquenessRatio", p.uniqueness_ratio},
           {"speckleWindowSize", p.speckle_window_size},
           {"speckleRange", p.speckle_range},
-          {"mode", p.mode},
+          {"mode", std::string("MODE_") + sgbmModeName(p.mode)},
           {"output", "fixed point / 16; negative = invalid"},
           {"fill",
            "KITTI devkit interpolateBackground: an inner row gap takes the smaller of its "
@@ -87,7 +126,9 @@ json reportJson(const EvalRun& run, const EvalOptions& o) {
                   {"device", deviceSpecJson(o.device)},
                   {"precision", banet_precision_name(o.precision)},
                   {"sgbm", o.sgbm},
+                  {"sgbm_choice", sgbmChoiceName(o.sgbm_choice)},
                   {"sgbm_disparities", o.sgbm_disparities},
+                  {"max_disp", o.max_disparity},
                   {"per_pair", o.per_pair},
                   {"json", o.json},
                   {"error_map", o.error_map}};
@@ -102,7 +143,8 @@ json reportJson(const EvalRun& run, const EvalOptions& o) {
               {"height", p.size.height},
               {"gt_format", gtFormatName(p.gt_format)},
               {"banet", scoreJson(p.banet, false)},
-              {"sgbm", p.sgbm ? scoreJson(*p.sgbm, true) : json(nullptr)}};
+              {"sgbm", p.sgbm ? scoreJson(*p.sgbm, true) : json(nullptr)},
+              {"sgbm_trials", p.sgbm ? trialsJson(p) : json(nullptr)}};
     pairs.push_back(std::move(j));
   }
   return {{"tool", "banet_eval"},
@@ -120,12 +162,14 @@ json reportJson(const EvalRun& run, const EvalOptions& o) {
             {"d1", "% error > 3 px and > 5 % of gt"},
             {"pixel_weighted", "over all known pixels of all pairs"},
             {"mean_of_pairs", "mean of the per-pair values (pairs with known pixels)"}}},
-          {"sgbm_parameters", o.sgbm ? sgbmJson(run.info.sgbm) : json(nullptr)},
+          {"sgbm_parameters", o.sgbm ? sgbmJson(run.info.sgbm, o.sgbm_choice) : json(nullptr)},
           {"pairs", pairs},
           {"totals",
            {{"pairs", run.pairs.size()},
             {"banet", totalsJson(run.banet, false)},
-            {"sgbm", run.sgbm ? totalsJson(*run.sgbm, true) : json(nullptr)}}}};
+            {"sgbm", run.sgbm ? totalsJson(*run.sgbm, true) : json(nullptr)},
+            {"sgbm_configurations",
+             run.sgbm_candidates.empty() ? json(nullptr) : candidatesJson(run)}}}};
 }
 
 void writeJson(const std::string& path, const json& report) {

@@ -33,6 +33,50 @@ std::string row(const std::string& label, int label_width, long long valid, cons
   return line + "\n";
 }
 
+std::string trialLine(const std::string& label, int label_width, const std::string& what,
+                      const Metrics& m, double density, const std::string& note) {
+  char text[160];
+  std::snprintf(text, sizeof text, " %-34s %7.3f %6.2f %6.2f %6.1f", what.c_str(), m.epe, m.bad1,
+                m.bad2, density);
+  return padded(label, label_width) + text + (note.empty() ? "" : "  " + note) + "\n";
+}
+
+std::string pairTrials(const PairScore& p, int label_width) {
+  std::string text;
+  for (size_t i = 0; i < p.sgbm_trials.size(); ++i) {
+    const SgbmTrial& t = p.sgbm_trials[i];
+    text += trialLine(p.stem, label_width, sgbmLabel(t.parameters), t.score.metrics,
+                      t.score.density, static_cast<int>(i) == p.sgbm_chosen ? "chosen" : "");
+  }
+  return text;
+}
+
+std::string overallTrials(const EvalRun& run, int label_width) {
+  std::string text;
+  for (size_t i = 0; i < run.sgbm_candidates.size(); ++i) {
+    const SgbmCandidateTotals& c = run.sgbm_candidates[i];
+    std::string note = "chosen on " + std::to_string(c.pairs_won) + " of " +
+                       std::to_string(run.pairs.size()) + " pair(s)";
+    if (static_cast<int>(i) == run.sgbm_best_overall) note += ", lowest EPE overall";
+    text += trialLine("all", label_width, c.label, c.pixel_weighted, c.mean_density, note);
+  }
+  return text;
+}
+
+// --sgbm auto: every configuration tried, per pair (with per_pair or a single pair) and
+// over all pairs, so the SGBM column's choice can be checked.
+std::string sgbmTrialsTable(const EvalRun& run, bool per_pair, int label_width) {
+  std::string text =
+      "\nStereoSGBM configurations tried (--sgbm auto): on each pair the lowest EPE is "
+      "chosen and is its SGBM row above.\n" +
+      padded("pair", label_width) + " " + padded("configuration", 34) +
+      "     EPE  bad-1  bad-2  dense\n";
+  if (per_pair || run.pairs.size() == 1)
+    for (const PairScore& p : run.pairs) text += pairTrials(p, label_width);
+  text += overallTrials(run, label_width);
+  return text + "dense: % of pixels matched before filling; all: pixel-weighted.\n";
+}
+
 }  // namespace
 
 std::string formatTable(const EvalRun& run, bool per_pair) {
@@ -69,6 +113,7 @@ std::string formatTable(const EvalRun& run, bool per_pair) {
       "the per-pair values; ms: per pair";
   if (sgbm) text += "; dense: % of pixels SGBM matched before filling";
   text += ".\n";
+  if (!run.sgbm_candidates.empty()) text += sgbmTrialsTable(run, per_pair, label_width);
   return text;
 }
 

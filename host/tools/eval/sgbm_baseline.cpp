@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <opencv2/calib3d.hpp>
@@ -29,6 +30,18 @@ void fillRow(float* d, int n) {
   if (first < 0) return;  // nothing valid: left to the column pass
   std::fill(d, d + first, d[first]);
   std::fill(d + last + 1, d + n, d[last]);
+}
+
+int openCvMode(SgbmMode mode) {
+  switch (mode) {
+    case SgbmMode::kSgbm:
+      return cv::StereoSGBM::MODE_SGBM;
+    case SgbmMode::kHH:
+      return cv::StereoSGBM::MODE_HH;
+    case SgbmMode::kSgbm3Way:
+      break;
+  }
+  return cv::StereoSGBM::MODE_SGBM_3WAY;
 }
 
 }  // namespace
@@ -56,14 +69,66 @@ cv::Mat fillInvalidDisparities(const cv::Mat& disparity) {
   return filled;
 }
 
+const char* sgbmModeName(SgbmMode mode) {
+  switch (mode) {
+    case SgbmMode::kSgbm:
+      return "SGBM";
+    case SgbmMode::kHH:
+      return "HH";
+    case SgbmMode::kSgbm3Way:
+      break;
+  }
+  return "SGBM_3WAY";
+}
+
+SgbmParameters fixedSgbmParameters(int num_disparities) {
+  SgbmParameters p;
+  p.num_disparities = num_disparities;
+  return p;
+}
+
+std::vector<SgbmParameters> standardSgbmCandidates(int num_disparities) {
+  std::vector<SgbmParameters> candidates;
+  for (int block : {3, 5, 7})
+    for (SgbmMode mode : {SgbmMode::kSgbm, SgbmMode::kHH}) {
+      SgbmParameters p;
+      p.num_disparities = num_disparities;
+      p.block_size = block;
+      p.p1 = 8 * 3 * block * block;  // 3: colour channels
+      p.p2 = 32 * 3 * block * block;
+      p.disp12_max_diff = 1;
+      p.pre_filter_cap = 63;
+      p.uniqueness_ratio = 10;
+      p.speckle_window_size = 100;
+      p.speckle_range = 2;
+      p.mode = mode;
+      p.colour_input = true;
+      candidates.push_back(p);
+    }
+  return candidates;
+}
+
+int disparitiesCovering(double max_disparity) {
+  if (!(max_disparity >= 0)) return 16;  // NaN: no known pixel to size the range by
+  const double above = std::floor(max_disparity / 16.0) * 16.0 + 16.0;
+  return static_cast<int>(std::min(above, 1024.0));
+}
+
+std::string sgbmLabel(const SgbmParameters& p) {
+  return "block " + std::to_string(p.block_size) + ", " + sgbmModeName(p.mode) + ", " +
+         std::to_string(p.num_disparities) + " disparities";
+}
+
 SgbmResult runSgbm(const cv::Mat& left_bgr, const cv::Mat& right_bgr, const SgbmParameters& p) {
-  cv::Mat left, right;
-  cv::cvtColor(left_bgr, left, cv::COLOR_BGR2GRAY);
-  cv::cvtColor(right_bgr, right, cv::COLOR_BGR2GRAY);
-  const auto sgbm = cv::StereoSGBM::create(p.min_disparity, p.num_disparities, p.block_size, p.p1,
-                                           p.p2, p.disp12_max_diff, p.pre_filter_cap,
-                                           p.uniqueness_ratio, p.speckle_window_size,
-                                           p.speckle_range, cv::StereoSGBM::MODE_SGBM_3WAY);
+  cv::Mat left = left_bgr, right = right_bgr;
+  if (!p.colour_input) {
+    cv::cvtColor(left_bgr, left, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(right_bgr, right, cv::COLOR_BGR2GRAY);
+  }
+  const auto sgbm =
+      cv::StereoSGBM::create(p.min_disparity, p.num_disparities, p.block_size, p.p1, p.p2,
+                             p.disp12_max_diff, p.pre_filter_cap, p.uniqueness_ratio,
+                             p.speckle_window_size, p.speckle_range, openCvMode(p.mode));
   cv::Mat fixed_point;  // CV_16S, disparity * 16; (min_disparity - 1) * 16 where invalid
   SgbmResult result;
   const auto start = std::chrono::steady_clock::now();

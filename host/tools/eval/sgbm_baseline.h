@@ -1,6 +1,6 @@
-// The OpenCV StereoSGBM baseline of banet_eval (docs/eval.md, "SGBM baseline"): the same
-// parameters as bench/peers/cv_peers.py, on the grey pair, with its invalid pixels filled
-// by the KITTI devkit's background interpolation before scoring.
+// The OpenCV StereoSGBM baseline of banet_eval (docs/accuracy.md, docs/eval.md, "SGBM
+// baseline"): the standard configurations `--sgbm auto` tries, the fixed one of
+// bench/peers/cv_peers.py, and the fill of their invalid pixels before scoring.
 #pragma once
 
 #include <string>
@@ -10,8 +10,14 @@
 
 namespace banet::eval {
 
-// What cv::StereoSGBM::create gets. The last five are OpenCV's defaults, which
-// cv_peers.py keeps too (no uniqueness or speckle filtering).
+enum class SgbmMode { kSgbm, kHH, kSgbm3Way };
+
+// "SGBM", "HH", "SGBM_3WAY" (OpenCV's MODE_ names without the prefix).
+const char* sgbmModeName(SgbmMode mode);
+
+// What cv::StereoSGBM::create gets, and whether it sees colour or grey. The defaults are
+// the fixed configuration (`--sgbm fixed`, cv_peers.py): grey, 192 disparities, block 5,
+// no uniqueness or speckle filtering.
 struct SgbmParameters {
   int min_disparity = 0;
   int num_disparities = 192;
@@ -23,8 +29,24 @@ struct SgbmParameters {
   int uniqueness_ratio = 0;
   int speckle_window_size = 0;
   int speckle_range = 0;
-  const char* mode = "MODE_SGBM_3WAY";
+  SgbmMode mode = SgbmMode::kSgbm3Way;
+  bool colour_input = false;  // false: cv::COLOR_BGR2GRAY first
 };
+
+// The fixed configuration with `num_disparities`.
+SgbmParameters fixedSgbmParameters(int num_disparities);
+
+// The six configurations `--sgbm auto` tries, blocks 3, 5, 7 x modes SGBM, HH, in that
+// order: colour input, P1 = 8 * 3 * b^2, P2 = 32 * 3 * b^2, uniqueness 10, speckle window
+// 100 / range 2; disp12MaxDiff 1 and preFilterCap 63 as in OpenCV's stereo_match.cpp sample.
+std::vector<SgbmParameters> standardSgbmCandidates(int num_disparities);
+
+// The numDisparities that searches up to `max_disparity` px: the smallest multiple of 16
+// above it (so the maximum itself is in range), at least 16 and at most 1024.
+int disparitiesCovering(double max_disparity);
+
+// "block 3, HH, 112 disparities"
+std::string sgbmLabel(const SgbmParameters& p);
 
 struct SgbmResult {
   cv::Mat raw;              // CV_32FC1 px, NaN where SGBM gave no disparity
@@ -33,9 +55,9 @@ struct SgbmResult {
   double milliseconds = 0;  // StereoSGBM::compute only
 };
 
-// left, right: BGR8 of one size; converted to grey, disparity = SGBM's fixed-point / 16.
-// An image no wider than min_disparity + num_disparities has no pixel SGBM can match: all
-// invalid, density 0.
+// left, right: BGR8 of one size (grey first unless p.colour_input); disparity = SGBM's
+// fixed-point / 16. An image no wider than min_disparity + num_disparities has no pixel
+// SGBM can match: all invalid, density 0.
 SgbmResult runSgbm(const cv::Mat& left_bgr, const cv::Mat& right_bgr, const SgbmParameters& p);
 
 // KITTI devkit's interpolateBackground on a CV_32FC1 map with NaN = invalid: per row, a
