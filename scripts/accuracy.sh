@@ -1,17 +1,22 @@
 #!/usr/bin/env bash
-# The numbers of docs/accuracy.md: banet_eval (the shipped model and OpenCV StereoSGBM) on
+# The numbers of docs/accuracy.md: banet_eval (the shipped model and OpenCV StereoSGBM with
+# --sgbm auto: per pair the lowest-EPE of six standard configurations, each one reported) on
 #   1. the held-out synthetic split (tools/synth_stereo.py test seeds; generated into
 #      data/synth/test/ first if missing, which needs the tools' venv: tools/setup-venv.sh),
 #   2. Middlebury Aloe at half size (Debian's opencv-doc: aloeL.jpg, aloeR.jpg, aloeGT.png,
 #      GT in full-size pixels, 0 = unknown; banet_eval halves images and GT values).
-# Writes out/accuracy/{synth_test,aloe_half}.json, the tables (*.txt) and error maps.
+# Writes out/accuracy/{synth_test,aloe_half}.json, the tables (*.txt) and error maps, and
+# the CPU they ran on (cpu.txt).
 # Usage: scripts/accuracy.sh [extra banet_eval options, e.g. --device gpu]
+#   BANET_EVAL=other/bin/banet_eval scripts/accuracy.sh   uses another build of the tool
 set -euo pipefail
 cd "$(dirname "$0")/.."
-[ -x build/bin/banet_eval ] || scripts/build.sh
+eval_tool=${BANET_EVAL:-build/bin/banet_eval}
+[ -n "${BANET_EVAL:-}" ] || [ -x "$eval_tool" ] || scripts/build.sh
 export POCL_CACHE_DIR="$PWD/build/pocl-cache"
 out=out/accuracy
 mkdir -p "$out"
+grep -m1 'model name' /proc/cpuinfo | tee "$out/cpu.txt" || true
 
 synth=data/synth/test/pairs.txt
 if [ ! -f "$synth" ]; then
@@ -19,12 +24,12 @@ if [ ! -f "$synth" ]; then
   .venv/bin/python tools/synth_stereo.py --out data/synth --train 0 --test 100
 fi
 echo "accuracy: held-out synthetic split ($synth)"
-build/bin/banet_eval --list "$synth" --json "$out/synth_test.json" "$@" | tee "$out/synth_test.txt"
+"$eval_tool" --list "$synth" --sgbm auto --json "$out/synth_test.json" "$@" | tee "$out/synth_test.txt"
 
 data=/usr/share/doc/opencv-doc/examples/data
 for f in aloeL.jpg aloeR.jpg aloeGT.png; do
   [ -f "$data/$f" ] || { echo "accuracy: $data/$f not found (apt-get install opencv-doc)" >&2; exit 3; }
 done
 echo "accuracy: Middlebury Aloe at half size"
-build/bin/banet_eval --left "$data/aloeL.jpg" --right "$data/aloeR.jpg" --gt "$data/aloeGT.png" \
-  --scale 0.5 --json "$out/aloe_half.json" --error-map "$out/maps" "$@" | tee "$out/aloe_half.txt"
+"$eval_tool" --left "$data/aloeL.jpg" --right "$data/aloeR.jpg" --gt "$data/aloeGT.png" \
+  --scale 0.5 --sgbm auto --json "$out/aloe_half.json" --error-map "$out/maps" "$@" | tee "$out/aloe_half.txt"
