@@ -8,6 +8,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -35,6 +36,16 @@ std::size_t residentBytes() {
   std::size_t pages = 0, resident = 0;
   statm >> pages >> resident;
   return resident * static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+}
+
+std::size_t median(std::vector<std::size_t> values) {
+  if (values.empty()) return 0;
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  return values[values.size() / 2];
+}
+
+std::size_t highest(const std::vector<std::size_t>& values) {
+  return values.empty() ? 0 : *std::max_element(values.begin(), values.end());
 }
 
 // A random-texture pair whose right view is the left shifted by 3 pixels.
@@ -98,12 +109,20 @@ TEST(Soak, ThousandFramesOfChangingSizesStayFlatAndRepeatBitForBit) {
   ContextPtr context = createContext();
   ASSERT_TRUE(context);
   std::map<std::string, std::vector<float>> first;  // first output per valid input
-  const long warm_up = static_cast<long>(cycle.size()) * 4;
-  std::size_t warm_rss = 0, warm_device = 0, peak_rss = 0, peak_device = 0;
+  // Host memory settles over the first cycles: on PoCL tensors are host memory, and glibc
+  // keeps freed blocks of a plan for the next one (its mmap threshold grows as big blocks
+  // are freed), so RSS climbs to a plateau and then moves around it (at 512x512, single
+  // cycles 15 MiB above it). A leak is a trend: the median RSS of the last fifth of the
+  // run is compared with that of the fifth after the warm-up (the first fifth).
+  const long cycle_length = static_cast<long>(cycle.size());
+  const long fifth = std::max(cycle_length, frames / 5 / cycle_length * cycle_length);
+  ASSERT_GE(frames, 3 * fifth) << "BANET_SOAK_FRAMES too small for a warm-up and two windows";
+  std::vector<std::size_t> early_rss, late_rss;
+  std::size_t warm_device = 0, peak_device = 0;
   int invalid = 0;
   std::printf("frame    RSS (MiB)   OpenCL memory alive (MiB)\n");
   for (long i = 0; i < frames; ++i) {
-    const Frame& f = cycle[static_cast<std::size_t>(i) % cycle.size()];
+    const Frame& f = cycle[static_cast<std::size_t>(i % cycle_length)];
     std::vector<float> out;
     std::string error;
     const banet_status s = compute(context.get(), f, out, error);
@@ -118,30 +137,30 @@ TEST(Soak, ThousandFramesOfChangingSizesStayFlatAndRepeatBitForBit) {
         ASSERT_TRUE(it->second == out) << "frame " << i << " " << f.name << " changed";
       }
     }
-    // Compared at the same place in the cycle: the plan held is the same size there.
-    if ((i + 1) % static_cast<long>(cycle.size()) != 0) continue;
+    // Measured at the end of a cycle, where the plan held is always the same size.
+    const long done = i + 1;
+    if (done % cycle_length != 0) continue;
     const std::size_t rss = residentBytes(), device = cl_fault::liveMemoryBytes();
-    if (i + 1 == warm_up) {
-      warm_rss = rss;
-      warm_device = device;
-    }
-    if (i + 1 > warm_up) {
-      peak_rss = std::max(peak_rss, rss);
-      peak_device = std::max(peak_device, device);
-    }
-    if ((i + 1) % 200 == 0 || i + 1 == warm_up)
-      std::printf("%5ld    %9.1f   %9.3f\n", i + 1, rss / 1048576.0, device / 1048576.0);
+    if (done == fifth) warm_device = device;
+    if (done > fifth) peak_device = std::max(peak_device, device);
+    if (done > fifth && done <= 2 * fifth) early_rss.push_back(rss);
+    if (done > frames - fifth) late_rss.push_back(rss);
+    if (done % 100 == 0 || done == fifth)
+      std::printf("%5ld    %9.1f   %9.3f\n", done, rss / 1048576.0, device / 1048576.0);
   }
-  std::fflush(stdout);
   cl_fault::recordCalls(true);
-  ASSERT_GT(frames, warm_up) << "BANET_SOAK_FRAMES must exceed the warm-up of " << warm_up;
-  std::printf("%ld frames, %d of them invalid and refused\n", frames, invalid);
+  const double early = median(early_rss) / 1048576.0, late = median(late_rss) / 1048576.0;
+  std::printf(
+      "%ld frames (%d invalid, refused); median RSS in frames %ld-%ld: %.1f MiB "
+      "(highest %.1f), in the last %ld: %.1f MiB (highest %.1f)\n",
+      frames, invalid, fifth + 1, 2 * fifth, early, highest(early_rss) / 1048576.0, fifth, late,
+      highest(late_rss) / 1048576.0);
+  std::fflush(stdout);
   // Device memory: the same plan at the same point of the cycle, to the byte.
   EXPECT_EQ(peak_device, warm_device);
-  // Host memory: glibc's arenas and the drivers' command pools settle within a few MiB
-  // (4 MiB is a leak of 4 kB per frame over the run's 1000 frames).
-  EXPECT_LE(peak_rss, warm_rss + (4u << 20))
-      << "RSS grew from " << warm_rss / 1048576.0 << " MiB to " << peak_rss / 1048576.0;
+  // 4 MiB between windows 3/5 of the run apart: a leak of 7 kB per frame over 1000 frames
+  // (one 64x96 disparity plane is 24 kB).
+  EXPECT_LE(late, early + 4.0) << "RSS grew";
 }
 
 // Four threads, each with a context of its own, 100 frames each, at once: the same bits as
