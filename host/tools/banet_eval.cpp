@@ -45,7 +45,6 @@ int run(int argc, char** argv) {
   if (!o.error_map.empty()) createParentFolders(o.error_map + "/x");
 
   RunInfo info;
-  info.sgbm.num_disparities = o.sgbm_disparities;
   ModelChoice model{o.model, false};
   if (model.path.empty()) model = defaultModel(executablePath(argv[0]));
   if (model.untrained_fixture)
