@@ -23,6 +23,15 @@ option(BANET_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BANET_BUILD_BENCH "Build the benchmarks" ON)
 option(BANET_SANITIZE "Build everything with -fsanitize=address,undefined" OFF)
 option(BANET_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; scripts/fuzz.sh)" OFF)
+# Android has no ICD loader to link against: the vendor's libOpenCL.so is opened at run time.
+if(ANDROID)
+  set(_banet_dlopen_default ON)
+else()
+  set(_banet_dlopen_default OFF)
+endif()
+option(BANET_OPENCL_DLOPEN
+       "Load libOpenCL at run time (host/runtime/opencl_loader.cpp) instead of linking it"
+       ${_banet_dlopen_default})
 
 if(BANET_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -36,7 +45,18 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 set(CL_TARGET_OPENCL_VERSION 120)
-find_package(OpenCL REQUIRED)
+if(BANET_OPENCL_DLOPEN)
+  # Only the headers: nothing links libOpenCL (an Android NDK has none to link).
+  find_path(BANET_OPENCL_INCLUDE_DIR CL/cl.h REQUIRED
+            DOC "OpenCL headers (Debian: opencl-c-headers; Khronos OpenCL-Headers)")
+  add_library(banet_opencl INTERFACE)
+  target_include_directories(banet_opencl SYSTEM INTERFACE ${BANET_OPENCL_INCLUDE_DIR})
+  target_link_libraries(banet_opencl INTERFACE ${CMAKE_DL_LIBS})
+  set(BANET_OPENCL_TARGET banet_opencl)
+else()
+  find_package(OpenCL REQUIRED)
+  set(BANET_OPENCL_TARGET OpenCL::OpenCL)
+endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.2 REQUIRED)
 
@@ -67,9 +87,15 @@ target_include_directories(banet
 # The public headers (include/banet/) need neither OpenCL nor these macros, so an installed
 # libbanet exports only its include path; inside the tree banet_internal carries the rest.
 set(BANET_INTERNAL_DEFINITIONS CL_TARGET_OPENCL_VERSION=120
-                               BANET_VERSION_STRING="${PROJECT_VERSION}")
+                               BANET_VERSION_STRING="${PROJECT_VERSION}"
+                               BANET_OPENCL_DLOPEN=$<BOOL:${BANET_OPENCL_DLOPEN}>)
 target_compile_definitions(banet PRIVATE ${BANET_INTERNAL_DEFINITIONS})
-target_link_libraries(banet PRIVATE OpenCL::OpenCL $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+if(BANET_OPENCL_DLOPEN)
+  target_link_libraries(banet PRIVATE $<BUILD_INTERFACE:banet_opencl> ${CMAKE_DL_LIBS})
+else()
+  target_link_libraries(banet PRIVATE OpenCL::OpenCL ${CMAKE_DL_LIBS})
+endif()
+target_link_libraries(banet PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_compile_options(banet PRIVATE ${BANET_WARNINGS})
 set_target_properties(banet PROPERTIES VERSION ${PROJECT_VERSION}
                                        SOVERSION ${PROJECT_VERSION_MAJOR})
@@ -78,7 +104,7 @@ set_target_properties(banet PROPERTIES VERSION ${PROJECT_VERSION}
 add_library(banet_internal INTERFACE)
 target_include_directories(banet_internal INTERFACE ${CMAKE_SOURCE_DIR})
 target_compile_definitions(banet_internal INTERFACE ${BANET_INTERNAL_DEFINITIONS})
-target_link_libraries(banet_internal INTERFACE banet OpenCL::OpenCL)
+target_link_libraries(banet_internal INTERFACE banet ${BANET_OPENCL_TARGET})
 
 add_executable(banet_devices host/tools/banet_devices.cpp)
 target_link_libraries(banet_devices PRIVATE banet_internal)

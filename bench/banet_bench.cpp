@@ -16,6 +16,7 @@
 #include "bench/banet_bench/plot.h"
 #include "bench/banet_bench/report.h"
 #include "bench/banet_bench/startup.h"
+#include "bench/banet_bench/stream.h"
 
 namespace {
 
@@ -50,6 +51,24 @@ int peakOnly(const BenchOptions& options) {
   std::printf("%s: FMA %.1f GFLOP/s (float%d), copy %.1f GB/s, triad %.1f GB/s (%s)\n",
               rt.device().name.c_str(), p.fma_gflops, p.fma_vector_width, p.copy_gbps, p.triad_gbps,
               rt.hostTiming() ? "host clock" : "device timestamps");
+  return 0;
+}
+
+int runStream(const BenchOptions& options) {
+  std::vector<StreamResult> results;
+  for (const auto& [w, h] : options.sizes) {
+    std::fprintf(stderr, "stream %dx%d: %d frames synchronous, then asynchronous...\n", w, h,
+                 options.stream);
+    results.push_back(measureStream(options, w, h));
+  }
+  printStream(results);
+  if (!options.json_path.empty()) {
+    std::ofstream f(options.json_path);
+    f << streamJson(results).dump(2) << "\n";
+    if (!f) throw std::runtime_error("cannot write " + options.json_path);
+  }
+  for (const StreamResult& r : results)
+    if (r.mismatches != 0 || r.out_of_order != 0) return 1;
   return 0;
 }
 
@@ -128,6 +147,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (options.peak_only) return peakOnly(options);
+    if (options.stream > 0) return runStream(options);
     return options.startup_probe ? startupProbe(options) : runBench(options);
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "banet_bench: %s (try --help)\n", e.what());

@@ -13,14 +13,26 @@ install(DIRECTORY ${CMAKE_SOURCE_DIR}/include/banet DESTINATION ${CMAKE_INSTALL_
         FILES_MATCHING PATTERN "*.h" PATTERN "*.hpp")
 install(EXPORT banetTargets NAMESPACE banet:: DESTINATION ${BANET_CMAKE_DIR})
 
-# A static libbanet drags its private dependencies into the consumer's link.
+# A static libbanet drags its private dependencies into the consumer's link; the
+# BANET_OPENCL_DLOPEN build has no OpenCL among them (it opens libOpenCL at run time).
+if(BANET_OPENCL_DLOPEN)
+  set(_banet_pc_opencl "")
+  set(_banet_find_opencl "")
+else()
+  set(_banet_pc_opencl "-lOpenCL ")
+  set(_banet_find_opencl "find_dependency(OpenCL)")
+endif()
+set(_banet_pc_dl "")
+if(CMAKE_DL_LIBS)
+  set(_banet_pc_dl "-l${CMAKE_DL_LIBS} ")
+endif()
 if(BUILD_SHARED_LIBS)
   set(BANET_STATIC_DEPENDENCIES "")
   set(BANET_PC_LIBS "-L\${libdir} -lbanet")
-  set(BANET_PC_LIBS_PRIVATE "-lOpenCL -lstdc++ -lm")
+  set(BANET_PC_LIBS_PRIVATE "${_banet_pc_opencl}${_banet_pc_dl}-lstdc++ -lm")
 else()
-  set(BANET_STATIC_DEPENDENCIES "find_dependency(OpenCL)")
-  set(BANET_PC_LIBS "-L\${libdir} -lbanet -lOpenCL -lstdc++ -lm")
+  set(BANET_STATIC_DEPENDENCIES "${_banet_find_opencl}")
+  set(BANET_PC_LIBS "-L\${libdir} -lbanet ${_banet_pc_opencl}${_banet_pc_dl}-lstdc++ -lm")
   set(BANET_PC_LIBS_PRIVATE "")
 endif()
 configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/banetConfig.cmake.in

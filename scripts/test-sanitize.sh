@@ -4,6 +4,10 @@
 # or leak of our own fails the run (PoCL's and Mesa's own process-lifetime allocations are
 # suppressed, see tests/sanitizer/sanitizer_defaults.cpp). The rusticl and oclgrind labels
 # are not registered in this build (tests/rusticl/, tests/oclgrind/).
+# This build is also the one that loads OpenCL at run time (BANET_OPENCL_DLOPEN, with a
+# shared libbanet): CI runs the whole suite once linked against libOpenCL (scripts/test.sh)
+# and once with libOpenCL opened by the library, under the sanitizers, without a third build
+# (the tests of label loader check that libbanet then has no libOpenCL dependency).
 # Usage: scripts/test-sanitize.sh [extra ctest arguments]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,7 +17,7 @@ jobs=$(nproc 2>/dev/null || echo 2)
 cache="$PWD/build-sanitize/pocl-cache"
 [ -d build/pocl-cache ] && cache="$PWD/build/pocl-cache"
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBANET_SANITIZE=ON \
-  -DBANET_BUILD_BENCH=OFF -DBANET_POCL_CACHE_DIR="$cache"
+  -DBANET_OPENCL_DLOPEN=ON -DBUILD_SHARED_LIBS=ON -DBANET_BUILD_BENCH=OFF -DBANET_POCL_CACHE_DIR="$cache"
 cmake --build build-sanitize -j"$jobs"
 export POCL_CACHE_DIR="$cache"
 export MESA_SHADER_CACHE_DIR="$PWD/build-sanitize/mesa-shader-cache"  # never in ~/.cache

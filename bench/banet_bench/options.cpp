@@ -18,7 +18,7 @@ namespace {
 constexpr const char* kDescription =
     "usage: banet_bench [--model PATH] [--size WxH]... [--warmup N] [--runs N]\n"
     "                   [--json OUT.json] [--plot OUT.png] [--device SPEC] [--config SPEC]\n"
-    "                   [--peak-only]\n\n"
+    "                   [--peak-only] [--stream N [--in-flight K]]\n\n"
     "Profiles one BANet-2D forward pass per size: whole-network wall time of compute()\n"
     "(upload, every launch, one wait, read-back; median/min/max over --runs), every kernel\n"
     "launch from profiling events, or the host clock where the driver's timestamps are\n"
@@ -26,7 +26,10 @@ constexpr const char* kDescription =
     "storage and local size (time, MACs, estimated bytes, GFLOP/s, GB/s, % of the peaks\n"
     "this run measures with its own FMA and copy/triad kernels), the six stages, start-up\n"
     "(program builds with empty caches; in second processes, on PoCL's warm disk cache and\n"
-    "on BANet-CL's own kernel cache alone; model load) and device memory. Table on stdout.";
+    "on BANet-CL's own kernel cache alone; model load) and device memory. Table on stdout.\n"
+    "--stream N instead measures frames/s through the C API over N frames per size:\n"
+    "banet_compute one after the other, then banet_submit/banet_wait with K frames in\n"
+    "flight, every asynchronous result checked bit for bit against the synchronous one.";
 constexpr const char* kFooter =
     "POCL_CACHE_DIR is set to a fresh temporary directory (PoCL only).\n"
     "exit codes: 0 ok, 2 usage, 1 failure";
@@ -97,6 +100,11 @@ void defineOptions(CLI::App& app, BenchOptions& o) {
       "precision=fp32|fp16-storage|fp16|fp16-emulated,\n"
       "muladd=fma|mad|auto, tiles=cpu|gpu|auto, comma-separated)");
   app.add_flag("--peak-only", o.peak_only, "print the measured peaks and stop");
+  cli::addValue(app, "--stream", "N", atLeast(1, &o.stream),
+                "frames/s synchronous vs asynchronous over N frames per size\n"
+                "(no profile; --json gets the numbers)");
+  cli::addValue(app, "--in-flight", "K", atLeast(1, &o.stream_in_flight),
+                "frames in flight in the --stream asynchronous run (default 2,\nat most 16)");
   app.add_flag("-h,--help", o.help, "this help");
 
   // Internal: the start-up probe's second process (startup.cpp), not in the help.

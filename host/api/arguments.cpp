@@ -124,20 +124,26 @@ void requireStructSize(std::size_t struct_size, std::size_t known, const char* w
                                     "call its _init function or set sizeof)");
 }
 
-void requireStructSize(std::size_t struct_size, std::size_t first, std::size_t known,
-                       const char* what) {
-  require(struct_size == first || struct_size >= known,
-          std::string(what) + "->struct_size " + std::to_string(struct_size) + " is neither the " +
-              std::to_string(first) + " bytes of the first release's struct nor at least the " +
-              std::to_string(known) + " bytes of this version's (call its _init function or " +
-              "set sizeof)");
+void requireStructSize(std::size_t struct_size, std::initializer_list<std::size_t> earlier,
+                       std::size_t known, const char* what) {
+  if (struct_size >= known) return;
+  std::string sizes;
+  for (std::size_t size : earlier) {
+    if (struct_size == size) return;
+    sizes += (sizes.empty() ? "" : ", ") + std::to_string(size);
+  }
+  throw InvalidArgument(std::string(what) + "->struct_size " + std::to_string(struct_size) +
+                        " is neither an earlier version's struct (" + sizes +
+                        " bytes) nor at least the " + std::to_string(known) +
+                        " bytes of this version's (call its _init function or set sizeof)");
 }
 
 ContextOptions contextOptions(const banet_options* options) {
   banet_options o;
   banet_options_init(&o);
   if (options != nullptr) {
-    requireStructSize(options->struct_size, kOptionsSizeV0_1, sizeof(banet_options), "options");
+    requireStructSize(options->struct_size, {kOptionsSizeV0_1, kOptionsSizeWithConfig},
+                      sizeof(banet_options), "options");
     // The fields this version knows and the caller's struct holds; the rest keep the
     // defaults of banet_options_init.
     std::memcpy(&o, options, std::min(options->struct_size, sizeof(o)));
@@ -156,6 +162,12 @@ ContextOptions contextOptions(const banet_options* options) {
   c.storage = storageOf(o);
   c.muladd = mulAddOf(o);
   c.tiles = tilesOf(o);
+  out.max_frames_in_flight =
+      o.max_frames_in_flight == 0 ? kDefaultFramesInFlight : o.max_frames_in_flight;
+  require(out.max_frames_in_flight >= 1 && out.max_frames_in_flight <= kMaxFramesInFlight,
+          "options->max_frames_in_flight " + std::to_string(o.max_frames_in_flight) +
+              " is not 0 (the default, " + std::to_string(kDefaultFramesInFlight) + ") or 1 .. " +
+              std::to_string(kMaxFramesInFlight));
   if (o.config != nullptr) {
     c.spec = o.config;
     try {

@@ -2,6 +2,7 @@
 // check throws banet::InvalidArgument with a message naming the argument and the value.
 #pragma once
 
+#include <initializer_list>
 #include <optional>
 #include <string>
 
@@ -28,14 +29,19 @@ struct ConfigRequest {
   std::string spec;  // parseConfigSpec() overrides, applied last
 };
 
+// banet_options.max_frames_in_flight: its bounds and what 0 means.
+constexpr int kDefaultFramesInFlight = 2;
+constexpr int kMaxFramesInFlight = 16;
+
 struct ContextOptions {
   runtime::RuntimeOptions runtime;
   ConfigRequest config;
+  int max_frames_in_flight = kDefaultFramesInFlight;
 };
 
-// `options` may be NULL (defaults). struct_size must be the first release's struct (the
-// fields added since keep their defaults) or cover this version's; a larger one (a newer
-// header) is accepted and only the fields known here are read. Checks every enum and the
+// `options` may be NULL (defaults). struct_size must be the size of an earlier version's
+// struct (the fields added since keep their defaults) or cover this version's; a larger one (a
+// newer header) is accepted and only the fields known here are read. Checks every enum and the
 // config spec's syntax.
 ContextOptions contextOptions(const banet_options* options);
 
@@ -54,8 +60,8 @@ model::Banet2dOutputs outputPlanes(const banet_outputs* outputs, int width);
 
 // Throws InvalidArgument unless `struct_size` (of the struct `what`) is at least `known`.
 void requireStructSize(std::size_t struct_size, std::size_t known, const char* what);
-// The same for a struct that grew: `first` (the first release's size) is accepted too.
-void requireStructSize(std::size_t struct_size, std::size_t first, std::size_t known,
-                       const char* what);
+// The same for a struct that grew: the sizes it had in earlier versions are accepted too.
+void requireStructSize(std::size_t struct_size, std::initializer_list<std::size_t> earlier,
+                       std::size_t known, const char* what);
 
 }  // namespace banet::api

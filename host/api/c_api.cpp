@@ -32,6 +32,15 @@ banet_context::banet_context(std::unique_ptr<banet::runtime::Runtime> rt, bool p
   timings.source = BANET_TIMING_NONE;
 }
 
+banet_context::~banet_context() {
+  // Frames in flight write the caller's outputs: they end before the context does.
+  if (frames_in_flight.empty()) return;
+  try {
+    runtime->finish();
+  } catch (const banet::Error&) {  // a broken queue: nothing more can be done here
+  }
+}
+
 namespace banet::api {
 namespace {
 
@@ -70,8 +79,20 @@ banet_status createContext(const model::SafeTensors& weights, const ContextOptio
   const KernelConfig config = rt->resolve(requestedConfig(rt->defaultConfig(), options.config));
   auto context =
       std::make_unique<banet_context>(std::move(rt), options.runtime.profiling, config, weights);
+  context->max_frames_in_flight = static_cast<std::size_t>(options.max_frames_in_flight);
   *out = context.release();
   return BANET_OK;
+}
+
+double millisecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+std::string framesInFlight(const banet_context& c) {
+  const std::size_t n = c.frames_in_flight.size();
+  return std::to_string(n) + (n == 1 ? " frame is" : " frames are") +
+         " in flight: banet_wait for them first";
 }
 
 void copyString(char (&dst)[256], const std::string& src) {
@@ -142,6 +163,7 @@ void banet_options_init(banet_options* options) {
   options->device = BANET_DEVICE_AUTO;
   options->precision = BANET_PRECISION_FP32;
   options->cache_dir = nullptr;
+  options->max_frames_in_flight = banet::api::kDefaultFramesInFlight;
 }
 
 void banet_outputs_init(banet_outputs* outputs) {
@@ -183,6 +205,8 @@ banet_status banet_compute(banet_context* context, const banet_image* left,
     banet::api::requireContext(context);
     const ContextLock lock(*context);
     if (!lock.owned()) return fail(BANET_BUSY, std::string("banet_compute: ") + banet::api::kBusy);
+    if (!context->frames_in_flight.empty())
+      return fail(BANET_BUSY, "banet_compute: " + banet::api::framesInFlight(*context));
     if (context->compute_hook) context->compute_hook();
     const auto start = std::chrono::steady_clock::now();
     const banet::ops::HostImage l = banet::api::hostImage(left, "left");
@@ -192,9 +216,50 @@ banet_status banet_compute(banet_context* context, const banet_image* left,
     // Drops the records of an earlier pass that failed half-way.
     if (context->profiling) context->runtime->takeLaunchRecords();
     context->model.compute(l, r, planes);
-    banet::api::recordTimings(*context, std::chrono::duration<double, std::milli>(
-                                            std::chrono::steady_clock::now() - start)
-                                            .count());
+    banet::api::recordTimings(*context, banet::api::millisecondsSince(start));
+    return BANET_OK;
+  });
+}
+
+banet_status banet_submit(banet_context* context, const banet_image* left, const banet_image* right,
+                          const banet_outputs* outputs, uint64_t* frame_id) {
+  return guarded("banet_submit", [&] {
+    banet::api::requireContext(context);
+    const ContextLock lock(*context);
+    if (!lock.owned()) return fail(BANET_BUSY, std::string("banet_submit: ") + banet::api::kBusy);
+    if (context->frames_in_flight.size() >= context->max_frames_in_flight)
+      return fail(BANET_BUSY, "banet_submit: " + banet::api::framesInFlight(*context) +
+                                  " (options.max_frames_in_flight)");
+    if (context->compute_hook) context->compute_hook();
+    banet_context::FrameInFlight frame;
+    frame.submitted = std::chrono::steady_clock::now();
+    const banet::ops::HostImage l = banet::api::hostImage(left, "left");
+    const banet::ops::HostImage r = banet::api::hostImage(right, "right");
+    banet::api::requireSameSize(l, r);
+    const banet::model::Banet2dOutputs planes = banet::api::outputPlanes(outputs, l.width);
+    if (context->profiling && context->frames_in_flight.empty())
+      context->runtime->takeLaunchRecords();  // drops the records of a pass that failed
+    context->model.submit(l, r, planes, frame.pass);
+    frame.id = context->next_frame_id++;
+    context->frames_in_flight.push_back(std::move(frame));
+    if (frame_id != nullptr) *frame_id = context->frames_in_flight.back().id;
+    return BANET_OK;
+  });
+}
+
+banet_status banet_wait(banet_context* context, uint64_t* frame_id) {
+  return guarded("banet_wait", [&] {
+    banet::api::requireContext(context);
+    const ContextLock lock(*context);
+    if (!lock.owned()) return fail(BANET_BUSY, std::string("banet_wait: ") + banet::api::kBusy);
+    if (context->frames_in_flight.empty())
+      throw banet::InvalidArgument("no frame in flight (banet_submit one first)");
+    // Out of flight before waiting: a frame that fails is over all the same.
+    banet_context::FrameInFlight frame = std::move(context->frames_in_flight.front());
+    context->frames_in_flight.pop_front();
+    if (frame_id != nullptr) *frame_id = frame.id;
+    context->model.wait(frame.pass);
+    banet::api::recordTimings(*context, banet::api::millisecondsSince(frame.submitted));
     return BANET_OK;
   });
 }
@@ -229,7 +294,7 @@ banet_status banet_get_timings(const banet_context* context, banet_timings* timi
   return guarded("banet_get_timings", [&] {
     banet::api::requireContext(context);
     if (timings == nullptr) throw banet::InvalidArgument("timings is NULL");
-    banet::api::requireStructSize(timings->struct_size, banet::api::kTimingsSizeV0_1,
+    banet::api::requireStructSize(timings->struct_size, {banet::api::kTimingsSizeV0_1},
                                   sizeof(banet_timings), "timings");
     const ContextLock lock(*context);
     if (!lock.owned())

@@ -1,8 +1,12 @@
 // What a banet_context holds: its own OpenCL runtime (device, queue, programs), the model
-// on it, the last run's timings, and the flag that makes concurrent use answer BANET_BUSY.
+// on it, the frames in flight, the last run's timings, and the flag that makes concurrent
+// use answer BANET_BUSY.
 #pragma once
 
 #include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <deque>
 #include <functional>
 #include <memory>
 
@@ -16,11 +20,22 @@ struct banet_context {
   // `config` must be resolved for the runtime's device (Runtime::resolve).
   banet_context(std::unique_ptr<banet::runtime::Runtime> runtime, bool profiling,
                 const banet::KernelConfig& config, const banet::model::SafeTensors& weights);
+  ~banet_context();  // waits for the frames in flight
 
   std::unique_ptr<banet::runtime::Runtime> runtime;  // declared first: outlives the model
   banet::model::Banet2d model;
   bool profiling = false;
-  banet_timings timings{};  // of the last successful banet_compute
+  banet_timings timings{};  // of the last successful banet_compute or banet_wait
+
+  // banet_submit .. banet_wait: the frames in flight, oldest first.
+  struct FrameInFlight {
+    std::uint64_t id = 0;
+    banet::model::Banet2dFrame pass;
+    std::chrono::steady_clock::time_point submitted;
+  };
+  std::deque<FrameInFlight> frames_in_flight;
+  std::size_t max_frames_in_flight = 2;  // banet_options.max_frames_in_flight, resolved
+  std::uint64_t next_frame_id = 1;
 
   // Held by the call that uses the context; a second thread finds it set and returns
   // BANET_BUSY instead of waiting. Mutable: const calls (device info, timings) take it too.

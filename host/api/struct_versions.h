@@ -32,6 +32,12 @@ struct Timings {
 }  // namespace v0_1
 
 constexpr std::size_t kOptionsSizeV0_1 = sizeof(v0_1::Options);
+// banet_options as it was with the kernel-configuration fields, before max_frames_in_flight.
+constexpr std::size_t kOptionsSizeWithConfig = offsetof(banet_options, max_frames_in_flight);
+static_assert(kOptionsSizeWithConfig == offsetof(banet_options, tiles) + sizeof(banet_tiles),
+              "banet_options: max_frames_in_flight must follow tiles directly");
+static_assert(kOptionsSizeWithConfig % alignof(banet_options) == 0,
+              "banet_options: the struct with the configuration fields had tail padding");
 constexpr std::size_t kTimingsSizeV0_1 = sizeof(v0_1::Timings);
 
 static_assert(offsetof(banet_options, profiling) == offsetof(v0_1::Options, profiling),

@@ -332,6 +332,14 @@ void Banet2d::compute(const ops::HostImage& left, const ops::HostImage& right, f
 
 void Banet2d::compute(const ops::HostImage& left, const ops::HostImage& right,
                       const Banet2dOutputs& outputs) {
+  Banet2dFrame frame;
+  submit(left, right, outputs, frame);
+  wait(frame);
+}
+
+void Banet2d::submit(const ops::HostImage& left, const ops::HostImage& right,
+                     const Banet2dOutputs& outputs, Banet2dFrame& frame) {
+  require(!frame.inFlight(), "the frame is still in flight: wait for it first");
   require(left.width > 0 && left.height > 0, "image size " + std::to_string(left.width) + "x" +
                                                  std::to_string(left.height) + " is not positive");
   require(left.width == right.width && left.height == right.height,
@@ -346,26 +354,61 @@ void Banet2d::compute(const ops::HostImage& left, const ops::HostImage& right,
   if (want_attention) requirePlane(outputs.attention, "attention", left.width);
 
   Impl& m = *impl_;
-  const ops::ImagePadding pad = ops::imagePadding(left.width, left.height);
-  const int ph = pad.paddedHeight(left.height), pw = pad.paddedWidth(left.width);
-  if (m.slots.empty() || m.tensor(m.graph.left_input).shape().h != ph ||
-      m.tensor(m.graph.left_input).shape().w != pw)
-    m.allocate(ph, pw);
-  m.prepareOptional(want_confidence, want_attention);
-  m.left_input.enqueue(left, m.tensor(m.graph.left_input), "left_input");
-  m.right_input.enqueue(right, m.tensor(m.graph.right_input), "right_input");
-  m.run(want_confidence, want_attention);
-  m.crop.enqueue(m.tensor(m.graph.output), left.width, left.height, 0, "crop_output");
-  if (want_confidence)
-    m.confidence_map.crop.enqueue(m.confidence_map.padded, left.width, left.height, 0,
-                                  "confidence_crop");
-  if (want_attention)
-    m.attention_map.crop.enqueue(m.attention_map.padded, left.width, left.height, 0,
-                                 "attention_crop");
-  m.crop.read(outputs.disparity.data, outputs.disparity.stride);  // the one wait of the pass
-  if (want_confidence)
-    m.confidence_map.crop.read(outputs.confidence.data, outputs.confidence.stride);
-  if (want_attention) m.attention_map.crop.read(outputs.attention.data, outputs.attention.stride);
+  try {
+    const ops::ImagePadding pad = ops::imagePadding(left.width, left.height);
+    const int ph = pad.paddedHeight(left.height), pw = pad.paddedWidth(left.width);
+    if (m.slots.empty() || m.tensor(m.graph.left_input).shape().h != ph ||
+        m.tensor(m.graph.left_input).shape().w != pw) {
+      m.rt.finish();  // frames still in flight keep their tensors until they are done
+      m.allocate(ph, pw);
+    }
+    m.prepareOptional(want_confidence, want_attention);
+    m.left_input.enqueue(left, frame.left_pixels, m.tensor(m.graph.left_input), "left_input");
+    m.right_input.enqueue(right, frame.right_pixels, m.tensor(m.graph.right_input), "right_input");
+    m.run(want_confidence, want_attention);
+    m.crop.enqueue(m.tensor(m.graph.output), left.width, left.height, 0, "crop_output");
+    if (want_confidence)
+      m.confidence_map.crop.enqueue(m.confidence_map.padded, left.width, left.height, 0,
+                                    "confidence_crop");
+    if (want_attention)
+      m.attention_map.crop.enqueue(m.attention_map.padded, left.width, left.height, 0,
+                                   "attention_crop");
+    frame.reads.push_back(m.crop.readAsync(outputs.disparity.data, outputs.disparity.stride));
+    if (want_confidence)
+      frame.reads.push_back(
+          m.confidence_map.crop.readAsync(outputs.confidence.data, outputs.confidence.stride));
+    if (want_attention)
+      frame.reads.push_back(
+          m.attention_map.crop.readAsync(outputs.attention.data, outputs.attention.stride));
+    m.rt.flush();
+  } catch (...) {
+    // A read already enqueued would write the caller's memory after we return.
+    frame.reads.clear();
+    try {
+      m.rt.finish();
+    } catch (const Error&) {  // the queue is broken too; the first error is the one to report
+    }
+    throw;
+  }
+}
+
+void Banet2d::wait(Banet2dFrame& frame) {
+  require(frame.inFlight(), "the frame is not in flight");
+  // Emptied however the wait ends: a failed frame is over, the next one is not poisoned.
+  std::vector<EventHandle> reads = std::move(frame.reads);
+  frame.reads.clear();
+  try {
+    for (const EventHandle& read : reads) impl_->rt.wait(read, "the frame's read-back");
+  } catch (...) {
+    // Nothing of the frame may still be reading its pixels or writing the caller's outputs.
+    try {
+      impl_->rt.finish();
+    } catch (const Error&) {  // the queue is broken too; the first error is the one to report
+    }
+    throw;
+  }
+  frame.left_pixels.clear();
+  frame.right_pixels.clear();
 }
 
 const Graph& Banet2d::graph() const {

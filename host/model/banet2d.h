@@ -44,6 +44,14 @@ struct Banet2dOutputs {
   OutputPlane attention;
 };
 
+// A pass in flight (Banet2d::submit .. wait): the packed pixels its uploads read and the
+// events of its read-backs. Owned by the caller; movable, so frames can queue up.
+struct Banet2dFrame {
+  std::vector<unsigned char> left_pixels, right_pixels;
+  std::vector<EventHandle> reads;
+  bool inFlight() const { return !reads.empty(); }
+};
+
 class Banet2d {
  public:
   static constexpr int kMaxDisparity = 192;               // the authors' max_disp
@@ -69,8 +77,19 @@ class Banet2d {
   void compute(const ops::HostImage& left, const ops::HostImage& right, float* disparity,
                std::ptrdiff_t stride_bytes);
   // The same with the optional outputs; the disparity is bit-identical with or without them.
+  // It is submit() and wait() in one.
   void compute(const ops::HostImage& left, const ops::HostImage& right,
                const Banet2dOutputs& outputs);
+  // Enqueues compute()'s whole pass, flushes it to the device and returns without waiting:
+  // the pixels are copied into `frame` (the caller may reuse its images), the outputs'
+  // memory is written when wait(frame) returns and must stay valid until then. Frames run in
+  // submission order on the runtime's in-order queue. If it throws, nothing of the pass is
+  // left running (it waits for what it had enqueued), so no output is written afterwards.
+  void submit(const ops::HostImage& left, const ops::HostImage& right,
+              const Banet2dOutputs& outputs, Banet2dFrame& frame);
+  // Waits for a submitted frame's read-backs and empties `frame`; throws ClError when a
+  // command of its pass failed on the device.
+  void wait(Banet2dFrame& frame);
 
   const Graph& graph() const;
   const KernelConfig& config() const;

@@ -42,22 +42,19 @@ void CropOutput::enqueue(const DeviceTensor& padded, int width, int height, int 
              label);
 }
 
-void CropOutput::read(float* dst, std::ptrdiff_t stride) const {
+EventHandle CropOutput::readAsync(float* dst, std::ptrdiff_t stride) const {
   require(width_ > 0, kOp, "read before any crop was enqueued");
   require(dst != nullptr, kOp, "destination is null");
   const std::size_t row_bytes = static_cast<std::size_t>(width_) * sizeof(float);
   require(stride >= static_cast<std::ptrdiff_t>(row_bytes), kOp,
           "stride of " + std::to_string(stride) + " bytes is less than a row of " +
               std::to_string(width_) + " floats");
-  if (stride == static_cast<std::ptrdiff_t>(row_bytes)) {
-    rt_.read(plane_, dst, row_bytes * static_cast<std::size_t>(height_));
-    return;
-  }
-  const std::size_t origin[3] = {0, 0, 0};
-  const std::size_t region[3] = {row_bytes, static_cast<std::size_t>(height_), 1};
-  BANET_CL_CHECK(clEnqueueReadBufferRect(rt_.queue(), plane_.get(), CL_TRUE, origin, origin, region,
-                                         row_bytes, 0, static_cast<std::size_t>(stride), 0, dst, 0,
-                                         nullptr, nullptr));
+  return rt_.readRowsAsync(plane_, dst, row_bytes, static_cast<std::size_t>(height_),
+                           static_cast<std::size_t>(stride));
+}
+
+void CropOutput::read(float* dst, std::ptrdiff_t stride) const {
+  rt_.wait(readAsync(dst, stride), kOp);
 }
 
 }  // namespace banet::ops

@@ -20,8 +20,10 @@ class CropOutput {
   // big enough; does not wait.
   void enqueue(const DeviceTensor& padded, int width, int height, int channel = 0,
                const std::string& label = "crop_output");
-  // Waits for the last crop and copies it to `dst`: height rows of width floats whose
-  // starts are `stride` bytes apart (stride >= width · 4; bytes between rows untouched).
+  // Enqueues the copy of the last crop to `dst`: height rows of width floats whose starts
+  // are `stride` bytes apart (stride >= width · 4; bytes between rows untouched). `dst`
+  // holds them once Runtime::wait on the returned event returns; read() waits at once.
+  EventHandle readAsync(float* dst, std::ptrdiff_t stride) const;
   void read(float* dst, std::ptrdiff_t stride) const;
 
   int width() const { return width_; }

@@ -1,6 +1,7 @@
 #include "host/ops/image_input.h"
 
 #include <algorithm>
+#include <cstring>
 
 #include "host/runtime/cl_error.h"
 
@@ -82,7 +83,8 @@ Shape ImageInput::outputShape(int width, int height) const {
   return {3, pad.paddedHeight(height), pad.paddedWidth(width)};
 }
 
-void ImageInput::enqueue(const HostImage& image, DeviceTensor& out, const std::string& label) {
+void ImageInput::enqueue(const HostImage& image, std::vector<unsigned char>& pixels,
+                         DeviceTensor& out, const std::string& label) {
   require(image.data != nullptr, kOp, "image data is null");
   const ImagePadding pad = imagePadding(image.width, image.height);
   const int bpp = bytesPerPixel(image.format);
@@ -95,12 +97,17 @@ void ImageInput::enqueue(const HostImage& image, DeviceTensor& out, const std::s
   const Shape own = outputShape(image.width, image.height);
   requireTensor(out, kOp, "output", own, config_);
 
-  // Blocking copies: the caller's pixels are on the device before we return, and an
-  // in-order queue runs them after any earlier kernel still reading the staging buffer.
+  // The caller's rows are copied here, so the upload need not block: the next frame's
+  // pixels go up while this one runs. An in-order queue runs the upload after any earlier
+  // kernel still reading the staging buffer.
   const std::size_t bytes = row_bytes * static_cast<std::size_t>(image.height);
+  pixels.resize(bytes);
+  const auto* src = static_cast<const unsigned char*>(image.data);
+  for (int y = 0; y < image.height; ++y)
+    std::memcpy(pixels.data() + static_cast<std::size_t>(y) * row_bytes,
+                src + static_cast<std::ptrdiff_t>(y) * image.stride, row_bytes);
   if (!staging_ || staging_.bytes() < bytes) staging_ = rt_.allocate(bytes);
-  rt_.writeRows(staging_, image.data, row_bytes, static_cast<std::size_t>(image.height),
-                static_cast<std::size_t>(image.stride));  // packs the rows tightly
+  rt_.writeAsync(staging_, pixels.data(), bytes);
 
   kernel_.setArgs(staging_, image.width, image.height, bpp, offsets.r, offsets.g, offsets.b,
                   out.arg(), pad.left, pad.top);

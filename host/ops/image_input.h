@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "host/ops/op_common.h"
 
@@ -49,10 +50,12 @@ class ImageInput {
 
   // {3, padded height, padded width}.
   Shape outputShape(int width, int height) const;
-  // Uploads the image's rows (tightly packed, into a device buffer reused while it is big
-  // enough) and enqueues the conversion + padding into `out`. The upload is a blocking
-  // copy, so the caller may free `image.data` on return; the kernel is not waited for.
-  void enqueue(const HostImage& image, DeviceTensor& out, const std::string& label = "image_input");
+  // Packs the image's rows tightly into `pixels` (the caller's, resized here), enqueues their
+  // upload into a device buffer reused while it is big enough, and the conversion + padding
+  // into `out`; waits for nothing. The caller may free `image.data` on return, but must keep
+  // `pixels` untouched until the queue has passed the upload (a later command waited for).
+  void enqueue(const HostImage& image, std::vector<unsigned char>& pixels, DeviceTensor& out,
+               const std::string& label = "image_input");
 
  private:
   runtime::Runtime& rt_;

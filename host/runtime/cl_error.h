@@ -1,7 +1,7 @@
 // Errors from OpenCL calls: the failing call, the CL error name and, for builds, the log.
 #pragma once
 
-#include <CL/cl.h>
+#include "host/runtime/opencl.h"
 
 #include <stdexcept>
 #include <string>

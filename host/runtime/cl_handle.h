@@ -1,13 +1,15 @@
 // RAII ownership of OpenCL objects: move-only, released exactly once.
 #pragma once
 
-#include <CL/cl.h>
+#include "host/runtime/opencl.h"
 
 #include <utility>
 
 namespace banet {
 
-template <typename T, cl_int (*Release)(T)>
+// Release: a function object that gives up one reference (a functor rather than a function
+// pointer, so the entry points may come from a table loaded at run time, opencl.h).
+template <typename T, typename Release>
 class ClHandle {
  public:
   ClHandle() = default;
@@ -29,7 +31,7 @@ class ClHandle {
   explicit operator bool() const { return object_ != nullptr; }
   // Destructors must not throw; a failing release has nothing useful to report.
   void reset() {
-    if (object_ != nullptr) (void)Release(object_);
+    if (object_ != nullptr) (void)Release{}(object_);
     object_ = nullptr;
   }
 
@@ -37,11 +39,23 @@ class ClHandle {
   T object_ = nullptr;
 };
 
-using ContextHandle = ClHandle<cl_context, clReleaseContext>;
-using QueueHandle = ClHandle<cl_command_queue, clReleaseCommandQueue>;
-using MemHandle = ClHandle<cl_mem, clReleaseMemObject>;
-using ProgramHandle = ClHandle<cl_program, clReleaseProgram>;
-using KernelHandle = ClHandle<cl_kernel, clReleaseKernel>;
-using EventHandle = ClHandle<cl_event, clReleaseEvent>;
+#define BANET_CL_RELEASER(Name, Type, release)                       \
+  struct Name {                                                      \
+    cl_int operator()(Type object) const { return release(object); } \
+  };
+BANET_CL_RELEASER(ReleaseContext, cl_context, clReleaseContext)
+BANET_CL_RELEASER(ReleaseQueue, cl_command_queue, clReleaseCommandQueue)
+BANET_CL_RELEASER(ReleaseMem, cl_mem, clReleaseMemObject)
+BANET_CL_RELEASER(ReleaseProgram, cl_program, clReleaseProgram)
+BANET_CL_RELEASER(ReleaseKernel, cl_kernel, clReleaseKernel)
+BANET_CL_RELEASER(ReleaseEvent, cl_event, clReleaseEvent)
+#undef BANET_CL_RELEASER
+
+using ContextHandle = ClHandle<cl_context, ReleaseContext>;
+using QueueHandle = ClHandle<cl_command_queue, ReleaseQueue>;
+using MemHandle = ClHandle<cl_mem, ReleaseMem>;
+using ProgramHandle = ClHandle<cl_program, ReleaseProgram>;
+using KernelHandle = ClHandle<cl_kernel, ReleaseKernel>;
+using EventHandle = ClHandle<cl_event, ReleaseEvent>;
 
 }  // namespace banet

@@ -106,6 +106,7 @@ std::vector<DeviceInfo> discoverDevices() {
   // guards state that is not ours.
   static std::mutex discovery;
   std::lock_guard<std::mutex> lock(discovery);
+  opencl::requireOpenCl();  // dlopen build: no library is DeviceNotFound, naming what was tried
   cl_uint num_platforms = 0;
   cl_int err = clGetPlatformIDs(0, nullptr, &num_platforms);
   // ocl-icd reports "no platform" as CL_PLATFORM_NOT_FOUND_KHR (-1001): not an error here.

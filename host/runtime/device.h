@@ -1,7 +1,7 @@
 // OpenCL device discovery, selection by spec string, and a capability report.
 #pragma once
 
-#include <CL/cl.h>
+#include "host/runtime/opencl.h"
 
 #include <cstdint>
 #include <string>

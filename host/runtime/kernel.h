@@ -4,7 +4,7 @@
 // binding. A Kernel must not outlive its Runtime.
 #pragma once
 
-#include <CL/cl.h>
+#include "host/runtime/opencl.h"
 
 #include <cstddef>
 #include <string>

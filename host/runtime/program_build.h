@@ -1,7 +1,7 @@
 // Building one OpenCL program for one device, from source or from a driver binary.
 #pragma once
 
-#include <CL/cl.h>
+#include "host/runtime/opencl.h"
 
 #include <string>
 #include <vector>

@@ -242,33 +242,6 @@ void Runtime::fillZero(const Buffer& buffer) {
                                      buffer.bytes(), 0, nullptr, nullptr));
 }
 
-void Runtime::writeRows(const Buffer& dst, const void* src, std::size_t row_bytes, std::size_t rows,
-                        std::size_t src_stride) {
-  if (src == nullptr) throw InvalidArgument("write from a null host pointer");
-  if (src_stride < row_bytes) throw InvalidArgument("row stride less than a row");
-  if (row_bytes * rows > dst.bytes())
-    throw InvalidArgument("write of " + std::to_string(rows) + " rows of " +
-                          std::to_string(row_bytes) + " bytes past a buffer of " +
-                          std::to_string(dst.bytes()));
-  if (options_.whole_writes || src_stride == row_bytes) {
-    std::vector<unsigned char> packed;
-    const void* from = src;
-    if (src_stride != row_bytes) {
-      packed.resize(row_bytes * rows);
-      for (std::size_t y = 0; y < rows; ++y)
-        std::memcpy(packed.data() + y * row_bytes,
-                    static_cast<const unsigned char*>(src) + y * src_stride, row_bytes);
-      from = packed.data();
-    }
-    write(dst, from, row_bytes * rows);
-    return;
-  }
-  const std::size_t origin[3] = {0, 0, 0};
-  const std::size_t region[3] = {row_bytes, rows, 1};
-  BANET_CL_CHECK(clEnqueueWriteBufferRect(queue_.get(), dst.get(), CL_TRUE, origin, origin, region,
-                                          row_bytes, 0, src_stride, 0, src, 0, nullptr, nullptr));
-}
-
 void Runtime::write(const Buffer& dst, const void* src, std::size_t bytes, std::size_t offset) {
   if (src == nullptr) throw InvalidArgument("write from a null host pointer");
   if (offset + bytes > dst.bytes())
@@ -277,6 +250,54 @@ void Runtime::write(const Buffer& dst, const void* src, std::size_t bytes, std::
                           std::to_string(dst.bytes()));
   BANET_CL_CHECK(clEnqueueWriteBuffer(queue_.get(), dst.get(), CL_TRUE, offset, bytes, src, 0,
                                       nullptr, nullptr));
+}
+
+void Runtime::writeAsync(const Buffer& dst, const void* src, std::size_t bytes) {
+  if (src == nullptr) throw InvalidArgument("write from a null host pointer");
+  if (bytes > dst.bytes())
+    throw InvalidArgument("write of " + std::to_string(bytes) + " bytes overruns a buffer of " +
+                          std::to_string(dst.bytes()));
+  BANET_CL_CHECK(
+      clEnqueueWriteBuffer(queue_.get(), dst.get(), CL_FALSE, 0, bytes, src, 0, nullptr, nullptr));
+}
+
+EventHandle Runtime::readRowsAsync(const Buffer& src, void* dst, std::size_t row_bytes,
+                                   std::size_t rows, std::size_t dst_stride) {
+  if (dst == nullptr) throw InvalidArgument("read into a null host pointer");
+  if (dst_stride < row_bytes) throw InvalidArgument("row stride less than a row");
+  if (row_bytes * rows > src.bytes())
+    throw InvalidArgument("read of " + std::to_string(rows) + " rows of " +
+                          std::to_string(row_bytes) + " bytes past a buffer of " +
+                          std::to_string(src.bytes()));
+  cl_event event = nullptr;
+  if (dst_stride == row_bytes) {
+    BANET_CL_CHECK(clEnqueueReadBuffer(queue_.get(), src.get(), CL_FALSE, 0, row_bytes * rows, dst,
+                                       0, nullptr, &event));
+  } else {
+    const std::size_t origin[3] = {0, 0, 0};
+    const std::size_t region[3] = {row_bytes, rows, 1};
+    BANET_CL_CHECK(clEnqueueReadBufferRect(queue_.get(), src.get(), CL_FALSE, origin, origin,
+                                           region, row_bytes, 0, dst_stride, 0, dst, 0, nullptr,
+                                           &event));
+  }
+  return EventHandle(event);
+}
+
+void Runtime::wait(const EventHandle& event, const std::string& what) {
+  cl_event e = event.get();
+  if (e == nullptr) throw InvalidArgument("wait for no event (" + what + ")");
+  // A failed command makes clWaitForEvents report CL_EXEC_STATUS_ERROR_FOR_EVENTS_IN_WAIT_LIST;
+  // the event's own status then says what failed.
+  const cl_int waited = clWaitForEvents(1, &e);
+  cl_int status = CL_COMPLETE;
+  BANET_CL_CHECK(
+      clGetEventInfo(e, CL_EVENT_COMMAND_EXECUTION_STATUS, sizeof(status), &status, nullptr));
+  if (status < 0) throw ClError(status, what + " (a command of the pass failed on the device)");
+  if (waited != CL_SUCCESS) throw ClError(waited, "clWaitForEvents(" + what + ")");
+}
+
+void Runtime::flush() {
+  BANET_CL_CHECK(clFlush(queue_.get()));
 }
 
 void Runtime::read(const Buffer& src, void* dst, std::size_t bytes, std::size_t offset) {

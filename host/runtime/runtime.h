@@ -113,10 +113,19 @@ class Runtime {
   void write(const Buffer& dst, const void* src, std::size_t bytes, std::size_t offset = 0);
   void read(const Buffer& src, void* dst, std::size_t bytes, std::size_t offset = 0);
   void fillZero(const Buffer& buffer);
-  // `rows` rows of `row_bytes` bytes, `src_stride` bytes apart in `src`, packed tightly at
-  // the start of `dst` (blocking).
-  void writeRows(const Buffer& dst, const void* src, std::size_t row_bytes, std::size_t rows,
-                 std::size_t src_stride);
+  // Non-blocking transfers, for frames in flight: each returns once the command is enqueued.
+  // writeAsync reads `src` until the queue has passed it (wait for a later command, or
+  // finish()). readRowsAsync reads `rows` rows of `row_bytes` bytes from the start of `src`
+  // into `dst`, rows `dst_stride` bytes apart, and returns the read's event: `dst` holds
+  // them once wait() on it returns.
+  void writeAsync(const Buffer& dst, const void* src, std::size_t bytes);
+  EventHandle readRowsAsync(const Buffer& src, void* dst, std::size_t row_bytes, std::size_t rows,
+                            std::size_t dst_stride);
+  // Waits for `event`; throws ClError (naming `what`) when its command, or one it waited
+  // for, failed on the device.
+  void wait(const EventHandle& event, const std::string& what);
+  // Submits what is enqueued to the device without waiting (GPUs start no work before it).
+  void flush();
 
   // Enqueues without waiting. `cpu_local` is the op's work-group for CPU-class kernels;
   // the local size used is chooseLocalSize()'s (launch_size.h). The global size is rounded

@@ -8,6 +8,7 @@
 
 #include "host/runtime/device.h"
 #include "host/runtime/kernel_config.h"
+#include "host/runtime/opencl.h"
 #include "host/runtime/runtime.h"
 
 namespace {
@@ -45,7 +46,10 @@ int main(int argc, char** argv) {
           "image2d limits, fp16 support, native FMA, extensions), the kernel configuration\n"
           "BANet-CL picks there by default (auto config: precision, storage, channel block,\n"
           "multiply-add, tile class; env BANET_CONFIG changes it) and the device BANet-CL\n"
-          "selects.\n"
+          "selects, and where the OpenCL entry points come from (the library linked at\n"
+          "build time, or the one a BANET_OPENCL_DLOPEN build opened: env\n"
+          "BANET_OPENCL_LIBRARY names it, else libOpenCL.so, libOpenCL.so.1 and on\n"
+          "Android the vendor paths are tried).\n"
           "Selection: env BANET_DEVICE = auto | gpu | cpu | PLATFORM:DEVICE (default auto:\n"
           "first GPU, else first CPU).\n");
       return 0;
@@ -66,6 +70,7 @@ int main(int argc, char** argv) {
                   describeAutoConfig(d).c_str());
     const auto chosen = banet::runtime::selectDevice();
     std::printf("selected: [%s] %s\n", chosen.id().c_str(), chosen.name.c_str());
+    std::printf("OpenCL library: %s\n", banet::opencl::openClLibrary().c_str());
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "banet_devices: %s\n", e.what());

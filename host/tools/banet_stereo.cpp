@@ -3,6 +3,7 @@
 // formats: docs/cli.md.
 #include <chrono>
 #include <cstdio>
+#include <deque>
 #include <exception>
 #include <string>
 #include <vector>
@@ -74,32 +75,81 @@ void runSingle(const Options& o, StereoNet& net) {
   if (o.timings) std::fprintf(stderr, "banet_stereo: timings: %s\n", net.lastTimings().c_str());
 }
 
-// Runs every line; a pair whose files fail is reported and skipped, any other failure
-// (model, device) stops the run. Returns the exit code of the first failure.
+// "2.4 frames/s, 12 s left" after `done` of `total` pairs in `seconds`.
+std::string rate(int done, int total, double seconds) {
+  char text[96];
+  const double fps = seconds > 0 ? done / seconds : 0;
+  if (done < total && fps > 0)
+    std::snprintf(text, sizeof text, "%.2f frames/s, %.0f s left", fps, (total - done) / fps);
+  else
+    std::snprintf(text, sizeof text, "%.2f frames/s", fps);
+  return text;
+}
+
+// A frame of the list in flight: its job and the planes banet_wait fills.
+struct PendingPair {
+  int index = 0;
+  Clock::time_point start;
+  StereoResult result;
+};
+
+// Runs every line through asynchronous frames, so reading the next pair's files and
+// writing the last one's overlap the network; a pair whose files fail is reported and
+// skipped, any other failure (model, device) stops the run. Returns the exit code of the
+// first failure.
 int runList(const Options& o, StereoNet& net, const std::vector<PairJob>& jobs) {
   int first_failure = kExitOk;
   int done = 0;
   const int n = static_cast<int>(jobs.size());
-  for (int i = 0; i < n; ++i) {
-    const PairJob& job = jobs[i];
-    const auto start = Clock::now();
+  const auto run_start = Clock::now();
+  std::deque<PendingPair> pending;
+  auto fail = [&](int i, const ToolError& e) {
+    std::fprintf(stderr, "[%d/%d] line %d: error: %s\n", i + 1, n, jobs[i].line, e.what());
+    if (first_failure == kExitOk) first_failure = e.code();
+    return e.code() != kExitInput;  // stop
+  };
+  // Waits for the oldest frame and writes its file; false when the run must stop.
+  auto finishOldest = [&] {
+    PendingPair p = std::move(pending.front());
+    pending.pop_front();
+    const PairJob& job = jobs[p.index];
     try {
-      const StereoPair pair = loadPair(job.left, job.right, o.scale);
-      const StereoResult result = net.compute(pair, false, false);
-      writeDisparity(job.output, result.disparity);
+      net.wait();
+      writeDisparity(job.output, p.result.disparity);
       ++done;
       if (!o.quiet)
-        std::fprintf(stderr, "[%d/%d] %s -> %s: %s\n", i + 1, n, job.left.c_str(),
-                     job.output.c_str(), summary(result.disparity, msSince(start)).c_str());
+        std::fprintf(stderr, "[%d/%d] %s -> %s: %s; %s\n", p.index + 1, n, job.left.c_str(),
+                     job.output.c_str(), summary(p.result.disparity, msSince(p.start)).c_str(),
+                     rate(done, n, msSince(run_start) / 1000).c_str());
       if (o.timings)
-        std::fprintf(stderr, "[%d/%d] timings: %s\n", i + 1, n, net.lastTimings().c_str());
+        std::fprintf(stderr, "[%d/%d] timings: %s\n", p.index + 1, n, net.lastTimings().c_str());
     } catch (const ToolError& e) {
-      std::fprintf(stderr, "[%d/%d] line %d: error: %s\n", i + 1, n, job.line, e.what());
-      if (first_failure == kExitOk) first_failure = e.code();
-      if (e.code() != kExitInput) break;
+      return !fail(p.index, e);
+    }
+    return true;
+  };
+  bool stop = false;
+  for (int i = 0; i < n && !stop; ++i) {
+    PendingPair p;
+    p.index = i;
+    p.start = Clock::now();
+    try {
+      const StereoPair pair = loadPair(jobs[i].left, jobs[i].right, o.scale);
+      if (static_cast<int>(pending.size()) == StereoNet::framesInFlight() && !finishOldest()) {
+        stop = true;
+        break;
+      }
+      p.result = net.submit(pair);
+      pending.push_back(std::move(p));
+    } catch (const ToolError& e) {
+      stop = fail(i, e);
     }
   }
-  std::fprintf(stderr, "banet_stereo: %d of %d pairs done\n", done, n);
+  // What is in flight still gets written (a stop came from a file or device failure).
+  while (!pending.empty())
+    if (!finishOldest()) stop = true;
+  std::fprintf(stderr, "banet_stereo: %d of %d pairs done in %.1f s (%s)\n", done, n,
+               msSince(run_start) / 1000, rate(done, done, msSince(run_start) / 1000).c_str());
   return first_failure;
 }
 

@@ -131,6 +131,10 @@ typedef struct banet_options {
   banet_storage storage;
   banet_muladd muladd;
   banet_tiles tiles;
+  /* banet_submit: how many frames may be in flight on this context at once, 1 .. 16; 0 is
+     the default, 2. Added after the kernel-configuration fields: a caller whose struct_size
+     ends before it gets the default. */
+  int max_frames_in_flight;
 } banet_options;
 
 typedef enum banet_pixel_format {
@@ -235,7 +239,7 @@ typedef struct banet_cache_info {
 typedef struct banet_context banet_context;
 
 /* Fills defaults: auto device, fp32, no cache directory, no profiling, auto kernel
-   configuration. */
+   configuration, 2 frames in flight. */
 BANET_API void banet_options_init(banet_options* options);
 BANET_API void banet_outputs_init(banet_outputs* outputs);
 
@@ -255,7 +259,34 @@ BANET_API banet_status banet_create_from_memory(const void* data, size_t size,
    that fails; the context stays usable for a smaller pair. */
 BANET_API banet_status banet_compute(banet_context* context, const banet_image* left,
                                      const banet_image* right, const banet_outputs* outputs);
-/* Frees everything the context holds; NULL is ignored. */
+/* Asynchronous frames: the upload of one frame, the network on the one before and the
+   read-back of the one before that overlap, and the caller's own work (decoding the next
+   picture, showing the last result) overlaps them all.
+   banet_submit checks its arguments as banet_compute does, copies the pixels (left and
+   right may be reused or freed on return), enqueues the whole pass and returns without
+   waiting; *frame_id (may be NULL) receives the frame's number, 1, 2, 3... per context.
+   The outputs' planes are written while the frame is in flight: they must stay valid and
+   must not be read until banet_wait has returned that frame. At most
+   banet_options.max_frames_in_flight frames (default 2) are in flight: one more submit
+   returns BANET_BUSY and changes nothing. A submit that fails leaves nothing of its frame
+   running (no output is written after it returns) and is not in flight.
+   banet_wait waits for the oldest frame in flight, which leaves flight however it ended:
+   frames complete in submission order. *frame_id (may be NULL) receives its number, also
+   when it failed; the status is that frame's (BANET_OPENCL_ERROR for a failure on the
+   device), and a failed frame does not affect the ones after it. With no frame in flight it
+   returns BANET_INVALID_ARGUMENT. Results are bit-identical to banet_compute's.
+   While frames are in flight banet_compute returns BANET_BUSY; banet_destroy waits for
+   them (their outputs are written) before freeing the context. A pair of another size than
+   the frames in flight waits for them before the new size's tensors are allocated.
+   banet_get_timings after banet_wait: total_ms is the frame's submit-to-wait latency; with
+   profiling, the stage times are those of every launch since the last report (frames in
+   flight included), and banet_wait then waits for all frames in flight. */
+BANET_API banet_status banet_submit(banet_context* context, const banet_image* left,
+                                    const banet_image* right, const banet_outputs* outputs,
+                                    uint64_t* frame_id);
+BANET_API banet_status banet_wait(banet_context* context, uint64_t* frame_id);
+/* Frees everything the context holds, after waiting for frames in flight; NULL is
+   ignored. */
 BANET_API void banet_destroy(banet_context* context);
 
 BANET_API banet_status banet_get_device_info(const banet_context* context, banet_device_info* info);

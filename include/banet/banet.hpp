@@ -10,6 +10,7 @@
 #define BANET_BANET_HPP
 
 #include <cstddef>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -107,6 +108,21 @@ class Context {
     }
     compute(left, right, outputs);
     return r;
+  }
+
+  // Asynchronous frames (banet_submit / banet_wait): the outputs' planes must outlive the
+  // frame's wait. submit returns the frame's number; a full pipeline throws BANET_BUSY.
+  std::uint64_t submit(const banet_image& left, const banet_image& right,
+                       const banet_outputs& outputs) {
+    std::uint64_t id = 0;
+    check(banet_submit(context_, &left, &right, &outputs, &id));
+    return id;
+  }
+  // Waits for the oldest frame in flight and returns its number; throws its failure.
+  std::uint64_t wait() {
+    std::uint64_t id = 0;
+    check(banet_wait(context_, &id));
+    return id;
   }
 
   banet_timings timings() const {

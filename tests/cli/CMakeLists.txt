@@ -220,7 +220,7 @@ banet_cli_test(CliOutput.HalfScaleSize RC 0 NEEDS cli_scaled
   COMMAND ${_check} size run/half.pfm 50 35 1 32f)
 banet_cli_test(CliList.TwoPairsWithProgress RC 0 NEEDS cli_inputs GIVES cli_list
   COMMAND ${_tool} --model ${_weights} --list pairs.txt
-  OUTPUT "\\[1/2\\] .*f64_left.png -> .*list/f64.pfm: 96x64.*\\[2/2\\] .*list/f70.png: 100x70.*2 of 2 pairs done")
+  OUTPUT "\\[1/2\\] .*f64_left.png -> .*list/f64.pfm: 96x64.*\\[2/2\\] .*list/f70.png: 100x70.*frames/s.*2 of 2 pairs done in [0-9.]+ s \\([0-9.]+ frames/s\\)")
 banet_cli_test(CliList.FirstPairMatchesFixture RC 0 NEEDS cli_list
   COMMAND ${_check} golden ${_fixture64} list/f64.pfm 1e-3)
 banet_cli_test(CliList.SecondPairIsKittiPng RC 0 NEEDS cli_list

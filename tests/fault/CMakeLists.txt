@@ -1,8 +1,21 @@
 # Tests that watch libbanet's OpenCL calls (tests/fault/): an executable whose own OpenCL
 # entry points wrap the ICD loader's (cl_interposer.cpp), so each call can be failed on
 # purpose (test_fault_sweep.cpp) and the objects and memory alive counted (test_soak.cpp).
-add_executable(banet_fault_tests test_fault_sweep.cpp test_soak.cpp cl_interposer.cpp
+# In the BANET_OPENCL_DLOPEN build the library looks its entry points up at run time, in the
+# process's global scope first (host/runtime/opencl_loader.cpp): there the interposer is a
+# shared library the executable links, whose exported entry points that lookup finds.
+add_executable(banet_fault_tests test_fault_sweep.cpp test_soak.cpp
                                  ${CMAKE_CURRENT_SOURCE_DIR}/../api/api_test_support.cpp)
+if(BANET_OPENCL_DLOPEN)
+  add_library(banet_cl_interposer SHARED cl_interposer.cpp)
+  target_include_directories(banet_cl_interposer PRIVATE ${CMAKE_SOURCE_DIR})
+  target_compile_definitions(banet_cl_interposer PRIVATE CL_TARGET_OPENCL_VERSION=120)
+  target_link_libraries(banet_cl_interposer PRIVATE banet_opencl ${CMAKE_DL_LIBS})
+  target_compile_options(banet_cl_interposer PRIVATE ${BANET_WARNINGS})
+  target_link_libraries(banet_fault_tests PRIVATE banet_cl_interposer banet_opencl)
+else()
+  target_sources(banet_fault_tests PRIVATE cl_interposer.cpp)
+endif()
 target_include_directories(banet_fault_tests PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_definitions(banet_fault_tests PRIVATE CL_TARGET_OPENCL_VERSION=120
                            BANET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data")

@@ -403,6 +403,25 @@ cl_int clFinish(cl_command_queue queue) {
   return next_clFinish(queue);
 }
 
+cl_int clFlush(cl_command_queue queue) {
+  BANET_NEXT(clFlush);
+  BANET_INJECT_STATUS(clFlush);
+  return next_clFlush(queue);
+}
+
+cl_int clWaitForEvents(cl_uint num_events, const cl_event* events) {
+  BANET_NEXT(clWaitForEvents);
+  BANET_INJECT_STATUS(clWaitForEvents);
+  return next_clWaitForEvents(num_events, events);
+}
+
+cl_int clGetEventInfo(cl_event event, cl_event_info name, size_t size, void* value,
+                      size_t* size_ret) {
+  BANET_NEXT(clGetEventInfo);
+  BANET_INJECT_STATUS(clGetEventInfo);
+  return next_clGetEventInfo(event, name, size, value, size_ret);
+}
+
 cl_int clGetEventProfilingInfo(cl_event event, cl_profiling_info name, size_t size, void* value,
                                size_t* size_ret) {
   BANET_NEXT(clGetEventProfilingInfo);

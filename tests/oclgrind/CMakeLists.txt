@@ -108,8 +108,8 @@ endforeach()
 # pattern above that names it, so a change in Oclgrind's wording shows as a failure here
 # instead of as a label that silently passes everything.
 add_executable(oclgrind_canary oclgrind_canary.cpp)
-target_link_libraries(oclgrind_canary PRIVATE OpenCL::OpenCL)
-target_compile_definitions(oclgrind_canary PRIVATE CL_TARGET_OPENCL_VERSION=120)
+# banet_internal: OpenCL as libbanet has it (linked, or loaded at run time: opencl.h).
+target_link_libraries(oclgrind_canary PRIVATE banet_internal)
 target_compile_options(oclgrind_canary PRIVATE ${BANET_WARNINGS})
 foreach(canary oob race uninit api)
   add_test(NAME OclgrindCanary.${canary}

@@ -1,7 +1,7 @@
 // Provokes one kind of Oclgrind diagnostic on purpose, so the oclgrind label proves that
 // its failure patterns (tests/oclgrind/CMakeLists.txt) still match what this Oclgrind prints.
 // Usage: oclgrind --data-races --uninitialized --check-api oclgrind_canary oob|race|uninit|api
-#include <CL/cl.h>
+#include "host/runtime/opencl.h"
 
 #include <cstdio>
 #include <cstring>

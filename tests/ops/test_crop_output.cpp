@@ -131,7 +131,8 @@ TEST_P(CropOutputRoundTrip, RecoversEveryChannelOfTheImage) {
 
   ops::ImageInput input(rt, config);
   DeviceTensor padded(rt, input.outputShape(w, h), config);
-  input.enqueue(image, padded);
+  std::vector<unsigned char> pixels;  // read by the upload until the first crop.read waits
+  input.enqueue(image, pixels, padded);
   const auto planes = ref::imagePlanes(image);
   ops::CropOutput crop(rt, config);
   for (int channel = 0; channel < 3; ++channel) {

@@ -100,10 +100,11 @@ TEST_P(ImageInputTest, MatchesNaiveReference) {
   auto& rt = testRuntime();
   const TestImage img = makeImage(c.w, c.h, c.format, c.extra_stride, 21);
   ops::ImageInput op(rt, config);
+  std::vector<unsigned char> pixels;  // read by the upload until the download waits
   const Shape shape = op.outputShape(c.w, c.h);
   DeviceTensor out(rt, shape, config);
   fillRawBytes(rt, out);  // garbage everywhere, padding lanes included
-  op.enqueue(img.image, out);
+  op.enqueue(img.image, pixels, out);
 
   EXPECT_TRUE(paddingLanesZero(downloadRaw(rt, out), out));
   // Integers 0..255 are exact in fp32 and fp16, and the kernel only copies them.
@@ -128,11 +129,12 @@ TEST(ImageInputStaging, ReusesAndRegrowsItsUploadBuffer) {
                                 {"b", 70, 100, PixelFormat::kRGBA8, 0},
                                 {"c", 5, 3, PixelFormat::kGray8, 2}};
   std::uint32_t seed = 30;
+  std::vector<unsigned char> pixels;
   for (const ImageCase& c : sequence) {
     const TestImage img = makeImage(c.w, c.h, c.format, c.extra_stride, ++seed);
     const Shape shape = op.outputShape(c.w, c.h);
     DeviceTensor out(rt, shape, config);
-    op.enqueue(img.image, out);
+    op.enqueue(img.image, pixels, out);
     EXPECT_TRUE(allClose(download(rt, out), expectedTensor(img.image), shape, {0.0, 0.0}))
         << c.w << "x" << c.h;
   }
@@ -144,35 +146,38 @@ TEST(ImageInputErrors, RejectsBadImagesAndOutputs) {
   ops::ImageInput op(rt, config);
   const TestImage img = makeImage(33, 47, PixelFormat::kRGB8, 0, 40);
   DeviceTensor out(rt, op.outputShape(33, 47), config);
+  std::vector<unsigned char> pixels;
   auto bad = [&](auto change) {
     ops::HostImage image = img.image;
     change(image);
     return image;
   };
-  EXPECT_THROW(op.enqueue(bad([](auto& i) { i.data = nullptr; }), out), InvalidArgument);
-  EXPECT_THROW(op.enqueue(bad([](auto& i) { i.width = 0; }), out), InvalidArgument);
-  EXPECT_THROW(op.enqueue(bad([](auto& i) { i.height = -47; }), out), InvalidArgument);
-  EXPECT_THROW(op.enqueue(bad([](auto& i) { i.stride = 33 * 3 - 1; }), out), InvalidArgument);
-  EXPECT_THROW(op.enqueue(bad([](auto& i) { i.stride = -99; }), out), InvalidArgument);
+  EXPECT_THROW(op.enqueue(bad([](auto& i) { i.data = nullptr; }), pixels, out), InvalidArgument);
+  EXPECT_THROW(op.enqueue(bad([](auto& i) { i.width = 0; }), pixels, out), InvalidArgument);
+  EXPECT_THROW(op.enqueue(bad([](auto& i) { i.height = -47; }), pixels, out), InvalidArgument);
+  EXPECT_THROW(op.enqueue(bad([](auto& i) { i.stride = 33 * 3 - 1; }), pixels, out),
+               InvalidArgument);
+  EXPECT_THROW(op.enqueue(bad([](auto& i) { i.stride = -99; }), pixels, out), InvalidArgument);
   // The same bytes read as RGBA need a 132-byte stride.
-  EXPECT_THROW(op.enqueue(bad([](auto& i) { i.format = PixelFormat::kRGBA8; }), out),
+  EXPECT_THROW(op.enqueue(bad([](auto& i) { i.format = PixelFormat::kRGBA8; }), pixels, out),
                InvalidArgument);
-  EXPECT_THROW(op.enqueue(bad([](auto& i) { i.format = static_cast<PixelFormat>(9); }), out),
-               InvalidArgument);
+  EXPECT_THROW(
+      op.enqueue(bad([](auto& i) { i.format = static_cast<PixelFormat>(9); }), pixels, out),
+      InvalidArgument);
 
   DeviceTensor wrong_c(rt, {4, 64, 64}, config);
   DeviceTensor unpadded(rt, {3, 47, 33}, config);
   DeviceTensor narrow(rt, {3, 64, 32}, config);  // the output is 3x64x64
   DeviceTensor unallocated;
-  EXPECT_THROW(op.enqueue(img.image, wrong_c), InvalidArgument);
-  EXPECT_THROW(op.enqueue(img.image, unpadded), InvalidArgument);
-  EXPECT_THROW(op.enqueue(img.image, narrow), InvalidArgument);
-  EXPECT_THROW(op.enqueue(img.image, unallocated), InvalidArgument);
+  EXPECT_THROW(op.enqueue(img.image, pixels, wrong_c), InvalidArgument);
+  EXPECT_THROW(op.enqueue(img.image, pixels, unpadded), InvalidArgument);
+  EXPECT_THROW(op.enqueue(img.image, pixels, narrow), InvalidArgument);
+  EXPECT_THROW(op.enqueue(img.image, pixels, unallocated), InvalidArgument);
   const KernelConfig other = otherLayout(config);
   DeviceTensor other_layout(rt, op.outputShape(33, 47), other);
-  EXPECT_THROW(op.enqueue(img.image, other_layout), InvalidArgument);
+  EXPECT_THROW(op.enqueue(img.image, pixels, other_layout), InvalidArgument);
   EXPECT_THROW(ops::bytesPerPixel(static_cast<PixelFormat>(-1)), InvalidArgument);
-  op.enqueue(img.image, out);  // and the valid call still works
+  op.enqueue(img.image, pixels, out);  // and the valid call still works
   rt.finish();
 }
 

@@ -167,23 +167,34 @@ TEST(Buffers, AllocateZeroedAndBoundsChecked) {
 
 // The zeroing Oclgrind's --uninitialized sees (tests/oclgrind): a host write, also over a
 // buffer that held other bytes.
-// Strided rows land packed, whether sent as one rectangular write or packed on the host.
-TEST(Buffers, WriteRowsPacksStridedRowsInBothModes) {
-  std::vector<unsigned char> src(5 * 9);
-  for (std::size_t i = 0; i < src.size(); ++i) src[i] = static_cast<unsigned char>(i);
+// The transfers of frames in flight: nothing is waited for until wait() on the read's event,
+// which then has the rows at the caller's stride (the bytes between rows untouched).
+TEST(Buffers, AsyncTransfersLandOnceTheReadIsWaitedFor) {
+  std::vector<unsigned char> src(5 * 7);
+  for (std::size_t i = 0; i < src.size(); ++i) src[i] = static_cast<unsigned char>(i + 1);
   for (bool whole : {false, true}) {
     RuntimeOptions options;
     options.whole_writes = whole;
     Runtime rt(options);
     const Buffer buf = rt.allocate(5 * 7);
-    rt.writeRows(buf, src.data(), 7, 5, 9);
-    std::vector<unsigned char> got(5 * 7);
-    rt.read(buf, got.data(), got.size());
+    rt.writeAsync(buf, src.data(), src.size());
+    std::vector<unsigned char> strided(5 * 9, 0xEE), dense(5 * 7, 0);
+    const EventHandle rows = rt.readRowsAsync(buf, strided.data(), 7, 5, 9);
+    const EventHandle all = rt.readRowsAsync(buf, dense.data(), 7, 5, 7);
+    rt.flush();
+    rt.wait(rows, "strided read");
+    rt.wait(all, "dense read");
+    EXPECT_EQ(dense, src);
     for (std::size_t y = 0; y < 5; ++y)
-      for (std::size_t x = 0; x < 7; ++x)
-        ASSERT_EQ(got[y * 7 + x], src[y * 9 + x]) << "row " << y << " whole_writes " << whole;
-    EXPECT_THROW(rt.writeRows(buf, src.data(), 7, 6, 9), InvalidArgument);  // past the end
-    EXPECT_THROW(rt.writeRows(buf, src.data(), 7, 5, 6), InvalidArgument);  // stride < row
+      for (std::size_t x = 0; x < 9; ++x)
+        ASSERT_EQ(strided[y * 9 + x], x < 7 ? src[y * 7 + x] : 0xEE)
+            << "row " << y << " column " << x << " whole_writes " << whole;
+    EXPECT_THROW(rt.readRowsAsync(buf, strided.data(), 7, 6, 9), InvalidArgument);  // past end
+    EXPECT_THROW(rt.readRowsAsync(buf, strided.data(), 7, 5, 6), InvalidArgument);  // stride
+    EXPECT_THROW(rt.readRowsAsync(buf, nullptr, 7, 5, 9), InvalidArgument);
+    EXPECT_THROW(rt.writeAsync(buf, src.data(), 5 * 7 + 1), InvalidArgument);  // overruns
+    EXPECT_THROW(rt.writeAsync(buf, nullptr, 8), InvalidArgument);
+    EXPECT_THROW(rt.wait(EventHandle(), "nothing"), InvalidArgument);
   }
 }
 

@@ -63,6 +63,23 @@ StereoResult StereoNet::compute(const StereoPair& pair, bool confidence, bool at
   return result;
 }
 
+StereoResult StereoNet::submit(const StereoPair& pair) {
+  StereoResult result;
+  result.disparity.create(pair.left.size(), CV_32FC1);
+  banet_outputs outputs;
+  banet_outputs_init(&outputs);
+  outputs.disparity = planeOf(result.disparity);
+  const banet_image left = toBanetImage(pair.left);
+  const banet_image right = toBanetImage(pair.right);
+  check(banet_submit(context_.get(), &left, &right, &outputs, nullptr),
+        "stereo computation failed");
+  return result;  // cv::Mat shares its pixels: the planes stay where the frame writes them
+}
+
+void StereoNet::wait() {
+  check(banet_wait(context_.get(), nullptr), "stereo computation failed");
+}
+
 std::string StereoNet::cacheReport(std::string* problem) const {
   banet_cache_info info{};
   info.struct_size = sizeof(info);

@@ -25,6 +25,12 @@ class StereoNet {
   StereoNet(const std::string& model_path, const Options& options);
 
   StereoResult compute(const StereoPair& pair, bool confidence, bool attention);
+  // Asynchronous frames (banet_submit / banet_wait): submit enqueues the pair and returns
+  // its result's planes, which wait() fills, oldest frame first. At most framesInFlight()
+  // may be submitted and not yet waited for.
+  StereoResult submit(const StereoPair& pair);
+  void wait();
+  static constexpr int framesInFlight() { return 2; }  // banet_options' default
 
   // "3 program(s) loaded, 8 compiled" when a cache_dir is in use, else ""; *problem gets
   // why the cache could not be used fully ("" if it could).

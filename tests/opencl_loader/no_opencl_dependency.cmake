@@ -1,0 +1,22 @@
+# cmake -DREADELF=readelf -DBINARIES="a|b" -P no_opencl_dependency.cmake: fails when any of
+# the binaries lists libOpenCL among its NEEDED entries (the BANET_OPENCL_DLOPEN build must
+# have none: Android apps have no ICD loader to link against).
+if(NOT READELF)
+  message(FATAL_ERROR "readelf not found (binutils)")
+endif()
+string(REPLACE "|" ";" BINARIES "${BINARIES}")
+foreach(binary IN LISTS BINARIES)
+  execute_process(COMMAND ${READELF} -d ${binary} OUTPUT_VARIABLE dynamic RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${READELF} -d ${binary} failed (${rc})")
+  endif()
+  string(REGEX MATCHALL "\\(NEEDED\\)[^\n]*" needed "${dynamic}")
+  list(JOIN needed "\n  " needed_text)
+  message(STATUS "${binary}:\n  ${needed_text}")
+  if(needed_text MATCHES "libOpenCL")
+    message(FATAL_ERROR "${binary} links libOpenCL")
+  endif()
+  if(NOT needed_text MATCHES "NEEDED")
+    message(FATAL_ERROR "${binary}: no NEEDED entries read (is it a dynamic ELF file?)")
+  endif()
+endforeach()
