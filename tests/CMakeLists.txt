@@ -38,7 +38,7 @@ set_tests_properties(banet_devices.lists_a_device PROPERTIES
 # (tests/eval/), the offline fp16 kernel checks (tests/kernels/, label fp16_offline) and the
 # runs on other OpenCL implementations (tests/oclgrind/, label oclgrind; tests/rusticl/,
 # label rusticl) have their own lists.
-foreach(dir api cli eval fault kernels oclgrind opencl_loader rusticl)
+foreach(dir api cli docs eval fault kernels oclgrind opencl_loader rusticl)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

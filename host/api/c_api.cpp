@@ -42,13 +42,33 @@ banet_context::~banet_context() {
 }
 
 namespace banet::api {
-namespace {
-
-constexpr const char* kBusy = "the context is in use by another thread";
 
 void requireContext(const banet_context* context) {
   if (context == nullptr) throw InvalidArgument("context is NULL");
 }
+
+// Runtime creation is serialised inside Runtime itself (host/runtime/runtime.cpp). The
+// configuration starts from the device's auto choice (and env BANET_CONFIG), takes the
+// options, and is resolved before anything is built: a device that cannot run it throws
+// Unsupported.
+banet_status createContext(const model::SafeTensors& weights, const ContextOptions& options,
+                           banet_context** out) {
+  auto rt = std::make_unique<runtime::Runtime>(options.runtime);
+  const KernelConfig config = rt->resolve(requestedConfig(rt->defaultConfig(), options.config));
+  auto context =
+      std::make_unique<banet_context>(std::move(rt), options.runtime.profiling, config, weights);
+  context->max_frames_in_flight = static_cast<std::size_t>(options.max_frames_in_flight);
+  *out = context.release();
+  return BANET_OK;
+}
+
+std::string framesInFlight(const banet_context& c) {
+  const std::size_t n = c.frames_in_flight.size();
+  return std::to_string(n) + (n == 1 ? " frame is" : " frames are") +
+         " in flight: banet_wait for them first";
+}
+
+namespace {
 
 // banet_stage and model::Stage list the stages in one order.
 static_assert(BANET_STAGE_COUNT == model::kStageCount);
@@ -65,34 +85,9 @@ static_assert(BANET_STAGE_REGRESSION_UPSAMPLE ==
 constexpr const char* kVersion = BANET_STRINGIFY(BANET_VERSION_MAJOR) "." BANET_STRINGIFY(
     BANET_VERSION_MINOR) "." BANET_STRINGIFY(BANET_VERSION_PATCH);
 
-// Runtime creation is serialised inside Runtime itself (host/runtime/runtime.cpp).
-std::unique_ptr<runtime::Runtime> createRuntime(const runtime::RuntimeOptions& options) {
-  return std::make_unique<runtime::Runtime>(options);
-}
-
-// Creates the context from loaded weights; *out stays NULL on failure. The configuration
-// starts from the device's auto choice (and env BANET_CONFIG), takes the options, and is
-// resolved before anything is built: a device that cannot run it throws Unsupported.
-banet_status createContext(const model::SafeTensors& weights, const ContextOptions& options,
-                           banet_context** out) {
-  std::unique_ptr<runtime::Runtime> rt = createRuntime(options.runtime);
-  const KernelConfig config = rt->resolve(requestedConfig(rt->defaultConfig(), options.config));
-  auto context =
-      std::make_unique<banet_context>(std::move(rt), options.runtime.profiling, config, weights);
-  context->max_frames_in_flight = static_cast<std::size_t>(options.max_frames_in_flight);
-  *out = context.release();
-  return BANET_OK;
-}
-
 double millisecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
       .count();
-}
-
-std::string framesInFlight(const banet_context& c) {
-  const std::size_t n = c.frames_in_flight.size();
-  return std::to_string(n) + (n == 1 ? " frame is" : " frames are") +
-         " in flight: banet_wait for them first";
 }
 
 void copyString(char (&dst)[256], const std::string& src) {

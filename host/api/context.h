@@ -9,8 +9,10 @@
 #include <deque>
 #include <functional>
 #include <memory>
+#include <string>
 
 #include "banet/banet.h"
+#include "host/api/arguments.h"
 #include "host/model/banet2d.h"
 #include "host/model/safetensors.h"
 #include "host/runtime/kernel_config.h"
@@ -45,6 +47,16 @@ struct banet_context {
 };
 
 namespace banet::api {
+
+constexpr const char* kBusy = "the context is in use by another thread";
+
+// InvalidArgument for a NULL context.
+void requireContext(const banet_context* context);
+// Creates the context (host/api/c_api.cpp); *out stays NULL on failure.
+banet_status createContext(const model::SafeTensors& weights, const ContextOptions& options,
+                           banet_context** out);
+// "2 frames are in flight: banet_wait for them first".
+std::string framesInFlight(const banet_context& context);
 
 // Try-lock of a context's busy flag for the lifetime of a call.
 class ContextLock {

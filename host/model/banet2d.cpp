@@ -274,6 +274,35 @@ struct Banet2d::Impl {
     }
   }
 
+  // The tensors for a width × height pair and the optional maps. A new size reallocates
+  // without waiting: passes still in flight keep the old buffers, which OpenCL frees only
+  // when the commands using them are done, and an in-order queue runs the new pass after
+  // them. Nothing here may wait for the queue: an application's wait list can hold it.
+  void prepare(int width, int height, bool want_confidence, bool want_attention) {
+    const ops::ImagePadding pad = ops::imagePadding(width, height);
+    const int ph = pad.paddedHeight(height), pw = pad.paddedWidth(width);
+    if (slots.empty() || tensor(graph.left_input).shape().h != ph ||
+        tensor(graph.left_input).shape().w != pw)
+      allocate(ph, pw);
+    prepareOptional(want_confidence, want_attention);
+  }
+
+  // Runs `enqueue_pass`; if it throws, `forget` drops what the caller keeps of the pass and
+  // the queue is finished, so nothing of it still runs (writing outputs) after the throw.
+  template <typename Pass, typename Forget>
+  void guarded(Pass enqueue_pass, Forget forget) {
+    try {
+      enqueue_pass();
+    } catch (...) {
+      forget();
+      try {
+        rt.finish();
+      } catch (const Error&) {  // the queue is broken too; the first error is the one to report
+      }
+      throw;
+    }
+  }
+
   void upsampleInto(const DeviceTensor& quarter, DeviceTensor& padded, const std::string& label) {
     upsample->enqueue(quarter, padded, {}, label);
   }
@@ -354,42 +383,62 @@ void Banet2d::submit(const ops::HostImage& left, const ops::HostImage& right,
   if (want_attention) requirePlane(outputs.attention, "attention", left.width);
 
   Impl& m = *impl_;
-  try {
-    const ops::ImagePadding pad = ops::imagePadding(left.width, left.height);
-    const int ph = pad.paddedHeight(left.height), pw = pad.paddedWidth(left.width);
-    if (m.slots.empty() || m.tensor(m.graph.left_input).shape().h != ph ||
-        m.tensor(m.graph.left_input).shape().w != pw) {
-      m.rt.finish();  // frames still in flight keep their tensors until they are done
-      m.allocate(ph, pw);
-    }
-    m.prepareOptional(want_confidence, want_attention);
-    m.left_input.enqueue(left, frame.left_pixels, m.tensor(m.graph.left_input), "left_input");
-    m.right_input.enqueue(right, frame.right_pixels, m.tensor(m.graph.right_input), "right_input");
-    m.run(want_confidence, want_attention);
-    m.crop.enqueue(m.tensor(m.graph.output), left.width, left.height, 0, "crop_output");
-    if (want_confidence)
-      m.confidence_map.crop.enqueue(m.confidence_map.padded, left.width, left.height, 0,
-                                    "confidence_crop");
-    if (want_attention)
-      m.attention_map.crop.enqueue(m.attention_map.padded, left.width, left.height, 0,
-                                   "attention_crop");
-    frame.reads.push_back(m.crop.readAsync(outputs.disparity.data, outputs.disparity.stride));
-    if (want_confidence)
-      frame.reads.push_back(
-          m.confidence_map.crop.readAsync(outputs.confidence.data, outputs.confidence.stride));
-    if (want_attention)
-      frame.reads.push_back(
-          m.attention_map.crop.readAsync(outputs.attention.data, outputs.attention.stride));
-    m.rt.flush();
-  } catch (...) {
-    // A read already enqueued would write the caller's memory after we return.
-    frame.reads.clear();
-    try {
-      m.rt.finish();
-    } catch (const Error&) {  // the queue is broken too; the first error is the one to report
-    }
-    throw;
-  }
+  m.guarded(
+      [&] {
+        m.prepare(left.width, left.height, want_confidence, want_attention);
+        m.left_input.enqueue(left, frame.left_pixels, m.tensor(m.graph.left_input), "left_input");
+        m.right_input.enqueue(right, frame.right_pixels, m.tensor(m.graph.right_input),
+                              "right_input");
+        m.run(want_confidence, want_attention);
+        m.crop.enqueue(m.tensor(m.graph.output), left.width, left.height, 0, "crop_output");
+        if (want_confidence)
+          m.confidence_map.crop.enqueue(m.confidence_map.padded, left.width, left.height, 0,
+                                        "confidence_crop");
+        if (want_attention)
+          m.attention_map.crop.enqueue(m.attention_map.padded, left.width, left.height, 0,
+                                       "attention_crop");
+        frame.reads.push_back(m.crop.readAsync(outputs.disparity.data, outputs.disparity.stride));
+        if (want_confidence)
+          frame.reads.push_back(
+              m.confidence_map.crop.readAsync(outputs.confidence.data, outputs.confidence.stride));
+        if (want_attention)
+          frame.reads.push_back(
+              m.attention_map.crop.readAsync(outputs.attention.data, outputs.attention.stride));
+        m.rt.flush();
+      },
+      [&] { frame.reads.clear(); });
+}
+
+void Banet2d::prepare(int width, int height, bool confidence, bool attention) {
+  impl_->guarded([&] { impl_->prepare(width, height, confidence, attention); }, [] {});
+}
+
+void Banet2d::enqueue(const ops::DeviceImage& left, const ops::DeviceImage& right,
+                      const DeviceOutputs& outputs) {
+  require(left.width == right.width && left.height == right.height,
+          "left image is " + std::to_string(left.width) + "x" + std::to_string(left.height) +
+              ", right image is " + std::to_string(right.width) + "x" +
+              std::to_string(right.height) + "; they must match");
+  require(outputs.disparity.memory != nullptr, "disparity output is null");
+  const bool want_confidence = outputs.confidence.memory != nullptr;
+  const bool want_attention = outputs.attention.memory != nullptr;
+  Impl& m = *impl_;
+  const int w = left.width, h = left.height;
+  m.guarded(
+      [&] {
+        m.prepare(w, h, want_confidence, want_attention);
+        m.left_input.enqueue(left, m.tensor(m.graph.left_input), "left_input");
+        m.right_input.enqueue(right, m.tensor(m.graph.right_input), "right_input");
+        m.run(want_confidence, want_attention);
+        m.crop.enqueueInto(m.tensor(m.graph.output), w, h, 0, outputs.disparity, "crop_output");
+        if (want_confidence)
+          m.confidence_map.crop.enqueueInto(m.confidence_map.padded, w, h, 0, outputs.confidence,
+                                            "confidence_crop");
+        if (want_attention)
+          m.attention_map.crop.enqueueInto(m.attention_map.padded, w, h, 0, outputs.attention,
+                                           "attention_crop");
+      },
+      [] {});
 }
 
 void Banet2d::wait(Banet2dFrame& frame) {

@@ -12,6 +12,7 @@
 
 #include "host/model/banet2d_graph.h"
 #include "host/model/safetensors.h"
+#include "host/ops/crop_output.h"
 #include "host/ops/image_input.h"
 #include "host/runtime/runtime.h"
 #include "host/tensor/tensor.h"
@@ -90,6 +91,20 @@ class Banet2d {
   // Waits for a submitted frame's read-backs and empties `frame`; throws ClError when a
   // command of its pass failed on the device.
   void wait(Banet2dFrame& frame);
+
+  // The whole pass from an application's device images into its device planes (the
+  // disparity required, the optional ones when their memory is set): no host copy, no
+  // wait. The caller orders it against its own work (Runtime::waitFor / marker). If it
+  // throws, nothing of the pass is left running.
+  struct DeviceOutputs {
+    ops::DevicePlane disparity, confidence, attention;
+  };
+  // Allocates what a width × height pass needs (and the optional outputs' maps), which
+  // may block on the queue (zero fills): before an application's wait list is enqueued.
+  // The passes above call it themselves.
+  void prepare(int width, int height, bool confidence, bool attention);
+  void enqueue(const ops::DeviceImage& left, const ops::DeviceImage& right,
+               const DeviceOutputs& outputs);
 
   const Graph& graph() const;
   const KernelConfig& config() const;

@@ -11,6 +11,15 @@
 
 namespace banet::ops {
 
+// An application's float plane on the device (banet_compute_cl), not owned: a buffer of
+// rows `pitch` bytes apart from byte `offset` (both multiples of 4), or (`image`) an
+// image2d_t of CL_R CL_FLOAT texels. The C API checks it against the object.
+struct DevicePlane {
+  cl_mem memory = nullptr;
+  bool image = false;
+  std::size_t pitch = 0, offset = 0;  // buffers
+};
+
 class CropOutput {
  public:
   CropOutput(runtime::Runtime& rt, const KernelConfig& config);
@@ -25,6 +34,10 @@ class CropOutput {
   // holds them once Runtime::wait on the returned event returns; read() waits at once.
   EventHandle readAsync(float* dst, std::ptrdiff_t stride) const;
   void read(float* dst, std::ptrdiff_t stride) const;
+  // The crop straight into an application's plane of width × height: no host copy, no
+  // wait.
+  void enqueueInto(const DeviceTensor& padded, int width, int height, int channel,
+                   const DevicePlane& dst, const std::string& label = "crop_output");
 
   int width() const { return width_; }
   int height() const { return height_; }
@@ -34,7 +47,11 @@ class CropOutput {
  private:
   runtime::Runtime& rt_;
   KernelConfig config_;
+  void check(const DeviceTensor& padded, int width, int height, int channel) const;
+  void launch(const runtime::Kernel& kernel, int width, int height, const std::string& label);
+
   runtime::Kernel kernel_;
+  runtime::Kernel image_kernel_;  // DST_IMAGE, built when first used
   runtime::Buffer plane_;
   int width_ = 0, height_ = 0;  // of the last crop; 0 before the first
 };

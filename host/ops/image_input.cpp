@@ -109,12 +109,49 @@ void ImageInput::enqueue(const HostImage& image, std::vector<unsigned char>& pix
   if (!staging_ || staging_.bytes() < bytes) staging_ = rt_.allocate(bytes);
   rt_.writeAsync(staging_, pixels.data(), bytes);
 
-  kernel_.setArgs(staging_, image.width, image.height, bpp, offsets.r, offsets.g, offsets.b,
-                  out.arg(), pad.left, pad.top);
+  kernel_.setArgs(staging_, cl_ulong{0}, static_cast<cl_int>(row_bytes), image.width, image.height,
+                  bpp, offsets.r, offsets.g, offsets.b, out.arg(), pad.left, pad.top);
+  launch(kernel_, own, label);
+}
+
+void ImageInput::enqueue(const DeviceImage& image, DeviceTensor& out, const std::string& label) {
+  require(image.memory != nullptr, kOp, "device image is null");
+  const ImagePadding pad = imagePadding(image.width, image.height);
+  const Shape own = outputShape(image.width, image.height);
+  requireTensor(out, kOp, "output", own, config_);
+  if (image.image) {
+    const runtime::Kernel& k = imageKernel(image.unorm);
+    k.setArgs(image.memory, cl_ulong{0}, cl_int{0}, image.width, image.height, cl_int{4},
+              image.r_lane, image.g_lane, image.b_lane, out.arg(), pad.left, pad.top);
+    launch(k, own, label);
+    return;
+  }
+  const ChannelOffsets offsets = channelOffsets(image.format);
+  const std::size_t row_bytes = static_cast<std::size_t>(image.width) * bytesPerPixel(image.format);
+  require(image.pitch >= row_bytes, kOp,
+          "pitch of " + std::to_string(image.pitch) + " bytes is less than a row of " +
+              std::to_string(row_bytes) + " bytes");
+  kernel_.setArgs(image.memory, static_cast<cl_ulong>(image.offset),
+                  static_cast<cl_int>(image.pitch), image.width, image.height,
+                  bytesPerPixel(image.format), offsets.r, offsets.g, offsets.b, out.arg(), pad.left,
+                  pad.top);
+  launch(kernel_, own, label);
+}
+
+const runtime::Kernel& ImageInput::imageKernel(bool unorm) {
+  runtime::Kernel& k = unorm ? unorm_image_kernel_ : uint_image_kernel_;
+  if (!k)
+    k = rt_.kernel("image_input", "image_to_tensor", config_,
+                   KernelDefines{{"TW", tileWidth(rt_.resolve(config_), kTileWidth)},
+                                 {"SRC_IMAGE", unorm ? 1 : 2}});
+  return k;
+}
+
+void ImageInput::launch(const runtime::Kernel& kernel, const Shape& own, const std::string& label) {
   const std::size_t tiles =
-      static_cast<std::size_t>(ceilDiv(own.w, tileWidth(kernel_.config(), kTileWidth)));
+      static_cast<std::size_t>(ceilDiv(own.w, tileWidth(kernel.config(), kTileWidth)));
   const std::size_t rows = static_cast<std::size_t>(own.h);
-  rt_.launch(kernel_, runtime::Range(tiles, rows),
+  rt_.launch(kernel, runtime::Range(tiles, rows),
              runtime::Range(std::min<std::size_t>(tiles, 16), std::min<std::size_t>(rows, 4)),
              label);
 }

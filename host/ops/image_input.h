@@ -30,6 +30,22 @@ struct HostImage {
   const std::uint8_t* data = nullptr;
 };
 
+// An application's 8-bit image already on the device (banet_compute_cl), not owned: a
+// buffer of `height` rows `pitch` bytes apart from byte `offset`, pixels laid out as
+// `format`; or (`image`) an image2d_t of CL_UNORM_INT8 (`unorm`) or CL_UNSIGNED_INT8 texels
+// whose R, G and B are lanes r_lane, g_lane, b_lane of the texel read_image returns (0, 1, 2
+// for CL_RGBA and CL_BGRA images, 0, 0, 0 for CL_R). The C API checks it against the object.
+struct DeviceImage {
+  cl_mem memory = nullptr;
+  int width = 0;
+  int height = 0;
+  PixelFormat format = PixelFormat::kRGBA8;  // buffers
+  std::size_t pitch = 0, offset = 0;         // buffers, in bytes
+  bool image = false;
+  bool unorm = true;
+  int r_lane = 0, g_lane = 1, b_lane = 2;  // images
+};
+
 // The network needs sizes divisible by 32 (five stride-2 levels).
 constexpr int kSizeMultiple = 32;
 
@@ -56,11 +72,19 @@ class ImageInput {
   // `pixels` untouched until the queue has passed the upload (a later command waited for).
   void enqueue(const HostImage& image, std::vector<unsigned char>& pixels, DeviceTensor& out,
                const std::string& label = "image_input");
+  // The same conversion straight from an application's device image: no host copy.
+  void enqueue(const DeviceImage& image, DeviceTensor& out,
+               const std::string& label = "image_input");
 
  private:
   runtime::Runtime& rt_;
   KernelConfig config_;
+  // The conversion from image2d_t sources, built when first used.
+  const runtime::Kernel& imageKernel(bool unorm);
+  void launch(const runtime::Kernel& kernel, const Shape& own, const std::string& label);
+
   runtime::Kernel kernel_;
+  runtime::Kernel unorm_image_kernel_, uint_image_kernel_;
   runtime::Buffer staging_;  // raw pixel bytes, width · bpp per row
 };
 

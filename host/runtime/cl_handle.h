@@ -28,6 +28,9 @@ class ClHandle {
   }
 
   T get() const { return object_; }
+  // Gives up ownership: the caller now holds the reference (an event handed to the
+  // application).
+  T release() noexcept { return std::exchange(object_, nullptr); }
   explicit operator bool() const { return object_ != nullptr; }
   // Destructors must not throw; a failing release has nothing useful to report.
   void reset() {

@@ -131,6 +131,19 @@ std::vector<DeviceInfo> discoverDevices() {
   return devices;
 }
 
+DeviceInfo deviceOf(cl_device_id device) {
+  if (device == nullptr) throw InvalidArgument("the OpenCL device is NULL");
+  for (const DeviceInfo& d : discoverDevices())
+    if (d.device == device) return d;
+  cl_platform_id platform = nullptr;
+  const cl_int err =
+      clGetDeviceInfo(device, CL_DEVICE_PLATFORM, sizeof(platform), &platform, nullptr);
+  if (err != CL_SUCCESS)
+    throw InvalidArgument("the OpenCL device is not a valid cl_device_id (clGetDeviceInfo: " +
+                          clErrorName(err) + ")");
+  return queryDevice(platform, device, -1, -1);
+}
+
 DeviceInfo selectDevice(const std::string& spec_arg) {
   std::string spec = spec_arg;
   bool from_env = false;

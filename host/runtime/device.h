@@ -56,6 +56,11 @@ std::vector<DeviceInfo> discoverDevices();
 // Throws DeviceNotFound (with what exists) or InvalidArgument (bad spec).
 DeviceInfo selectDevice(const std::string& spec = {});
 
+// The DeviceInfo of an application's device (banet_create_cl): indices as discoverDevices
+// lists it (-1, -1 when it is not among them, e.g. a sub-device). Throws InvalidArgument
+// when `device` is not a valid cl_device_id.
+DeviceInfo deviceOf(cl_device_id device);
+
 // Multi-line human-readable report of one device.
 std::string describeDevice(const DeviceInfo& info);
 

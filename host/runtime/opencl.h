@@ -20,6 +20,14 @@
   X(clGetDeviceInfo)                 \
   X(clCreateContext)                 \
   X(clReleaseContext)                \
+  X(clRetainContext)                 \
+  X(clGetContextInfo)                \
+  X(clRetainCommandQueue)            \
+  X(clGetCommandQueueInfo)           \
+  X(clGetMemObjectInfo)              \
+  X(clGetImageInfo)                  \
+  X(clEnqueueBarrierWithWaitList)    \
+  X(clEnqueueMarkerWithWaitList)     \
   X(clCreateCommandQueue)            \
   X(clReleaseCommandQueue)           \
   X(clFinish)                        \
@@ -84,6 +92,14 @@ std::string openClLibrary();
 #define clGetDeviceInfo (::banet::opencl::entryPoints().clGetDeviceInfo)
 #define clCreateContext (::banet::opencl::entryPoints().clCreateContext)
 #define clReleaseContext (::banet::opencl::entryPoints().clReleaseContext)
+#define clRetainContext (::banet::opencl::entryPoints().clRetainContext)
+#define clGetContextInfo (::banet::opencl::entryPoints().clGetContextInfo)
+#define clRetainCommandQueue (::banet::opencl::entryPoints().clRetainCommandQueue)
+#define clGetCommandQueueInfo (::banet::opencl::entryPoints().clGetCommandQueueInfo)
+#define clGetMemObjectInfo (::banet::opencl::entryPoints().clGetMemObjectInfo)
+#define clGetImageInfo (::banet::opencl::entryPoints().clGetImageInfo)
+#define clEnqueueBarrierWithWaitList (::banet::opencl::entryPoints().clEnqueueBarrierWithWaitList)
+#define clEnqueueMarkerWithWaitList (::banet::opencl::entryPoints().clEnqueueMarkerWithWaitList)
 #define clCreateCommandQueue (::banet::opencl::entryPoints().clCreateCommandQueue)
 #define clReleaseCommandQueue (::banet::opencl::entryPoints().clReleaseCommandQueue)
 #define clFinish (::banet::opencl::entryPoints().clFinish)

@@ -1,5 +1,6 @@
 #include "host/runtime/runtime.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -43,6 +44,11 @@ Runtime::Runtime(const RuntimeOptions& options)
   // after it runs in parallel.
   static std::mutex creation;
   const std::lock_guard<std::mutex> lock(creation);
+  if (options.app_context != nullptr || options.app_device != nullptr ||
+      options.app_queue != nullptr) {
+    adoptApplicationObjects(options);
+    return;
+  }
   device_ = selectDevice(options.device);
   cl_int err = CL_SUCCESS;
   cl_context_properties props[] = {CL_CONTEXT_PLATFORM,
@@ -53,6 +59,84 @@ Runtime::Runtime(const RuntimeOptions& options)
   // clCreateCommandQueue is the 1.2 entry point; Adreno drivers of that era lack the 2.0 one.
   queue_ = QueueHandle(clCreateCommandQueue(context_.get(), device_.device, qprops, &err));
   if (err != CL_SUCCESS) throw ClError(err, "clCreateCommandQueue");
+}
+
+namespace {
+
+// A query of an application's object: a failure means the object is not what it claims.
+void checkApp(cl_int err, const std::string& what) {
+  if (err != CL_SUCCESS) throw InvalidArgument(what + " (" + clErrorName(err) + ")");
+}
+
+}  // namespace
+
+void Runtime::adoptApplicationObjects(const RuntimeOptions& options) {
+  if (options.app_context == nullptr) throw InvalidArgument("the OpenCL context is NULL");
+  if (options.app_device == nullptr) throw InvalidArgument("the OpenCL device is NULL");
+  cl_uint count = 0;
+  checkApp(
+      clGetContextInfo(options.app_context, CL_CONTEXT_NUM_DEVICES, sizeof(count), &count, nullptr),
+      "the OpenCL context is not a valid cl_context");
+  std::vector<cl_device_id> devices(count);
+  checkApp(clGetContextInfo(options.app_context, CL_CONTEXT_DEVICES,
+                            devices.size() * sizeof(cl_device_id), devices.data(), nullptr),
+           "the OpenCL context's devices cannot be read");
+  device_ = deviceOf(options.app_device);
+  if (std::find(devices.begin(), devices.end(), options.app_device) == devices.end())
+    throw InvalidArgument("the OpenCL device " + device_.name + " is not a device of the context");
+  checkApp(clRetainContext(options.app_context), "clRetainContext of the application's context");
+  context_ = ContextHandle(options.app_context);  // our reference, released with the Runtime
+  if (options.app_queue == nullptr) {
+    cl_int err = CL_SUCCESS;
+    const cl_command_queue_properties qprops = options.profiling ? CL_QUEUE_PROFILING_ENABLE : 0;
+    queue_ = QueueHandle(clCreateCommandQueue(context_.get(), device_.device, qprops, &err));
+    if (err != CL_SUCCESS) throw ClError(err, "clCreateCommandQueue");
+    return;
+  }
+  cl_context queue_context = nullptr;
+  cl_device_id queue_device = nullptr;
+  cl_command_queue_properties props = 0;
+  checkApp(clGetCommandQueueInfo(options.app_queue, CL_QUEUE_CONTEXT, sizeof(queue_context),
+                                 &queue_context, nullptr),
+           "the OpenCL queue is not a valid cl_command_queue");
+  checkApp(clGetCommandQueueInfo(options.app_queue, CL_QUEUE_DEVICE, sizeof(queue_device),
+                                 &queue_device, nullptr),
+           "the OpenCL queue's device cannot be read");
+  checkApp(
+      clGetCommandQueueInfo(options.app_queue, CL_QUEUE_PROPERTIES, sizeof(props), &props, nullptr),
+      "the OpenCL queue's properties cannot be read");
+  if (queue_context != options.app_context)
+    throw InvalidArgument("the OpenCL queue belongs to another context");
+  if (queue_device != options.app_device)
+    throw InvalidArgument("the OpenCL queue is on another device than " + device_.name);
+  if ((props & CL_QUEUE_OUT_OF_ORDER_EXEC_MODE_ENABLE) != 0)
+    throw InvalidArgument(
+        "the OpenCL queue is out-of-order: BANet-CL needs an in-order queue (its launches "
+        "depend on each other)");
+  if (options.profiling && (props & CL_QUEUE_PROFILING_ENABLE) == 0)
+    throw Unsupported(
+        "profiling needs a queue created with CL_QUEUE_PROFILING_ENABLE; the application's "
+        "queue has none");
+  checkApp(clRetainCommandQueue(options.app_queue),
+           "clRetainCommandQueue of the application's queue");
+  queue_ = QueueHandle(options.app_queue);
+}
+
+void Runtime::waitFor(cl_uint count, const cl_event* events) {
+  if (count == 0) return;
+  if (events == nullptr)
+    throw InvalidArgument("a wait list of " + std::to_string(count) + " events is NULL");
+  const cl_int err = clEnqueueBarrierWithWaitList(queue_.get(), count, events, nullptr);
+  if (err == CL_INVALID_EVENT_WAIT_LIST || err == CL_INVALID_CONTEXT)
+    throw InvalidArgument("the wait list holds an invalid event or one of another context (" +
+                          clErrorName(err) + ")");
+  if (err != CL_SUCCESS) throw ClError(err, "clEnqueueBarrierWithWaitList");
+}
+
+EventHandle Runtime::marker() {
+  cl_event event = nullptr;
+  BANET_CL_CHECK(clEnqueueMarkerWithWaitList(queue_.get(), 0, nullptr, &event));
+  return EventHandle(event);
 }
 
 KernelConfig Runtime::defaultConfig() const {

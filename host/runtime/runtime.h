@@ -30,6 +30,14 @@ struct RuntimeOptions {
   // first. For Oclgrind --uninitialized, whose shadow memory sees neither fills nor the
   // rows of a rectangular write (tests/oclgrind). Slower; nothing else needs it.
   bool whole_writes = false;
+  // An application's OpenCL objects to run on (banet_create_cl) instead of a context of the
+  // Runtime's own: its context and a device of it, and optionally an in-order queue on them
+  // (null: the Runtime creates one there). Retained for the Runtime's life, never released
+  // beyond that; `device` is then ignored. Invalid objects throw InvalidArgument, an
+  // out-of-order queue too; profiling needs the queue's CL_QUEUE_PROFILING_ENABLE.
+  cl_context app_context = nullptr;
+  cl_device_id app_device = nullptr;
+  cl_command_queue app_queue = nullptr;
 };
 
 // What the on-disk binary cache did for this Runtime's programs.
@@ -113,6 +121,11 @@ class Runtime {
   void write(const Buffer& dst, const void* src, std::size_t bytes, std::size_t offset = 0);
   void read(const Buffer& src, void* dst, std::size_t bytes, std::size_t offset = 0);
   void fillZero(const Buffer& buffer);
+  // Enqueues a barrier on the events (an application's wait list) before what follows.
+  void waitFor(cl_uint count, const cl_event* events);
+  // A marker after everything enqueued so far: its event completes with them.
+  EventHandle marker();
+
   // Non-blocking transfers, for frames in flight: each returns once the command is enqueued.
   // writeAsync reads `src` until the queue has passed it (wait for a later command, or
   // finish()). readRowsAsync reads `rows` rows of `row_bytes` bytes from the start of `src`
@@ -147,6 +160,7 @@ class Runtime {
   Buffer createBuffer(std::size_t bytes, cl_mem_flags flags, const void* src);
   Buffer createImage(std::size_t width, std::size_t height, bool half, cl_mem_flags flags,
                      const void* src);
+  void adoptApplicationObjects(const RuntimeOptions& options);
   ProgramHandle programFromCache(const std::string& key, const std::string& options);
   void storeInCache(const std::string& key, cl_program program);
 

@@ -33,3 +33,27 @@ gtest_discover_tests(banet_api_tests
 add_test(NAME ApiC99.RunsAPairAndGetsEveryBadInputStatus COMMAND banet_api_c_check)
 set_tests_properties(ApiC99.RunsAPairAndGetsEveryBadInputStatus PROPERTIES
   ENVIRONMENT "${BANET_TEST_ENV}" LABELS api PASS_REGULAR_EXPRESSION "all checks passed")
+
+# The application's own OpenCL objects (include/banet/banet_cl.h): this program calls OpenCL
+# itself, so it links the ICD loader, also in the BANET_OPENCL_DLOPEN build (whose libbanet
+# then finds OpenCL in the process, as it would in such an application).
+if(NOT TARGET OpenCL::OpenCL)
+  find_package(OpenCL QUIET)
+endif()
+if(TARGET OpenCL::OpenCL)
+  add_executable(banet_api_cl_tests test_cl_interop.cpp api_test_support.cpp)
+  target_include_directories(banet_api_cl_tests PRIVATE ${CMAKE_SOURCE_DIR})
+  target_link_libraries(banet_api_cl_tests PRIVATE banet OpenCL::OpenCL GTest::gtest_main
+                                                   nlohmann_json::nlohmann_json)
+  target_compile_definitions(banet_api_cl_tests PRIVATE CL_TARGET_OPENCL_VERSION=120
+                             BANET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data")
+  target_compile_options(banet_api_cl_tests PRIVATE ${BANET_WARNINGS})
+  if(BANET_SANITIZE)
+    target_sources(banet_api_cl_tests PRIVATE
+                   ${CMAKE_CURRENT_SOURCE_DIR}/../sanitizer/sanitizer_defaults.cpp)
+  endif()
+  gtest_discover_tests(banet_api_cl_tests
+    PROPERTIES ENVIRONMENT "${BANET_TEST_ENV}" LABELS api DISCOVERY_TIMEOUT 60)
+else()
+  message(STATUS "tests/api: banet_api_cl_tests skipped (no OpenCL ICD loader to link)")
+endif()

@@ -403,6 +403,67 @@ cl_int clFinish(cl_command_queue queue) {
   return next_clFinish(queue);
 }
 
+// Retains add a reference the library must give back (its objects from an application).
+cl_int clRetainContext(cl_context context) {
+  BANET_NEXT(clRetainContext);
+  BANET_INJECT_STATUS(clRetainContext);
+  const cl_int status = next_clRetainContext(context);
+  if (status == CL_SUCCESS) cl_fault::track(context);
+  return status;
+}
+
+cl_int clRetainCommandQueue(cl_command_queue queue) {
+  BANET_NEXT(clRetainCommandQueue);
+  BANET_INJECT_STATUS(clRetainCommandQueue);
+  const cl_int status = next_clRetainCommandQueue(queue);
+  if (status == CL_SUCCESS) cl_fault::track(queue);
+  return status;
+}
+
+cl_int clGetContextInfo(cl_context context, cl_context_info name, size_t size, void* value,
+                        size_t* size_ret) {
+  BANET_NEXT(clGetContextInfo);
+  BANET_INJECT_STATUS(clGetContextInfo);
+  return next_clGetContextInfo(context, name, size, value, size_ret);
+}
+
+cl_int clGetCommandQueueInfo(cl_command_queue queue, cl_command_queue_info name, size_t size,
+                             void* value, size_t* size_ret) {
+  BANET_NEXT(clGetCommandQueueInfo);
+  BANET_INJECT_STATUS(clGetCommandQueueInfo);
+  return next_clGetCommandQueueInfo(queue, name, size, value, size_ret);
+}
+
+cl_int clGetMemObjectInfo(cl_mem mem, cl_mem_info name, size_t size, void* value,
+                          size_t* size_ret) {
+  BANET_NEXT(clGetMemObjectInfo);
+  BANET_INJECT_STATUS(clGetMemObjectInfo);
+  return next_clGetMemObjectInfo(mem, name, size, value, size_ret);
+}
+
+cl_int clGetImageInfo(cl_mem image, cl_image_info name, size_t size, void* value,
+                      size_t* size_ret) {
+  BANET_NEXT(clGetImageInfo);
+  BANET_INJECT_STATUS(clGetImageInfo);
+  return next_clGetImageInfo(image, name, size, value, size_ret);
+}
+
+cl_int clEnqueueBarrierWithWaitList(cl_command_queue queue, cl_uint num_events,
+                                    const cl_event* wait_list, cl_event* event) {
+  BANET_NEXT(clEnqueueBarrierWithWaitList);
+  BANET_INJECT_STATUS(clEnqueueBarrierWithWaitList);
+  return cl_fault::trackEvent(
+      next_clEnqueueBarrierWithWaitList(queue, num_events, wait_list, event), event);
+}
+
+cl_int clEnqueueMarkerWithWaitList(cl_command_queue queue, cl_uint num_events,
+                                   const cl_event* wait_list, cl_event* event) {
+  BANET_NEXT(clEnqueueMarkerWithWaitList);
+  BANET_INJECT_STATUS(clEnqueueMarkerWithWaitList);
+  return cl_fault::trackEvent(next_clEnqueueMarkerWithWaitList(queue, num_events, wait_list, event),
+                              event);
+}
+
 cl_int clFlush(cl_command_queue queue) {
   BANET_NEXT(clFlush);
   BANET_INJECT_STATUS(clFlush);

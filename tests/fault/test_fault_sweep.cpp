@@ -1,5 +1,7 @@
 // Fault injection over a whole context's life: banet_create + 3 × banet_compute +
-// banet_destroy, run again with one OpenCL call failed. Every such run must end cleanly:
+// banet_destroy (or, in the frames scenario, 3 × two frames in flight through
+// banet_submit / banet_wait in place of each compute), run again with one OpenCL call
+// failed. Every such run must end cleanly:
 // a device status (never an input error or a bug) with a message naming the call, no
 // OpenCL object left alive, no crash (and in the sanitizer build no leak or memory error);
 // a compute after the failed one on the same context gives the reference bits.
@@ -45,12 +47,16 @@ struct Scenario {
   std::string name;
   banet_options options;
   int input_pad = 0, output_pad = 0;  // bytes per input row, floats per output row
+  bool frames = false;  // each compute is two frames in flight (banet_submit / banet_wait)
 };
 
 struct Outcome {
-  banet_status status = BANET_OK;
+  banet_status status = BANET_OK;  // the first failure of the compute (or its frames)
   std::string error;
-  std::vector<float> disparity;
+  std::vector<float> disparity;  // frames: both frames' planes, one after the other
+  // Frames: which frames (submission order) ended well, and each one's plane.
+  std::vector<bool> frame_ok;
+  std::vector<std::vector<float>> frame_disparity;
 };
 
 struct Run {
@@ -87,6 +93,45 @@ class PaddedPair {
     return o;
   }
 
+  // Two frames submitted, then both waited for; a submit that fails leaves its frame out
+  // of flight, a wait reports the oldest frame's end.
+  Outcome computeFrames(banet_context* context, int output_pad) const {
+    banet_image l = pair_.leftImage(), r = pair_.rightImage();
+    l.data = left_.data();
+    r.data = right_.data();
+    l.stride = r.stride = row_;
+    std::vector<Plane> planes(2, Plane(pair_.width, pair_.height, output_pad));
+    Outcome o;
+    o.frame_ok.assign(2, false);
+    auto note = [&o](banet_status status) {
+      if (status != BANET_OK && o.status == BANET_OK) {
+        o.status = status;
+        o.error = banet_last_error();
+      }
+      return status == BANET_OK;
+    };
+    std::vector<std::uint64_t> ids(2, 0);
+    std::map<std::uint64_t, int> frame_of;  // frame id -> index
+    for (int f = 0; f < 2; ++f) {
+      banet_outputs outputs;
+      banet_outputs_init(&outputs);
+      outputs.disparity = planes[f].plane();
+      if (note(banet_submit(context, &l, &r, &outputs, &ids[f]))) frame_of[ids[f]] = f;
+    }
+    for (std::size_t waits = frame_of.size(); waits > 0; --waits) {
+      std::uint64_t id = 0;
+      const bool ok = note(banet_wait(context, &id));
+      EXPECT_EQ(frame_of.count(id), 1u) << "banet_wait returned frame " << id;
+      if (frame_of.count(id) != 0) o.frame_ok[frame_of[id]] = ok;
+    }
+    for (const Plane& plane : planes) {
+      o.frame_disparity.push_back(plane.dense());
+      o.disparity.insert(o.disparity.end(), o.frame_disparity.back().begin(),
+                         o.frame_disparity.back().end());
+    }
+    return o;
+  }
+
  private:
   const Pair& pair_;
   int row_;
@@ -104,7 +149,8 @@ Run runLife(const Scenario& scenario, const PaddedPair& pair) {
   }
   for (int i = 0; i < kComputes; ++i) {
     run.phase_starts.push_back(cl_fault::calls().size());
-    run.computes.push_back(pair.compute(context, scenario.output_pad));
+    run.computes.push_back(scenario.frames ? pair.computeFrames(context, scenario.output_pad)
+                                           : pair.compute(context, scenario.output_pad));
   }
   run.phase_starts.push_back(cl_fault::calls().size());
   banet_destroy(context);
@@ -126,13 +172,23 @@ void expectReported(const Outcome& o, const std::string& call) {
 }
 
 // A compute that succeeded gives the reference bits; one that failed was reported.
-// Returns whether it failed.
+// Frames: one fault fails one frame at most, and the other frame gives the reference
+// bits (a failed frame does not poison the next). Returns whether it failed.
 bool checkCompute(const Outcome& o, const Outcome& reference, const std::string& call) {
   if (o.status == BANET_OK) {
     EXPECT_EQ(o.disparity, reference.disparity);
     return false;
   }
   expectReported(o, call);
+  int failed_frames = 0;
+  for (std::size_t f = 0; f < o.frame_ok.size(); ++f) {
+    if (!o.frame_ok[f]) {
+      ++failed_frames;
+      continue;
+    }
+    EXPECT_EQ(o.frame_disparity[f], reference.frame_disparity[f]) << "frame " << f;
+  }
+  EXPECT_LE(failed_frames, 1) << "one fault failed both frames";
   return true;
 }
 
@@ -181,11 +237,15 @@ void failCallsOfALaterCompute(const Scenario& scenario, const PaddedPair& pair,
   banet_context* context = nullptr;
   ASSERT_EQ(banet_create(weightsPath().c_str(), &scenario.options, &context), BANET_OK)
       << banet_last_error();
-  ASSERT_EQ(pair.compute(context, scenario.output_pad).status, BANET_OK) << banet_last_error();
+  auto compute = [&] {
+    return scenario.frames ? pair.computeFrames(context, scenario.output_pad)
+                           : pair.compute(context, scenario.output_pad);
+  };
+  ASSERT_EQ(compute().status, BANET_OK) << banet_last_error();
   for (long j : indices) {
     cl_fault::resetCalls();
     cl_fault::failCall(j);
-    const Outcome faulty = pair.compute(context, scenario.output_pad);
+    const Outcome faulty = compute();
     const std::string call = cl_fault::injectedCall();
     SCOPED_TRACE(scenario.name + ": call " + std::to_string(j) + " of a later compute (" + call +
                  ") failed");
@@ -196,7 +256,7 @@ void failCallsOfALaterCompute(const Scenario& scenario, const PaddedPair& pair,
     else
       tally.absorb(call);
     cl_fault::resetCalls();
-    const Outcome next = pair.compute(context, scenario.output_pad);
+    const Outcome next = compute();
     EXPECT_EQ(next.status, BANET_OK) << next.error;
     EXPECT_EQ(next.disparity, reference.computes[1].disparity);
   }
@@ -308,6 +368,14 @@ TEST(FaultSweep, ImagesWithTheKernelCacheAndProfiling) {
   options.storage = BANET_STORAGE_IMAGE;
   sweep(Scenario{"images, kernel cache, profiling", options, 0, 0});
   std::filesystem::remove_all(cache);
+}
+
+// Two frames in flight per compute: the submit and wait paths (non-blocking uploads and
+// read-backs, flush, the read events), a fault in one frame with the other in flight.
+TEST(FaultSweep, FramesInFlight) {
+  Scenario scenario{"frames in flight", defaults(), 5, 3};
+  scenario.frames = true;
+  sweep(scenario);
 }
 
 }  // namespace
