@@ -4,7 +4,7 @@
 # In the BANET_OPENCL_DLOPEN build the library looks its entry points up at run time, in the
 # process's global scope first (host/runtime/opencl_loader.cpp): there the interposer is a
 # shared library the executable links, whose exported entry points that lookup finds.
-add_executable(banet_fault_tests test_fault_sweep.cpp test_soak.cpp
+add_executable(banet_fault_tests test_fault_sweep.cpp test_soak.cpp test_cl_interop_calls.cpp
                                  ${CMAKE_CURRENT_SOURCE_DIR}/../api/api_test_support.cpp)
 if(BANET_OPENCL_DLOPEN)
   add_library(banet_cl_interposer SHARED cl_interposer.cpp)
