@@ -21,6 +21,9 @@ endif()
 option(BUILD_SHARED_LIBS "Build libbanet as a shared library" OFF)
 option(BANET_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BANET_BUILD_BENCH "Build the benchmarks" ON)
+# banet_stereo and banet_eval need CLI11 and OpenCV; OFF leaves the library and banet_devices
+# (a build for a phone: CMakePresets.json, docs/android.md).
+option(BANET_BUILD_TOOLS "Build banet_stereo and banet_eval (CLI11, OpenCV)" ON)
 option(BANET_SANITIZE "Build everything with -fsanitize=address,undefined" OFF)
 option(BANET_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; scripts/fuzz.sh)" OFF)
 # Android has no ICD loader to link against: the vendor's libOpenCL.so is opened at run time.
@@ -57,8 +60,7 @@ else()
   find_package(OpenCL REQUIRED)
   set(BANET_OPENCL_TARGET OpenCL::OpenCL)
 endif()
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(nlohmann_json 3.2 REQUIRED)
+find_package(nlohmann_json 3.2 REQUIRED)  # header-only; the library's safetensors reader
 
 set(BANET_WARNINGS -Wall -Wextra -Werror)
 include(GNUInstallDirs)
@@ -115,16 +117,23 @@ endif()
 
 # --- the command-line grammar of banet_stereo, banet_eval and banet_bench (host/tools/cli/),
 # on CLI11 (header-only; Debian: libcli11-dev) ----------------------------------------
-find_package(CLI11 2.1 CONFIG REQUIRED)
-add_library(banet_command_line STATIC host/tools/cli/command_line.cpp)
-target_include_directories(banet_command_line PUBLIC ${CMAKE_SOURCE_DIR}/host/tools)
-target_link_libraries(banet_command_line PUBLIC CLI11::CLI11)
-target_compile_options(banet_command_line PRIVATE ${BANET_WARNINGS})
+if(BANET_BUILD_TOOLS OR BANET_BUILD_BENCH)
+  find_package(CLI11 2.1 CONFIG REQUIRED)
+  add_library(banet_command_line STATIC host/tools/cli/command_line.cpp)
+  target_include_directories(banet_command_line PUBLIC ${CMAKE_SOURCE_DIR}/host/tools)
+  target_link_libraries(banet_command_line PUBLIC CLI11::CLI11)
+  target_compile_options(banet_command_line PRIVATE ${BANET_WARNINGS})
+endif()
 
 # --- banet_stereo: the command-line tool (public C API only; OpenCV reads and writes
 # the pictures and never links into libbanet) -------------------------------------
-find_package(OpenCV QUIET COMPONENTS core imgcodecs imgproc)
-if(OpenCV_FOUND)
+if(BANET_BUILD_TOOLS)
+  find_package(OpenCV QUIET COMPONENTS core imgcodecs imgproc)
+endif()
+if(NOT BANET_BUILD_TOOLS)
+  set(BANET_BUILD_STEREO OFF)
+  set(BANET_BUILD_EVAL OFF)
+elseif(OpenCV_FOUND)
   set(BANET_BUILD_STEREO ON)
   file(GLOB BANET_STEREO_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/tools/stereo/*.cpp)
   add_library(banet_stereo_support STATIC ${BANET_STEREO_SOURCES})

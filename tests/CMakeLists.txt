@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # the naive CPU references
 include(GoogleTest)
 
 # Naive CPU references (plain loops / Eigen), independent of the OpenCL code paths.

@@ -221,23 +221,32 @@ KernelConfig requestedConfig(const KernelConfig& base, const ConfigRequest& requ
   return c;
 }
 
+ops::PixelFormat pixelFormat(banet_pixel_format value, const std::string& name) {
+  const int format = enumValue(value);
+  require(format >= BANET_PIXEL_RGB8 && format <= BANET_PIXEL_GRAY8,
+          name + " has pixel format " + std::to_string(format) + ", not a banet_pixel_format");
+  return static_cast<ops::PixelFormat>(format);
+}
+
+void requireImageSize(int width, int height, const std::string& name) {
+  require(width >= kMinImageSide && height >= kMinImageSide && width <= kMaxImageSide &&
+              height <= kMaxImageSide,
+          name + " is " + std::to_string(width) + "x" + std::to_string(height) +
+              "; each side must be " + std::to_string(kMinImageSide) + " to " +
+              std::to_string(kMaxImageSide) + " pixels");
+}
+
 ops::HostImage hostImage(const banet_image* image, const char* which) {
   const std::string name = std::string(which) + " image";
   require(image != nullptr, name + " is NULL");
-  const int format = enumValue(image->format);
-  require(format >= BANET_PIXEL_RGB8 && format <= BANET_PIXEL_GRAY8,
-          name + " has pixel format " + std::to_string(format) + ", not a banet_pixel_format");
-  require(image->width >= kMinImageSide && image->height >= kMinImageSide &&
-              image->width <= kMaxImageSide && image->height <= kMaxImageSide,
-          name + " is " + std::to_string(image->width) + "x" + std::to_string(image->height) +
-              "; each side must be " + std::to_string(kMinImageSide) + " to " +
-              std::to_string(kMaxImageSide) + " pixels");
+  const ops::PixelFormat format = pixelFormat(image->format, name);
+  requireImageSize(image->width, image->height, name);
   require(image->data != nullptr, name + " data is NULL");
   ops::HostImage host;
   host.width = image->width;
   host.height = image->height;
   host.stride = image->stride;
-  host.format = static_cast<ops::PixelFormat>(format);
+  host.format = format;
   host.data = image->data;
   const std::ptrdiff_t row =
       static_cast<std::ptrdiff_t>(image->width) * ops::bytesPerPixel(host.format);

@@ -51,6 +51,11 @@ ContextOptions contextOptions(const banet_options* options);
 // an explicit conflict throws InvalidArgument naming both requests. Not yet resolved.
 KernelConfig requestedConfig(const KernelConfig& base, const ConfigRequest& request);
 
+// A banet_pixel_format as a caller passed it (any int), checked; `name` names the image.
+ops::PixelFormat pixelFormat(banet_pixel_format value, const std::string& name);
+// InvalidArgument unless both sides are within kMinImageSide .. kMaxImageSide.
+void requireImageSize(int width, int height, const std::string& name);
+
 // `which` is "left" or "right".
 ops::HostImage hostImage(const banet_image* image, const char* which);
 void requireSameSize(const ops::HostImage& left, const ops::HostImage& right);

@@ -1,6 +1,5 @@
 #include "host/api/cl_arguments.h"
 
-#include <cstring>
 #include <string>
 
 #include "host/api/arguments.h"
@@ -98,21 +97,13 @@ ops::DevicePlane devicePlane(const banet_cl_plane& plane, int width, int height,
 ops::DeviceImage deviceImage(const banet_cl_image* image, const char* which, cl_context context) {
   const std::string name = std::string(which) + " image";
   require(image != nullptr, name + " is NULL");
-  int format = 0;  // read as the int it holds: any value a caller passes is defined
-  static_assert(sizeof(format) == sizeof(image->format), "C API enums are int-sized");
-  std::memcpy(&format, &image->format, sizeof(format));
-  require(format >= BANET_PIXEL_RGB8 && format <= BANET_PIXEL_GRAY8,
-          name + " has pixel format " + std::to_string(format) + ", not a banet_pixel_format");
-  require(image->width >= kMinImageSide && image->height >= kMinImageSide &&
-              image->width <= kMaxImageSide && image->height <= kMaxImageSide,
-          name + " is " + std::to_string(image->width) + "x" + std::to_string(image->height) +
-              "; each side must be " + std::to_string(kMinImageSide) + " to " +
-              std::to_string(kMaxImageSide) + " pixels");
   ops::DeviceImage out;
+  out.format = pixelFormat(image->format, name);
+  requireImageSize(image->width, image->height, name);
+  const int format = static_cast<int>(out.format);
   out.memory = image->memory;
   out.width = image->width;
   out.height = image->height;
-  out.format = static_cast<ops::PixelFormat>(format);
   const cl_mem_object_type type = checkedType(image->memory, context, name + " memory");
   if (type == CL_MEM_OBJECT_IMAGE2D) {
     out.image = true;

@@ -1,12 +1,16 @@
-# The C examples of docs/integration.md (label docs): every ```c block that starts with
-# "/* example: NAME */" becomes tests/docs/NAME.c in the build tree, is compiled as strict
-# C99 against libbanet and run on the fixture weights. Configure again after editing the
-# page (it is a configure dependency).
+# The C examples of docs/integration.md and docs/android.md (label docs): every ```c block
+# that starts with "/* example: NAME */" becomes tests/docs/NAME.c in the build tree, is
+# compiled as strict C99 against libbanet and run on the fixture weights. The pages are
+# configure dependencies: an edit re-extracts them.
 include(${CMAKE_CURRENT_SOURCE_DIR}/../cli/tool_test.cmake)  # exit code and output checked
 set(_work ${CMAKE_CURRENT_BINARY_DIR})
-set(_page ${CMAKE_SOURCE_DIR}/docs/integration.md)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_page})
-file(READ ${_page} _rest)
+set(_pages ${CMAKE_SOURCE_DIR}/docs/integration.md ${CMAKE_SOURCE_DIR}/docs/android.md)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_pages})
+set(_rest "")
+foreach(_page IN LISTS _pages)
+  file(READ ${_page} _text)
+  string(APPEND _rest "${_text}")
+endforeach()
 # The code holds semicolons, which CMake lists would split: walk the text with FIND and
 # SUBSTRING instead, one block at a time, never making a list of it.
 set(_names "")
@@ -23,7 +27,7 @@ while(TRUE)
   string(REGEX MATCH "^/\\* example: ([a-z_]+) \\*/" _ "${_code}")
   set(_name ${CMAKE_MATCH_1})
   if(NOT _name)
-    message(FATAL_ERROR "docs/integration.md: an example block without a name")
+    message(FATAL_ERROR "docs: an example block without a name")
   endif()
   list(APPEND _names ${_name})
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/${_name}.c "${_code}")
@@ -47,5 +51,5 @@ while(TRUE)
             ${CMAKE_SOURCE_DIR}/tests/data/banet2d_fixture_weights.safetensors)
 endwhile()
 if(NOT _names)
-  message(FATAL_ERROR "docs/integration.md has no C examples")
+  message(FATAL_ERROR "docs/integration.md and docs/android.md have no C examples")
 endif()
