@@ -50,7 +50,10 @@ typedef enum banet_status {
   BANET_INVALID_ARGUMENT = 1, /* NULL pointer, bad size, stride, format, mismatched pair */
   BANET_MODEL_FILE = 2,       /* the model file is missing or unreadable */
   BANET_MODEL_FORMAT = 3,     /* not a valid model: header, keys, shapes, dtypes, NaN, D */
-  BANET_DEVICE_NOT_FOUND = 4, /* no OpenCL device matches the options (or env BANET_DEVICE) */
+  BANET_DEVICE_NOT_FOUND = 4, /* no OpenCL device matches the options (or env BANET_DEVICE),
+                                 or, in a build that opens OpenCL at run time, no usable
+                                 OpenCL library (env BANET_OPENCL_LIBRARY; the message lists
+                                 the paths tried: docs/integration.md) */
   BANET_OPENCL_ERROR = 5,     /* an OpenCL call failed (message names call and error), or
                                  the kernel sources could not be read (BANET_KERNEL_DIR) */
   BANET_OUT_OF_MEMORY = 6,    /* the pair does not fit the device, or an allocation failed */
