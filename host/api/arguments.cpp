@@ -221,8 +221,8 @@ KernelConfig requestedConfig(const KernelConfig& base, const ConfigRequest& requ
   return c;
 }
 
-ops::PixelFormat pixelFormat(banet_pixel_format value, const std::string& name) {
-  const int format = enumValue(value);
+ops::PixelFormat pixelFormat(const banet_pixel_format& field, const std::string& name) {
+  const int format = enumValue(field);
   require(format >= BANET_PIXEL_RGB8 && format <= BANET_PIXEL_GRAY8,
           name + " has pixel format " + std::to_string(format) + ", not a banet_pixel_format");
   return static_cast<ops::PixelFormat>(format);

@@ -51,8 +51,9 @@ ContextOptions contextOptions(const banet_options* options);
 // an explicit conflict throws InvalidArgument naming both requests. Not yet resolved.
 KernelConfig requestedConfig(const KernelConfig& base, const ConfigRequest& request);
 
-// A banet_pixel_format as a caller passed it (any int), checked; `name` names the image.
-ops::PixelFormat pixelFormat(banet_pixel_format value, const std::string& name);
+// A banet_pixel_format field as a caller set it (any int), checked; `name` names the image.
+// By reference: loading an out-of-range enum by value is undefined behaviour.
+ops::PixelFormat pixelFormat(const banet_pixel_format& field, const std::string& name);
 // InvalidArgument unless both sides are within kMinImageSide .. kMaxImageSide.
 void requireImageSize(int width, int height, const std::string& name);
 

@@ -228,6 +228,10 @@ banet_status banet_submit(banet_context* context, const banet_image* left, const
     if (context->compute_hook) context->compute_hook();
     banet_context::FrameInFlight frame;
     frame.submitted = std::chrono::steady_clock::now();
+    if (!context->spare_passes.empty()) {
+      frame.pass = std::move(context->spare_passes.back());
+      context->spare_passes.pop_back();
+    }
     const banet::ops::HostImage l = banet::api::hostImage(left, "left");
     const banet::ops::HostImage r = banet::api::hostImage(right, "right");
     banet::api::requireSameSize(l, r);
@@ -253,7 +257,13 @@ banet_status banet_wait(banet_context* context, uint64_t* frame_id) {
     banet_context::FrameInFlight frame = std::move(context->frames_in_flight.front());
     context->frames_in_flight.pop_front();
     if (frame_id != nullptr) *frame_id = frame.id;
-    context->model.wait(frame.pass);
+    try {
+      context->model.wait(frame.pass);
+    } catch (...) {
+      context->recycle(std::move(frame.pass));
+      throw;
+    }
+    context->recycle(std::move(frame.pass));
     banet::api::recordTimings(*context, banet::api::millisecondsSince(frame.submitted));
     return BANET_OK;
   });

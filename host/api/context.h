@@ -10,6 +10,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "banet/banet.h"
 #include "host/api/arguments.h"
@@ -36,6 +37,11 @@ struct banet_context {
     std::chrono::steady_clock::time_point submitted;
   };
   std::deque<FrameInFlight> frames_in_flight;
+  // Passes of waited frames, whose pixel copies keep their capacity for the next submit.
+  std::vector<banet::model::Banet2dFrame> spare_passes;
+  void recycle(banet::model::Banet2dFrame&& pass) {
+    if (spare_passes.size() < max_frames_in_flight) spare_passes.push_back(std::move(pass));
+  }
   std::size_t max_frames_in_flight = 2;  // banet_options.max_frames_in_flight, resolved
   std::uint64_t next_frame_id = 1;
 

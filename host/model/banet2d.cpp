@@ -308,6 +308,8 @@ struct Banet2d::Impl {
   }
 
   runtime::Runtime& rt;
+  // compute()'s frame: its pixel copies keep their capacity from pass to pass.
+  Banet2dFrame sync_frame;
   KernelConfig config;
   Graph graph;
   std::map<std::string, int> index;
@@ -361,9 +363,8 @@ void Banet2d::compute(const ops::HostImage& left, const ops::HostImage& right, f
 
 void Banet2d::compute(const ops::HostImage& left, const ops::HostImage& right,
                       const Banet2dOutputs& outputs) {
-  Banet2dFrame frame;
-  submit(left, right, outputs, frame);
-  wait(frame);
+  submit(left, right, outputs, impl_->sync_frame);
+  wait(impl_->sync_frame);
 }
 
 void Banet2d::submit(const ops::HostImage& left, const ops::HostImage& right,
