@@ -16,8 +16,8 @@ namespace banet::api {
 
 // Image sides the library accepts (the network needs five stride-2 levels; the upper bound
 // keeps every size computation far from int overflow).
-constexpr int kMinImageSide = 32;
-constexpr int kMaxImageSide = 32768;
+constexpr int kMinImageSide = BANET_MIN_IMAGE_SIDE;
+constexpr int kMaxImageSide = BANET_MAX_IMAGE_SIDE;
 
 // What banet_options asks of the kernel configuration; auto fields are unset.
 struct ConfigRequest {

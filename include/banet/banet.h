@@ -148,10 +148,14 @@ typedef enum banet_pixel_format {
   BANET_PIXEL_GRAY8 = 4 /* replicated to three channels */
 } banet_pixel_format;
 
+/* The image sides the network accepts, each of width and height. */
+#define BANET_MIN_IMAGE_SIDE 32
+#define BANET_MAX_IMAGE_SIDE 32768
+
 /* An interleaved 8-bit image; rows are `stride` bytes apart (stride >= width * bpp). */
 typedef struct banet_image {
-  int width;  /* 32 .. 32768 */
-  int height; /* 32 .. 32768 */
+  int width;  /* BANET_MIN_IMAGE_SIDE .. BANET_MAX_IMAGE_SIDE */
+  int height; /* BANET_MIN_IMAGE_SIDE .. BANET_MAX_IMAGE_SIDE */
   ptrdiff_t stride;
   banet_pixel_format format;
   const uint8_t* data;

@@ -13,6 +13,7 @@
 
 #include "stereo/atomic_file.h"
 #include "stereo/exit_codes.h"
+#include "stereo/image_header.h"
 
 namespace banet::stereo {
 namespace {
@@ -23,7 +24,7 @@ std::string sizeText(const cv::Size& s) {
 
 }  // namespace
 
-cv::Mat readImage(const std::string& path) {
+cv::Mat readImage(const std::string& path, double scale) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw ToolError(kExitInput, path + ": no such file");
@@ -32,6 +33,19 @@ cv::Mat readImage(const std::string& path) {
     std::fclose(f);
   } else {
     throw ToolError(kExitInput, path + ": cannot open: " + std::strerror(errno));
+  }
+  // OpenCV allocates what a header claims before it decodes a row (up to 2^30 pixels):
+  // refuse a picture the network could not take even after --scale first.
+  if (const auto claimed = claimedImageSize(path)) {
+    const auto scaled = [scale](std::uint64_t side) {
+      return static_cast<double>(side) * scale > BANET_MAX_IMAGE_SIDE + 0.5;
+    };
+    if (scaled(claimed->width) || scaled(claimed->height))
+      throw ToolError(kExitInput, path + ": its header claims " + std::to_string(claimed->width) +
+                                      "x" + std::to_string(claimed->height) + ", more than " +
+                                      std::to_string(BANET_MAX_IMAGE_SIDE) + " a side" +
+                                      (scale != 1.0 ? " after --scale" : "") +
+                                      " (the network's limit); not decoded");
   }
   cv::Mat image;
   try {
@@ -53,8 +67,8 @@ cv::Mat readImage(const std::string& path) {
 
 StereoPair loadPair(const std::string& left, const std::string& right, double scale) {
   StereoPair pair;
-  pair.left = readImage(left);
-  pair.right = readImage(right);
+  pair.left = readImage(left, scale);
+  pair.right = readImage(right, scale);
   pair.original = pair.left.size();
   if (pair.left.size() != pair.right.size())
     throw ToolError(kExitInput, "the pair differs in size: " + left + " is " +

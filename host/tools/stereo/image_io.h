@@ -15,8 +15,10 @@ struct StereoPair {
   cv::Size original;    // size as read, before --scale
 };
 
-// Reads any image OpenCV reads as BGR8 (grey is replicated, 16-bit is scaled down).
-cv::Mat readImage(const std::string& path);
+// Reads any image OpenCV reads as BGR8 (grey is replicated, 16-bit is scaled down). A
+// header that claims more than BANET_MAX_IMAGE_SIDE a side once resized by `scale` is
+// refused before the picture is decoded (stereo/image_header.h).
+cv::Mat readImage(const std::string& path, double scale = 1.0);
 
 // Both images of one size, resized by `scale` (INTER_AREA) and at least 32x32.
 StereoPair loadPair(const std::string& left, const std::string& right, double scale);
