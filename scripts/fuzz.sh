@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets of tests/fuzz/ with clang into build-fuzz/ and runs each for
-# a fixed time from its seed corpus (tests/fuzz/corpus/<target>/). Inputs that found new
+# a fixed time from its seed corpus (tests/fuzz/corpus/<target>/), as many side by side as
+# there are cores. Inputs that found new
 # coverage go to build-fuzz/fuzz/<target>/corpus/, findings to .../crashes/, the full log
 # to .../log.txt. Prints the executions per target; exits 1 on any finding.
 set -euo pipefail
@@ -57,36 +58,47 @@ export ASAN_OPTIONS="${ASAN_OPTIONS:-abort_on_error=0:detect_leaks=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 failed=()
 summary=()
-pid=""
-# The target runs in the background (for its pid), where a script's children ignore ^C.
-trap '[ -n "$pid" ] && kill "$pid" 2>/dev/null; exit 130' INT TERM
-for t in "${targets[@]}"; do
-  bin="build-fuzz/bin/fuzz_$t"
+declare -A pids=()
+# The targets run in the background (for their pids), where a script's children ignore ^C.
+trap 'for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done; exit 130' INT TERM
+
+launch() {
+  local t=$1 bin="build-fuzz/bin/fuzz_$1" work="build-fuzz/fuzz/$1" dict=()
   if [ ! -x "$bin" ] || [ -z "${max_len[$t]:-}" ]; then echo "fuzz: no target '$t'" >&2; exit 2; fi
-  work="build-fuzz/fuzz/$t"
   mkdir -p "$work/corpus" "$work/crashes"
-  dict=()
   [ -f "tests/fuzz/$t.dict" ] && dict=("-dict=tests/fuzz/$t.dict")
   echo "== fuzz_$t: ${seconds} s"
-  rc=0
   # shellcheck disable=SC2086  # extra holds separate words
   "$bin" "$work/corpus" "tests/fuzz/corpus/$t" "${dict[@]}" ${extra[$t]:-} \
     -max_total_time="$seconds" -max_len="${max_len[$t]}" -timeout=25 -print_final_stats=1 \
     -artifact_prefix="$work/crashes/" >"$work/log.txt" 2>&1 &
-  pid=$!
+  pids[$t]=$!
+}
+
+finish() {
+  local t=$1 work="build-fuzz/fuzz/$1" rc=0 pid=${pids[$1]}
   wait "$pid" || rc=$?
+  unset "pids[$t]"
   # A finding aborts the target before it removes its scratch files (tests/fuzz/
   # fuzz_input_file.h names them by pid).
   rm -rf /dev/shm/banet-fuzz-*-"$pid"* "${TMPDIR:-/tmp}"/banet-fuzz-*-"$pid"*
+  local execs result="no finding"
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$work/log.txt" | tail -n 1)
-  result="no finding"
   if [ "$rc" -ne 0 ]; then
+    local unit
     unit=$(sed -n 's/.*Test unit written to //p' "$work/log.txt" | tail -n 1)
     result="FINDING (exit $rc): ${unit:-no input saved}, see $work/log.txt"
     failed+=("$t")
     grep -m 5 -E '^fuzz_|^==[0-9]+==ERROR|runtime error|^SUMMARY|libFuzzer: ' "$work/log.txt" || true
   fi
   summary+=("$(printf '%-13s %12s executions  %s' "$t" "${execs:-?}" "$result")")
+}
+
+# One target per core at a time: each is one process on one core.
+for ((i = 0; i < ${#targets[@]}; i += jobs)); do
+  batch=("${targets[@]:i:jobs}")
+  for t in "${batch[@]}"; do launch "$t"; done
+  for t in "${batch[@]}"; do finish "$t"; done
 done
 
 echo "== fuzz summary (${seconds} s per target, $(($(date +%s) - start)) s in all with the build)"

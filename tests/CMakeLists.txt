@@ -40,6 +40,11 @@ set_tests_properties(banet_devices.lists_a_device PROPERTIES
 # runs on other OpenCL implementations (tests/oclgrind/, label oclgrind; tests/rusticl/,
 # label rusticl) have their own lists.
 foreach(dir api cli docs eval fault kernels oclgrind opencl_loader rusticl)
+  # Oclgrind and rusticl are the host's: they cannot run a cross-compiled program.
+  if(CMAKE_CROSSCOMPILING AND dir MATCHES "^(oclgrind|rusticl)$")
+    message(STATUS "cross-compiling: the ${dir} tests (label ${dir}) are not registered")
+    continue()
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
