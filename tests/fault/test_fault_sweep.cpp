@@ -11,7 +11,9 @@
 //    library (entry point and return address) in create, in the later computes, in
 //    destroy, and in the first compute where it is not a later compute's site (the lazy
 //    set-up: plan buffers, kernels). Repeats from one site differ only in arguments.
-//  - "all" (by hand: about an hour): every call.
+//  - "all" (by hand: about an hour a scenario, three times that under ASan): every call.
+//    BANET_FAULT_SLICE=K/N fails only the calls whose index in the sweep's list is K mod N,
+//    so that the whole sweep can run in pieces (docs/reliability.md).
 // A fault in create, the first compute or destroy gets a fresh context. The later
 // computes, whose call sequences the test checks are identical, share one context: each
 // fault there is followed by a compute that must give the reference bits.
@@ -314,6 +316,25 @@ void sweep(const Scenario& scenario) {
     } else if (new_site || mode == "all") {
       life_calls.push_back(static_cast<long>(i));
     }
+  }
+  // BANET_FAULT_SLICE=K/N: every N-th of the calls chosen, from the K-th.
+  if (const char* slice_env = std::getenv("BANET_FAULT_SLICE")) {
+    long k = -1, n = 0;
+    char extra = 0;
+    ASSERT_TRUE(std::sscanf(slice_env, "%ld/%ld%c", &k, &n, &extra) == 2 && n > 0 && k >= 0 &&
+                k < n)
+        << "BANET_FAULT_SLICE=" << slice_env << ": K/N with 0 <= K < N";
+    std::size_t position = 0;
+    const auto keep = [&](std::vector<long>& list) {
+      std::vector<long> kept;
+      for (long call : list)
+        if (static_cast<long>(position++ % static_cast<std::size_t>(n)) == k) kept.push_back(call);
+      list = std::move(kept);
+    };
+    keep(life_calls);
+    keep(later_compute_calls);
+    std::printf("%s: slice %ld of %ld: %zu + %zu calls to fail\n", scenario.name.c_str(), k, n,
+                life_calls.size(), later_compute_calls.size());
   }
   std::printf(
       "%s: a life (create + %d computes + destroy) makes %zu failable OpenCL calls "
