@@ -118,6 +118,7 @@ SizeResult measureSize(Session& s, int width, int height, int warmup, int runs) 
   }
   r.allocated_bytes = s.size_bytes;
   r.tensor_bytes = s.net->tensorBytes();
+  r.unshared_tensor_bytes = s.net->unsharedTensorBytes();
   s.rt->takeLaunchRecords();
 
   // Launches keyed by label, kernel and occurrence, in the order of the first run.

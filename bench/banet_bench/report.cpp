@@ -138,6 +138,7 @@ json toJson(const BenchResult& b) {
     j["macs"][n] = s.macs;
     j["memory"][n] = {{"weight_bytes", b.weight_bytes},
                       {"tensor_bytes", s.tensor_bytes},
+                      {"unshared_tensor_bytes", s.unshared_tensor_bytes},
                       {"allocated_bytes_at_size", s.allocated_bytes},
                       {"peak_bytes_estimate", b.weight_bytes + s.allocated_bytes}};
     json stages = json::array();
@@ -194,14 +195,15 @@ void printTable(std::FILE* out, const BenchResult& b, std::size_t top) {
                st.reload_ms, st.weights_read_ms);
   std::fprintf(out, "weights on device: %.1f MB\n\n", b.weight_bytes / 1e6);
 
-  std::fprintf(out, "%-10s %-10s %9s %9s %9s %9s %9s %8s %10s\n", "size", "padded", "median", "min",
-               "max", "kernels", "GMAC", "GFLOP/s", "tensors");
+  std::fprintf(out, "%-10s %-10s %9s %9s %9s %9s %9s %8s %10s %12s\n", "size", "padded", "median",
+               "min", "max", "kernels", "GMAC", "GFLOP/s", "tensors", "unshared");
   for (const SizeResult& s : b.sizes)
-    std::fprintf(out, "%-10s %-10s %7.1fms %7.1fms %7.1fms %s %9.2f %8.1f %8.0fMB\n",
+    std::fprintf(out, "%-10s %-10s %7.1fms %7.1fms %7.1fms %s %9.2f %8.1f %8.0fMB %10.0fMB\n",
                  s.name().c_str(),
                  (std::to_string(s.padded_width) + "x" + std::to_string(s.padded_height)).c_str(),
                  s.median_ms, s.min_ms, s.max_ms, cell("%7.1fms", s.kernel_sum_ms, 9).c_str(),
-                 s.macs / 1e9, 2 * s.macs / (s.median_ms * 1e6), s.tensor_bytes / 1e6);
+                 s.macs / 1e9, 2 * s.macs / (s.median_ms * 1e6), s.tensor_bytes / 1e6,
+                 s.unshared_tensor_bytes / 1e6);
   for (const SizeResult& s : b.sizes) {
     std::fprintf(out, "\n%s: stages (sum of median kernel times; %s)\n", s.name().c_str(),
                  timingSourceText(s.timing_source).c_str());

@@ -90,9 +90,10 @@ struct SizeResult {
   double kernel_sum_ms = 0;           // sum of the median kernel times; NaN if one is unknown
   std::string timing_source = "n/a";  // of the kernel times: "device", "host", "n/a", "mixed"
   double macs = 0;
-  std::vector<KernelStat> kernels;    // in launch order
-  std::vector<StageStat> stages;      // in pass order
-  std::uint64_t tensor_bytes = 0;     // Banet2d::tensorBytes at this size
+  std::vector<KernelStat> kernels;          // in launch order
+  std::vector<StageStat> stages;            // in pass order
+  std::uint64_t tensor_bytes = 0;           // Banet2d::tensorBytes at this size
+  std::uint64_t unshared_tensor_bytes = 0;  // one buffer per tensor (what the plan replaced)
   std::uint64_t allocated_bytes = 0;  // Runtime::allocatedBytes growth when the size was set up
   std::string name() const { return std::to_string(width) + "x" + std::to_string(height); }
 };

@@ -110,7 +110,8 @@ struct Banet2d::Impl {
     for (std::size_t i = 0; i < graph.tensors.size(); ++i)
       index[graph.tensors[i].name] = static_cast<int>(i);
     for (const auto& name : options.keep) tensorIndex(name);  // rejects unknown names
-    plan = planTensors(graph, options.keep, options.keep_all_tensors);
+    plan = planTensors(graph, options.keep, options.keep_all_tensors,
+                       PlanRules{cfg.cb, /*across_shapes=*/cfg.storage != Storage::kImage});
     attention = tensorIndex(graph.attention);
     // A's memory may be reused after its last reader: it is upsampled right after it.
     for (std::size_t l = 0; l < graph.layers.size(); ++l)
@@ -145,6 +146,7 @@ struct Banet2d::Impl {
 
   void allocate(int padded_h, int padded_w) {
     // Free the old size first; `slots` stays empty (reallocated next call) if this throws.
+    views.clear();
     slots.clear();
     confidence_quarter = DeviceTensor();
     confidence_map.padded = DeviceTensor();
@@ -156,7 +158,7 @@ struct Banet2d::Impl {
     std::uint64_t total = 0;
     try {
       for (int i : plan.slot_tensor) {
-        fresh.emplace_back(rt, slotShape(i, padded_h, padded_w), config);
+        fresh.emplace_back(rt, tensorShape(i, padded_h, padded_w), config);
         total += fresh.back().paddedElements() * config.storageBytes();
       }
     } catch (const ClError& e) {
@@ -169,24 +171,31 @@ struct Banet2d::Impl {
     } catch (const std::bad_alloc&) {
       throw OutOfMemory("Banet2d: host memory ran out allocating the tensors for " + size);
     }
+    // Every graph tensor as a view of its slot (the slot's largest tensor has its shape).
+    std::vector<DeviceTensor> fresh_views;
+    fresh_views.reserve(graph.tensors.size());
+    for (std::size_t i = 0; i < graph.tensors.size(); ++i)
+      fresh_views.push_back(
+          fresh[plan.slot_of[i]].viewAs(tensorShape(static_cast<int>(i), padded_h, padded_w)));
     slots = std::move(fresh);
+    views = std::move(fresh_views);
     bytes = total;
   }
 
-  Shape slotShape(int tensor, int padded_h, int padded_w) const {
+  Shape tensorShape(int tensor, int padded_h, int padded_w) const {
     const TensorSpec& t = graph.tensors[tensor];
     return {t.channels, padded_h / t.scale, padded_w / t.scale};
   }
 
-  // Bytes of every slot at a padded size, as DeviceTensor allocates them.
-  std::uint64_t slotBytes(int tensor, int padded_h, int padded_w) const {
-    const Shape s = slotShape(tensor, padded_h, padded_w);
+  // Bytes of a graph tensor at a padded size, as DeviceTensor allocates them.
+  std::uint64_t tensorBytesAt(int tensor, int padded_h, int padded_w) const {
+    const Shape s = tensorShape(tensor, padded_h, padded_w);
     const std::uint64_t blocks = static_cast<std::uint64_t>(ceilDiv(s.c, config.cb));
     return blocks * config.cb * static_cast<std::uint64_t>(s.h) * s.w * config.storageBytes();
   }
   std::uint64_t plannedBytes(int padded_h, int padded_w) const {
     std::uint64_t total = 0;
-    for (int i : plan.slot_tensor) total += slotBytes(i, padded_h, padded_w);
+    for (int i : plan.slot_tensor) total += tensorBytesAt(i, padded_h, padded_w);
     return total;
   }
 
@@ -210,9 +219,9 @@ struct Banet2d::Impl {
                         mib(budget) + " (90% of the " + mib(memory) + " of " + whose +
                         "); use a smaller input (e.g. downscale it)");
     for (int i : plan.slot_tensor)
-      if (slotBytes(i, padded_h, padded_w) > d.max_alloc_bytes)
+      if (tensorBytesAt(i, padded_h, padded_w) > d.max_alloc_bytes)
         throw OutOfMemory("Banet2d: " + size + " needs a tensor (" + graph.tensors[i].name +
-                          ") of " + mib(slotBytes(i, padded_h, padded_w)) +
+                          ") of " + mib(tensorBytesAt(i, padded_h, padded_w)) +
                           ", more than one allocation may hold on " + d.name + " (" +
                           mib(d.max_alloc_bytes) + ", CL_DEVICE_MAX_MEM_ALLOC_SIZE)");
   }
@@ -238,7 +247,7 @@ struct Banet2d::Impl {
     bytes += optional_bytes;
   }
 
-  DeviceTensor& tensor(int i) { return slots[plan.slot_of[i]]; }
+  DeviceTensor& tensor(int i) { return views[i]; }
   DeviceTensor& tensor(const std::string& name) { return tensor(tensorIndex(name)); }
   // A tensor whose values survive the pass, for intermediate().
   DeviceTensor& kept(const std::string& name) {
@@ -316,6 +325,7 @@ struct Banet2d::Impl {
   std::vector<Bound> layers;
   TensorPlan plan;
   std::vector<DeviceTensor> slots;          // per plan slot, allocated for the current size
+  std::vector<DeviceTensor> views;          // per graph tensor, in its slot's memory
   std::uint64_t bytes = 0;                  // of the slots and the optional outputs' tensors
   std::uint64_t optional_bytes = 0;         // of the optional outputs' tensors
   ops::ImageInput left_input, right_input;  // one staging buffer each
@@ -479,6 +489,15 @@ Shape Banet2d::intermediateShape(const std::string& name) const {
 
 std::uint64_t Banet2d::tensorBytes() const {
   return impl_->bytes;
+}
+
+std::uint64_t Banet2d::unsharedTensorBytes() const {
+  if (impl_->views.empty()) return 0;
+  const Shape& in = impl_->views[impl_->tensorIndex(impl_->graph.left_input)].shape();
+  std::uint64_t total = 0;
+  for (std::size_t i = 0; i < impl_->graph.tensors.size(); ++i)
+    total += impl_->tensorBytesAt(static_cast<int>(i), in.h, in.w);
+  return total;
 }
 
 }  // namespace banet::model

@@ -116,6 +116,9 @@ class Banet2d {
   // Device bytes of the tensor memory at the current input size (0 before the first
   // compute()).
   std::uint64_t tensorBytes() const;
+  // What one buffer per graph tensor would take at the current input size (what the memory
+  // plan saves: host/model/tensor_plan.h); 0 before the first compute().
+  std::uint64_t unsharedTensorBytes() const;
 
  private:
   struct Impl;

@@ -7,7 +7,13 @@
 
 namespace banet::model {
 
-TensorPlan planTensors(const Graph& graph, const std::set<std::string>& keep, bool keep_all) {
+double relativeSize(const TensorSpec& tensor, int cb) {
+  const int blocks = (tensor.channels + cb - 1) / cb;
+  return static_cast<double>(blocks) * cb / (static_cast<double>(tensor.scale) * tensor.scale);
+}
+
+TensorPlan planTensors(const Graph& graph, const std::set<std::string>& keep, bool keep_all,
+                       const PlanRules& rules) {
   const int n = static_cast<int>(graph.tensors.size());
   std::map<std::string, int> index;
   for (int i = 0; i < n; ++i) index[graph.tensors[i].name] = i;
@@ -32,28 +38,40 @@ TensorPlan planTensors(const Graph& graph, const std::set<std::string>& keep, bo
     if (plan.kept[i]) last[i] = kForever;
   }
 
-  // Greedy in order of first write: reuse a free slot of the same shape, else a new one.
+  const auto size = [&](int t) { return relativeSize(graph.tensors[t], rules.cb); };
+  const auto wholeBlocks = [&](int t) { return graph.tensors[t].channels % rules.cb == 0; };
+  const auto sameShape = [&](int a, int b) {
+    return graph.tensors[a].channels == graph.tensors[b].channels &&
+           graph.tensors[a].scale == graph.tensors[b].scale;
+  };
+  // Largest first; among equals, in order of first write (stable and deterministic).
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return first[a] < first[b]; });
-  std::vector<int> slot_free_after;  // last use of the slot's current tensor
-  for (int i : order) {
-    const TensorSpec& t = graph.tensors[i];
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    if (size(a) != size(b)) return size(a) > size(b);
+    return first[a] < first[b];
+  });
+  std::vector<std::vector<int>> members;  // per slot: its tensors
+  for (int t : order) {
     int slot = -1;
-    for (int s = 0; s < static_cast<int>(slot_free_after.size()) && !plan.kept[i]; ++s) {
-      const TensorSpec& other = graph.tensors[plan.slot_tensor[s]];
-      if (other.channels == t.channels && other.scale == t.scale && slot_free_after[s] < first[i]) {
-        slot = s;
-        break;
-      }
+    for (int s = 0; s < static_cast<int>(members.size()) && !plan.kept[t] && slot < 0; ++s) {
+      const int owner = plan.slot_tensor[s];
+      if (plan.kept[owner]) continue;
+      const bool fits =
+          sameShape(owner, t) || (rules.across_shapes && wholeBlocks(owner) && wholeBlocks(t));
+      if (!fits) continue;
+      const bool disjoint = std::all_of(members[s].begin(), members[s].end(), [&](int m) {
+        return last[m] < first[t] || last[t] < first[m];
+      });
+      if (disjoint) slot = s;
     }
     if (slot < 0) {
-      slot = static_cast<int>(slot_free_after.size());
-      slot_free_after.push_back(0);
-      plan.slot_tensor.push_back(i);
+      slot = static_cast<int>(members.size());
+      members.emplace_back();
+      plan.slot_tensor.push_back(t);  // the first, so the largest of the slot
     }
-    plan.slot_of[i] = slot;
-    slot_free_after[slot] = last[i];
+    members[slot].push_back(t);
+    plan.slot_of[t] = slot;
   }
   return plan;
 }

@@ -17,10 +17,39 @@ DeviceTensor::DeviceTensor(runtime::Runtime& rt, Shape shape, const KernelConfig
     throw InvalidArgument("tensor shape " + shape.str() + " has a non-positive dimension");
   config.validate();
   if (isImage())
-    memory_ =
-        rt.allocateImage(imageWidth(), static_cast<std::size_t>(shape.h), config.halfStorage());
+    memory_ = std::make_shared<const runtime::Buffer>(
+        rt.allocateImage(imageWidth(), static_cast<std::size_t>(shape.h), config.halfStorage()));
   else
-    memory_ = rt.allocate(paddedElements() * config.storageBytes());
+    memory_ = std::make_shared<const runtime::Buffer>(
+        rt.allocate(paddedElements() * config.storageBytes()));
+}
+
+DeviceTensor DeviceTensor::viewAs(Shape shape) const {
+  if (!*this) throw InvalidArgument("a view of an unallocated tensor");
+  if (shape.c <= 0 || shape.h <= 0 || shape.w <= 0)
+    throw InvalidArgument("tensor shape " + shape.str() + " has a non-positive dimension");
+  if (isImage() && shape != shape_)
+    throw InvalidArgument("an image tensor of " + shape_.str() + " cannot hold a view of " +
+                          shape.str() + " (images have one shape)");
+  DeviceTensor view;
+  view.shape_ = shape;
+  view.config_ = config_;
+  view.memory_ = memory_;
+  if (view.bytes() > memory_->bytes())
+    throw InvalidArgument("a view of " + shape.str() + " (" + std::to_string(view.bytes()) +
+                          " bytes) does not fit a tensor of " + shape_.str() + " (" +
+                          std::to_string(memory_->bytes()) + " bytes)");
+  return view;
+}
+
+std::size_t DeviceTensor::bytes() const {
+  if (!memory_) return 0;
+  return isImage() ? memory_->bytes() : paddedElements() * config_.storageBytes();
+}
+
+const runtime::Buffer& DeviceTensor::memory() const {
+  static const runtime::Buffer kNone;  // immutable: what an unallocated tensor has
+  return memory_ ? *memory_ : kNone;
 }
 
 std::size_t DeviceTensor::paddedElements() const {

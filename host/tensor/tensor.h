@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -32,27 +33,38 @@ class DeviceTensor {
   DeviceTensor() = default;
   // Zero-filled tensor; throws InvalidArgument for a non-positive dimension.
   DeviceTensor(runtime::Runtime& rt, Shape shape, const KernelConfig& config);
+  DeviceTensor(DeviceTensor&&) = default;
+  DeviceTensor& operator=(DeviceTensor&&) = default;
+  DeviceTensor(const DeviceTensor&) = delete;
+  DeviceTensor& operator=(const DeviceTensor&) = delete;
+
+  // A tensor of `shape` in the first bytes of this one's memory, which the two then share
+  // (the memory plan's slots, host/model/tensor_plan.h). Buffer storage only, unless the
+  // shape is this one's; throws InvalidArgument when it does not fit. Padding lanes of the
+  // view read whatever the memory holds: views of another shape need whole blocks.
+  DeviceTensor viewAs(Shape shape) const;
 
   const Shape& shape() const { return shape_; }
   const KernelConfig& config() const { return config_; }
   int blocks() const { return ceilDiv(shape_.c, config_.cb); }
   // Elements including the zero padding lanes.
   std::size_t paddedElements() const;
-  std::size_t bytes() const { return memory_.bytes(); }
+  // This tensor's bytes (of a view: its own, not its memory's).
+  std::size_t bytes() const;
   bool isImage() const { return config_.storage == Storage::kImage; }
   // The memory object (a buffer or an image), for aliasing checks and transfers.
-  cl_mem mem() const { return memory_.get(); }
-  const runtime::Buffer& memory() const { return memory_; }
+  cl_mem mem() const { return memory_ ? memory_->get() : nullptr; }
+  const runtime::Buffer& memory() const;
   // TENSOR_IN / TENSOR_OUT of cl_kernels/common.clh: the memory object, height, width.
-  runtime::TensorArg arg() const { return {memory_.get(), shape_.h, shape_.w}; }
+  runtime::TensorArg arg() const { return {mem(), shape_.h, shape_.w}; }
   // Image size in texels: ceil(C/4)·W × H.
   std::size_t imageWidth() const { return static_cast<std::size_t>(blocks()) * shape_.w; }
-  explicit operator bool() const { return static_cast<bool>(memory_); }
+  explicit operator bool() const { return memory_ && *memory_; }
 
  private:
   Shape shape_;
   KernelConfig config_;
-  runtime::Buffer memory_;
+  std::shared_ptr<const runtime::Buffer> memory_;  // shared with its views
 };
 
 // Host-side layout conversion: plain NCHW floats <-> the blocked buffer layout, in fp32.

@@ -86,26 +86,31 @@ TEST(Banet2dGraph, DisparityCountIsAParameter) {
   EXPECT_EQ(keys.at("cost_agg1.conv_final.weight"), (TensorShape{40, 32, 1, 1}));
 }
 
-// fp32 bytes of a slot holding `t` at a padded H×W with channel block cb.
-double slotBytes(const TensorSpec& t, int h, int w, int cb) {
+// fp32 bytes of a tensor `t` at a padded H×W with channel block cb.
+double tensorBytes(const TensorSpec& t, int h, int w, int cb) {
   return 4.0 * ((t.channels + cb - 1) / cb * cb) * (h / t.scale) * (w / t.scale);
 }
 
-TEST(Banet2dGraph, TensorPlanSharesOnlyDisjointLifetimesOfOneShape) {
-  const Graph g = buildBanet2dGraph(48);
-  const std::set<std::string> keep = {"f4_left", "corr", "d0"};
-  const TensorPlan plan = planTensors(g, keep, false);
+// Replays the layers against a plan: a slot holds one tensor at a time, from its first
+// write to its last read; a kept tensor's slot holds only it; a tensor fits its slot (the
+// slot's first tensor is its largest) and shares it with another shape only where the
+// rules allow: whole blocks on both sides, buffer storage.
+void expectValidPlan(const Graph& g, const TensorPlan& plan, const PlanRules& rules,
+                     const std::set<std::string>& keep) {
   std::map<std::string, int> index;
   for (std::size_t i = 0; i < g.tensors.size(); ++i) index[g.tensors[i].name] = static_cast<int>(i);
-
-  // Replays the layers: a slot holds one tensor at a time, from its first write to its
-  // last read; a kept tensor's slot holds only it.
   std::vector<int> holder(plan.slot_tensor.size(), -1);
   auto use = [&](const std::string& name, bool write) {
     const int t = index.at(name), s = plan.slot_of.at(t);
     const TensorSpec& owner = g.tensors[plan.slot_tensor[s]];
-    EXPECT_EQ(owner.channels, g.tensors[t].channels) << name;
-    EXPECT_EQ(owner.scale, g.tensors[t].scale) << name;
+    const TensorSpec& tensor = g.tensors[t];
+    const bool same_shape = owner.channels == tensor.channels && owner.scale == tensor.scale;
+    if (!same_shape) {
+      EXPECT_TRUE(rules.across_shapes) << name << " shares " << owner.name;
+      EXPECT_EQ(tensor.channels % rules.cb, 0) << name << " has padding lanes";
+      EXPECT_EQ(owner.channels % rules.cb, 0) << owner.name << " has padding lanes";
+    }
+    EXPECT_LE(relativeSize(tensor, rules.cb), relativeSize(owner, rules.cb)) << name;
     if (write && holder[s] != t) {
       EXPECT_TRUE(holder[s] < 0 || !plan.kept[holder[s]])
           << name << " overwrites kept " << g.tensors[holder[s]].name;
@@ -127,18 +132,73 @@ TEST(Banet2dGraph, TensorPlanSharesOnlyDisjointLifetimesOfOneShape) {
   }
   for (const auto& name : keep) use(name, false);  // still there after the pass
   use(g.output, false);
+}
 
-  const int h = 544, w = 960, cb = 8;
-  double all = 0, planned = 0;
-  for (const auto& t : g.tensors) all += slotBytes(t, h, w, cb);
-  for (int t : plan.slot_tensor) planned += slotBytes(g.tensors[t], h, w, cb);
-  std::cout << "[plan] 544x960 f32_cb8: " << g.tensors.size() << " tensors in "
-            << plan.slot_tensor.size() << " slots, " << planned / 1e6 << " MB (one buffer per "
-            << "tensor: " << all / 1e6 << " MB)\n";
-  EXPECT_LT(planned, 0.25 * all);
+double plannedBytes(const Graph& g, const TensorPlan& plan, int cb) {
+  double planned = 0;
+  for (int t : plan.slot_tensor) planned += tensorBytes(g.tensors[t], 544, 960, cb);
+  return planned;
+}
 
-  const TensorPlan every = planTensors(g, {}, true);
+TEST(Banet2dGraph, TensorPlanSharesOnlyDisjointLifetimes) {
+  const Graph g = buildBanet2dGraph(48);
+  const std::set<std::string> keep = {"f4_left", "corr", "d0"};
+  double all = 0;
+  for (const auto& t : g.tensors) all += tensorBytes(t, 544, 960, 8);
+  const PlanRules by_shape{8, false}, across{8, true}, images{4, false};
+  const TensorPlan shape_plan = planTensors(g, keep, false, by_shape);
+  const TensorPlan across_plan = planTensors(g, keep, false, across);
+  {
+    SCOPED_TRACE("by shape");
+    expectValidPlan(g, shape_plan, by_shape, keep);
+  }
+  {
+    SCOPED_TRACE("across shapes");
+    expectValidPlan(g, across_plan, across, keep);
+  }
+  {
+    SCOPED_TRACE("image storage, cb 4");
+    expectValidPlan(g, planTensors(g, keep, false, images), images, keep);
+  }
+  const double shape_bytes = plannedBytes(g, shape_plan, 8);
+  const double across_bytes = plannedBytes(g, across_plan, 8);
+  std::cout << "[plan] 544x960 f32_cb8: " << g.tensors.size() << " tensors; by shape "
+            << shape_plan.slot_tensor.size() << " slots, " << shape_bytes / 1e6
+            << " MB; across shapes " << across_plan.slot_tensor.size() << " slots, "
+            << across_bytes / 1e6 << " MB (one buffer per tensor: " << all / 1e6 << " MB)\n";
+  // Regression guards on the planner, not tolerances: measured 0.24 and 0.46 (2026-12-19).
+  EXPECT_LT(shape_bytes, 0.25 * all);
+  EXPECT_LT(across_bytes, 0.5 * shape_bytes);
+
+  const TensorPlan every = planTensors(g, {}, true, across);
   EXPECT_EQ(every.slot_tensor.size(), g.tensors.size());
+}
+
+// A partial block (9 channels in blocks of 8) keeps its padding lanes zero only in a slot
+// of its own shape; whole blocks of different shapes share.
+TEST(Banet2dGraph, TensorPlanSharesAcrossShapesOnlyWholeBlocks) {
+  Graph g;
+  g.left_input = "l";
+  g.right_input = "r";
+  g.output = "out";
+  g.tensors = {{"l", 8, 1}, {"r", 8, 1}, {"a", 16, 1}, {"b", 8, 1},
+               {"c", 9, 1}, {"d", 8, 1}, {"out", 8, 1}};
+  auto layer = [](std::string name, std::vector<std::string> in, std::string out) {
+    LayerSpec l;
+    l.name = std::move(name);
+    l.inputs = std::move(in);
+    l.outputs = {std::move(out)};
+    return l;
+  };
+  // a (16) dies at layer 1, so b (8) and then c (9) could reuse its memory; d too.
+  g.layers = {layer("0", {"l", "r"}, "a"), layer("1", {"a"}, "b"), layer("2", {"b"}, "c"),
+              layer("3", {"c"}, "d"), layer("4", {"d"}, "out")};
+  const TensorPlan plan = planTensors(g, {}, false, PlanRules{8, true});
+  const auto slot = [&](int t) { return plan.slot_of[t]; };
+  EXPECT_NE(slot(4 /*c*/), slot(2 /*a*/)) << "a partial block shared another shape's memory";
+  EXPECT_EQ(slot(5 /*d*/), slot(2 /*a*/)) << "whole blocks of another shape did not share";
+  const TensorPlan by_shape = planTensors(g, {}, false, PlanRules{8, false});
+  EXPECT_NE(by_shape.slot_of[5], by_shape.slot_of[2]);
 }
 
 }  // namespace

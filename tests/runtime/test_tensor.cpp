@@ -64,6 +64,44 @@ TEST_P(TensorRoundTrip, UploadThenDownloadGivesStoredValues) {
 
 INSTANTIATE_TEST_SUITE_P(Layouts, TensorRoundTrip, ::testing::ValuesIn(allConfigs()), configName);
 
+// A view (the memory plan's slots) is a tensor of its own shape in the first bytes of its
+// base's memory: values written through it are the base's first bytes, and it transfers
+// only its own bytes.
+TEST_P(TensorRoundTrip, ViewSharesTheFirstBytesOfItsBase) {
+  const KernelConfig config = GetParam();
+  auto& rt = testRuntime();
+  const int cb = config.cb;
+  const Shape base_shape{2 * cb, 6, 9}, view_shape{cb, 4, 5};
+  DeviceTensor base(rt, base_shape, config);
+  if (base.isImage()) {  // images have one shape: only a view of the same shape
+    EXPECT_THROW(base.viewAs(view_shape), InvalidArgument);
+    const DeviceTensor same = base.viewAs(base_shape);
+    EXPECT_EQ(same.mem(), base.mem());
+    return;
+  }
+  const auto values = randomValues(view_shape.elements(), 11, -10.0f, 10.0f);
+  DeviceTensor view = base.viewAs(view_shape);
+  EXPECT_EQ(view.mem(), base.mem());
+  EXPECT_EQ(view.bytes(), view.paddedElements() * config.storageBytes());
+  EXPECT_LT(view.bytes(), base.bytes());
+  upload(rt, values, view);
+  EXPECT_EQ(download(rt, view), roundToStorage(values, config.precision));
+  // In the blocked layout a view of one block and H×W pixels is the base's first H·W
+  // pixels of block 0 read in order: compare through the plain NCHW of both.
+  const std::vector<float> whole = download(rt, base);
+  const std::vector<float> stored = roundToStorage(values, config.precision);
+  for (int c = 0; c < cb; ++c)
+    for (int i = 0; i < view_shape.h * view_shape.w; ++i) {
+      const int y = i / base_shape.w, x = i % base_shape.w;
+      ASSERT_EQ(whole[(static_cast<std::size_t>(c) * base_shape.h + y) * base_shape.w + x],
+                stored[static_cast<std::size_t>(c) * view_shape.h * view_shape.w + i])
+          << "channel " << c << " pixel " << i;
+    }
+  EXPECT_THROW(base.viewAs({4 * cb, 6, 9}), InvalidArgument);  // past the base's bytes
+  EXPECT_THROW(base.viewAs({0, 6, 9}), InvalidArgument);
+  EXPECT_THROW(DeviceTensor().viewAs(view_shape), InvalidArgument);
+}
+
 TEST(DeviceTensorErrors, RejectsEmptyShapesAndBadBlocks) {
   auto& rt = testRuntime();
   EXPECT_THROW(DeviceTensor(rt, {0, 4, 4}, rt.defaultConfig()), InvalidArgument);
