@@ -8,7 +8,7 @@
 # shared libbanet): CI runs the whole suite once linked against libOpenCL (scripts/test.sh)
 # and once with libOpenCL opened by the library, under the sanitizers, without a third build
 # (the tests of label loader check that libbanet then has no libOpenCL dependency).
-# Usage: scripts/test-sanitize.sh [extra ctest arguments]
+# Usage: scripts/test-sanitize.sh [extra ctest arguments, e.g. -R FaultSweep]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
@@ -21,4 +21,10 @@ cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBANET_SANITIZE=
 cmake --build build-sanitize -j"$jobs"
 export POCL_CACHE_DIR="$cache"
 export MESA_SHADER_CACHE_DIR="$PWD/build-sanitize/mesa-shader-cache"  # never in ~/.cache
-ctest --test-dir build-sanitize --output-on-failure -j"$jobs" "$@"
+# The sanitizers check host code. Three kernel configurations of the parameterised operator
+# and golden tests take no host path that another configuration here does not: mad (a
+# kernel macro against fma), GPU tiles with buffers (f32_cb4_img_gpu has the GPU launch
+# sizes, f32_cb4_cpu the cb 4 packing) and emulated fp16 in images (f16s_cb4_img_gpu has
+# the half images, f16e_cb8_cpu the emulated precision). scripts/test.sh runs them all.
+redundant='_mad_cpu|f32_cb4_gpu|f16e_cb4_img_gpu'
+ctest --test-dir build-sanitize --output-on-failure -j"$jobs" -E "$redundant" "$@"

@@ -50,7 +50,25 @@ struct Scenario {
   banet_options options;
   int input_pad = 0, output_pad = 0;  // bytes per input row, floats per output row
   bool frames = false;  // each compute is two frames in flight (banet_submit / banet_wait)
+  // The top-left crop of the fixture pair to run on (0: all of it). The calls do not
+  // depend on the size; the time does (a compute in image storage on PoCL: 0.85 s at
+  // 64x96, so its sweep runs at 32x32).
+  int crop_width = 0, crop_height = 0;
 };
+
+Pair topLeftCrop(const Pair& pair, int width, int height) {
+  if (width == 0) return pair;
+  Pair crop;
+  crop.width = width;
+  crop.height = height;
+  for (int y = 0; y < height; ++y) {
+    const auto row = static_cast<std::ptrdiff_t>(y) * pair.width * 3;
+    crop.left.insert(crop.left.end(), pair.left.begin() + row, pair.left.begin() + row + width * 3);
+    crop.right.insert(crop.right.end(), pair.right.begin() + row,
+                      pair.right.begin() + row + width * 3);
+  }
+  return crop;
+}
 
 struct Outcome {
   banet_status status = BANET_OK;  // the first failure of the compute (or its frames)
@@ -66,6 +84,7 @@ struct Run {
   std::vector<Outcome> computes;  // empty when create failed
   std::size_t live_after_destroy = 0;
   std::vector<std::size_t> phase_starts;  // call index where each compute and destroy began
+  std::vector<double> phase_seconds;      // create, each compute, destroy
 };
 
 // The pair with padded rows in and out, so the strided copies are among the calls.
@@ -135,27 +154,38 @@ class PaddedPair {
   }
 
  private:
-  const Pair& pair_;
+  Pair pair_;  // a copy: a crop is a temporary
   int row_;
   std::vector<std::uint8_t> left_, right_;
 };
 
-Run runLife(const Scenario& scenario, const PaddedPair& pair) {
+// A life of `computes` computes (a fault's life ends one compute after the one it may fail:
+// what comes later repeats what the reference life checked).
+Run runLife(const Scenario& scenario, const PaddedPair& pair, int computes = kComputes) {
   Run run;
   banet_context* context = nullptr;
+  auto clock = std::chrono::steady_clock::now();
+  const auto lap = [&clock, &run] {
+    const auto now = std::chrono::steady_clock::now();
+    run.phase_seconds.push_back(std::chrono::duration<double>(now - clock).count());
+    clock = now;
+  };
   run.create.status = banet_create(weightsPath().c_str(), &scenario.options, &context);
+  lap();
   if (run.create.status != BANET_OK) {
     run.create.error = banet_last_error();
     run.live_after_destroy = cl_fault::liveObjects();
     return run;
   }
-  for (int i = 0; i < kComputes; ++i) {
+  for (int i = 0; i < computes; ++i) {
     run.phase_starts.push_back(cl_fault::calls().size());
     run.computes.push_back(scenario.frames ? pair.computeFrames(context, scenario.output_pad)
                                            : pair.compute(context, scenario.output_pad));
+    lap();
   }
   run.phase_starts.push_back(cl_fault::calls().size());
   banet_destroy(context);
+  lap();
   run.live_after_destroy = cl_fault::liveObjects();
   return run;
 }
@@ -203,12 +233,15 @@ struct Tally {
   }
 };
 
-// One fresh life with call `index` failed.
+// One fresh life with call `index`, of phase `phase`, failed: it runs to the compute after
+// the one the fault may fail (all of them for a fault in destroy).
 void failOneCallOfALife(const Scenario& scenario, const PaddedPair& pair, const Run& reference,
-                        const std::vector<cl_fault::Call>& calls, long index, Tally& tally) {
+                        const std::vector<cl_fault::Call>& calls, long index, Phase phase,
+                        Tally& tally) {
   cl_fault::resetCalls();
   cl_fault::failCall(index);
-  const Run run = runLife(scenario, pair);
+  const int computes = phase == kCreate ? 1 : phase == kFirstCompute ? 2 : kComputes;
+  const Run run = runLife(scenario, pair, computes);
   const std::string& call = cl_fault::injectedCall();
   SCOPED_TRACE(scenario.name + ": call " + std::to_string(index) + " (" + calls[index].name +
                ") failed");
@@ -221,7 +254,7 @@ void failOneCallOfALife(const Scenario& scenario, const PaddedPair& pair, const 
     return;
   }
   int failures = 0;
-  for (int i = 0; i < kComputes; ++i)
+  for (std::size_t i = 0; i < run.computes.size(); ++i)
     failures += checkCompute(run.computes[i], reference.computes[i], call) ? 1 : 0;
   // The fault is one-shot: one compute at most fails, and the next one succeeds.
   EXPECT_LE(failures, 1);
@@ -267,7 +300,9 @@ void failCallsOfALaterCompute(const Scenario& scenario, const PaddedPair& pair,
 }
 
 void sweep(const Scenario& scenario) {
-  const PaddedPair pair(fixture("64x96").pair, scenario.input_pad);
+  const PaddedPair pair(
+      topLeftCrop(fixture("64x96").pair, scenario.crop_width, scenario.crop_height),
+      scenario.input_pad);
   ASSERT_EQ(cl_fault::liveObjects(), 0u);
   runLife(scenario, pair);  // warms the kernel cache, if the scenario has one
   cl_fault::resetCalls();
@@ -338,8 +373,11 @@ void sweep(const Scenario& scenario) {
   }
   std::printf(
       "%s: a life (create + %d computes + destroy) makes %zu failable OpenCL calls "
-      "from %zu sites, in %.2f s\n",
-      scenario.name.c_str(), kComputes, calls.size(), sites.size(), life_seconds);
+      "from %zu sites, in %.2f s (create %.2f s, computes",
+      scenario.name.c_str(), kComputes, calls.size(), sites.size(), life_seconds,
+      reference.phase_seconds.front());
+  for (int i = 1; i <= kComputes; ++i) std::printf(" %.2f", reference.phase_seconds[i]);
+  std::printf(" s, destroy %.2f s)\n", reference.phase_seconds.back());
   for (const auto& [phase, names] : entry_points) {
     std::printf("  %-15s", kPhaseNames[phase]);
     for (const std::string& n : names) std::printf(" %s", n.c_str());
@@ -354,7 +392,8 @@ void sweep(const Scenario& scenario) {
       std::printf("  %zu of %zu faults in fresh contexts\n", k + 1, life_calls.size());
       std::fflush(stdout);
     }
-    failOneCallOfALife(scenario, pair, reference, calls, life_calls[k], tally);
+    failOneCallOfALife(scenario, pair, reference, calls, life_calls[k],
+                       phaseOf(static_cast<std::size_t>(life_calls[k])), tally);
   }
   failCallsOfALaterCompute(scenario, pair, reference, later_compute_calls, tally);
   std::printf(
@@ -387,7 +426,9 @@ TEST(FaultSweep, ImagesWithTheKernelCacheAndProfiling) {
   options.cache_dir = cache_dir.c_str();
   options.profiling = 1;
   options.storage = BANET_STORAGE_IMAGE;
-  sweep(Scenario{"images, kernel cache, profiling", options, 0, 0});
+  Scenario scenario{"images, kernel cache, profiling", options, 0, 0};
+  scenario.crop_width = scenario.crop_height = BANET_MIN_IMAGE_SIDE;
+  sweep(scenario);
   std::filesystem::remove_all(cache);
 }
 
