@@ -16,15 +16,21 @@ jobs=$(nproc 2>/dev/null || echo 2)
 # build/'s PoCL cache when there is one (a cold cache costs minutes under ASan).
 cache="$PWD/build-sanitize/pocl-cache"
 [ -d build/pocl-cache ] && cache="$PWD/build/pocl-cache"
+# -O1 -g1 (line tables, enough for the sanitizers' symbolised stack traces), not
+# RelWithDebInfo's -O2 -g: a test source with Eigen and GoogleTest compiles in 38 s instead
+# of 111 s under -fsanitize=address,undefined on a 2-core Xeon (tests/ops/test_conv2d.cpp).
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBANET_SANITIZE=ON \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
   -DBANET_OPENCL_DLOPEN=ON -DBUILD_SHARED_LIBS=ON -DBANET_BUILD_BENCH=OFF -DBANET_POCL_CACHE_DIR="$cache"
 cmake --build build-sanitize -j"$jobs"
 export POCL_CACHE_DIR="$cache"
 export MESA_SHADER_CACHE_DIR="$PWD/build-sanitize/mesa-shader-cache"  # never in ~/.cache
-# The sanitizers check host code. Three kernel configurations of the parameterised operator
-# and golden tests take no host path that another configuration here does not: mad (a
-# kernel macro against fma), GPU tiles with buffers (f32_cb4_img_gpu has the GPU launch
-# sizes, f32_cb4_cpu the cb 4 packing) and emulated fp16 in images (f16s_cb4_img_gpu has
-# the half images, f16e_cb8_cpu the emulated precision). scripts/test.sh runs them all.
-redundant='_mad_cpu|f32_cb4_gpu|f16e_cb4_img_gpu'
+# The sanitizers check host code. The parameterised operator and golden tests (Ops/*,
+# Configs/*) run here in four of their ten kernel configurations, which between them take
+# every host path of the others: f32_cb8_cpu (float buffers), f32_cb4_img_gpu (float
+# images, cb 4 packing, GPU launch sizes), f16s_cb4_img_gpu (half images), f16e_cb8_cpu
+# (half buffers, the fp16 precisions). Left out: mad (a kernel macro against fma),
+# f32_cb4_cpu, f32_cb4_gpu, f32_cb16_cpu (cb 16 is the CPU default, which every API and
+# model test here runs), f16s_cb8_cpu and f16e_cb4_img_gpu. scripts/test.sh runs all ten.
+redundant='^(Ops|Configs)/.*(_mad_cpu|f32_cb4_cpu|f32_cb4_gpu|f32_cb16_cpu|f16s_cb8_cpu|f16e_cb4_img_gpu)'
 ctest --test-dir build-sanitize --output-on-failure -j"$jobs" -E "$redundant" "$@"
