@@ -21,8 +21,17 @@ extern "C" const char* __lsan_default_suppressions() {
          "leak:__interceptor_realloc\n";
 }
 
+// intercept_tls_get_addr=0: the leak checker's bookkeeping of dynamic TLS blocks
+// (__tls_get_addr) can take a glibc 2.25+ block for a glibc 2.19 one, and at exit its
+// tracer then scans a bogus range and dies ("Tracer caught signal 11", DTLS at 0x61b):
+// google/sanitizers#1322. Seen here on ShippedModel.* in a -O1 build, every run. Without
+// it, dynamic TLS is not a root of the leak scan: that can only report more leaks, not fewer.
+extern "C" const char* __asan_default_options() {
+  return "intercept_tls_get_addr=0";
+}
+
 extern "C" const char* __lsan_default_options() {
-  return "print_suppressions=0";
+  return "print_suppressions=0:intercept_tls_get_addr=0";
 }
 
 extern "C" const char* __ubsan_default_options() {
