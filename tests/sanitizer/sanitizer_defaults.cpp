@@ -26,10 +26,8 @@ extern "C" const char* __lsan_default_suppressions() {
 // tracer then scans a bogus range and dies ("Tracer caught signal 11", DTLS at 0x61b):
 // google/sanitizers#1322. Seen here on ShippedModel.* in a -O1 build, every run. Without
 // it, dynamic TLS is not a root of the leak scan: that can only report more leaks, not fewer.
-extern "C" const char* __asan_default_options() {
-  return "intercept_tls_get_addr=0";
-}
-
+// (A common flag, read here too; __asan_default_options belongs to the programs that need
+// their own, tests/api/asan_thread_defaults.cpp.)
 extern "C" const char* __lsan_default_options() {
   return "print_suppressions=0:intercept_tls_get_addr=0";
 }
