@@ -16,7 +16,12 @@ jobs=$(nproc 2>/dev/null || echo 2)
 # build/'s PoCL cache when there is one (a cold cache costs minutes under ASan).
 cache="$PWD/build-sanitize/pocl-cache"
 [ -d build/pocl-cache ] && cache="$PWD/build/pocl-cache"
+# -O1 -g1 (line tables: enough for the sanitizers' symbolised stack traces), not
+# RelWithDebInfo's -O2 -g: tests/ops/test_conv2d.cpp compiles in 38 s instead of 111 s under
+# -fsanitize=address,undefined (2-core Xeon, beside another build); the whole build took 12
+# minutes there and the run below 12 more (736 tests, 2026-12-20).
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBANET_SANITIZE=ON \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
   -DBANET_OPENCL_DLOPEN=ON -DBUILD_SHARED_LIBS=ON -DBANET_BUILD_BENCH=OFF -DBANET_POCL_CACHE_DIR="$cache"
 cmake --build build-sanitize -j"$jobs"
 export POCL_CACHE_DIR="$cache"
