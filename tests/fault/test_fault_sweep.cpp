@@ -27,6 +27,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <numeric>
 #include <set>
 #include <string>
 #include <tuple>
@@ -306,10 +307,9 @@ void sweep(const Scenario& scenario) {
   ASSERT_EQ(cl_fault::liveObjects(), 0u);
   runLife(scenario, pair);  // warms the kernel cache, if the scenario has one
   cl_fault::resetCalls();
-  const auto reference_start = std::chrono::steady_clock::now();
   const Run reference = runLife(scenario, pair);
   const double life_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - reference_start).count();
+      std::accumulate(reference.phase_seconds.begin(), reference.phase_seconds.end(), 0.0);
   ASSERT_EQ(reference.create.status, BANET_OK) << reference.create.error;
   for (const Outcome& c : reference.computes) ASSERT_EQ(c.status, BANET_OK) << c.error;
   ASSERT_EQ(reference.live_after_destroy, 0u);
