@@ -4,21 +4,12 @@
 #include <cstring>
 #include <string>
 
+#include "host/api/enum_value.h"
 #include "host/api/struct_versions.h"
 #include "host/runtime/cl_error.h"
 
 namespace banet::api {
 namespace {
-
-// An enum field read as the int it holds: a caller may store any value there, and loading
-// a C++ enum outside its range is undefined, so the checks compare plain ints.
-template <typename Enum>
-int enumValue(const Enum& field) {
-  static_assert(sizeof(Enum) == sizeof(int), "C API enums are int-sized");
-  int value = 0;
-  std::memcpy(&value, &field, sizeof(value));
-  return value;
-}
 
 void require(bool ok, const std::string& message) {
   if (!ok) throw InvalidArgument(message);

@@ -14,6 +14,7 @@
 #include "banet/banet.h"
 #include "host/api/arguments.h"
 #include "host/api/context.h"
+#include "host/api/enum_value.h"
 #include "host/api/error_status.h"
 #include "host/api/struct_versions.h"
 #include "host/api/test_hooks.h"
@@ -130,15 +131,6 @@ banet_precision precisionEnum(Precision p) {
       return BANET_PRECISION_FP16;
   }
   return BANET_PRECISION_FP32;
-}
-
-// An enum parameter read as the int it holds (any int a caller passes is defined).
-template <typename Enum>
-int intOf(Enum e) {
-  static_assert(sizeof(Enum) == sizeof(int), "C API enums are int-sized");
-  int value = 0;
-  std::memcpy(&value, &e, sizeof(value));
-  return value;
 }
 
 }  // namespace
@@ -371,9 +363,7 @@ const char* banet_last_error(void) {
 }
 
 const char* banet_status_name(banet_status status) {
-  int value = 0;
-  std::memcpy(&value, &status, sizeof(value));  // any int a caller passes is defined
-  switch (value) {
+  switch (banet::api::enumValue(status)) {
     case BANET_OK:
       return "BANET_OK";
     case BANET_INVALID_ARGUMENT:
@@ -400,14 +390,13 @@ const char* banet_status_name(banet_status status) {
 }
 
 const char* banet_stage_name(banet_stage stage) {
-  int value = 0;
-  std::memcpy(&value, &stage, sizeof(value));
+  const int value = banet::api::enumValue(stage);
   if (value < 0 || value >= BANET_STAGE_COUNT) return "unknown";
   return banet::model::stageName(static_cast<banet::model::Stage>(value));
 }
 
 const char* banet_precision_name(banet_precision precision) {
-  switch (banet::api::intOf(precision)) {
+  switch (banet::api::enumValue(precision)) {
     case BANET_PRECISION_FP32:
       return "fp32";
     case BANET_PRECISION_FP16_STORAGE:
@@ -420,7 +409,7 @@ const char* banet_precision_name(banet_precision precision) {
 }
 
 const char* banet_storage_name(banet_storage storage) {
-  switch (banet::api::intOf(storage)) {
+  switch (banet::api::enumValue(storage)) {
     case BANET_STORAGE_AUTO:
       return "auto";
     case BANET_STORAGE_BUFFER:
@@ -433,7 +422,7 @@ const char* banet_storage_name(banet_storage storage) {
 }
 
 const char* banet_muladd_name(banet_muladd muladd) {
-  switch (banet::api::intOf(muladd)) {
+  switch (banet::api::enumValue(muladd)) {
     case BANET_MULADD_AUTO:
       return "auto";
     case BANET_MULADD_FMA:
@@ -446,7 +435,7 @@ const char* banet_muladd_name(banet_muladd muladd) {
 }
 
 const char* banet_tiles_name(banet_tiles tiles) {
-  switch (banet::api::intOf(tiles)) {
+  switch (banet::api::enumValue(tiles)) {
     case BANET_TILES_AUTO:
       return "auto";
     case BANET_TILES_CPU:
@@ -459,7 +448,7 @@ const char* banet_tiles_name(banet_tiles tiles) {
 }
 
 const char* banet_timing_source_name(banet_timing_source source) {
-  switch (banet::api::intOf(source)) {
+  switch (banet::api::enumValue(source)) {
     case BANET_TIMING_DEVICE:
       return "device";
     case BANET_TIMING_HOST:

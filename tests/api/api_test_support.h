@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -14,6 +15,15 @@
 #include "banet/banet.h"
 
 namespace banet_api_test {
+
+// Stores any int in a C API enum field, as a C caller may: in C++ a static_cast to the enum
+// of a value outside its range is undefined. (Passing such a value as an argument cannot be
+// written without a load of it, also undefined: c_api_check.c, a C program, does that.)
+template <typename Enum>
+void storeInt(Enum& field, int value) {
+  static_assert(sizeof(Enum) == sizeof(int), "C API enums are int-sized");
+  std::memcpy(&field, &value, sizeof(value));
+}
 
 std::string dataPath(const std::string& file);
 // The fixture weights: random F16 BANet-2D weights with the authors' key set.

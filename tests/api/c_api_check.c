@@ -110,6 +110,31 @@ static banet_status createWithNan(const unsigned char* model, size_t size, const
   return status;
 }
 
+/* The names of values outside each enum: a C caller may pass any int. */
+static void checkNamesOfUnknownValues(void) {
+  const struct {
+    const char* got;
+    const char* want;
+  } names[] = {
+      {banet_status_name((banet_status)-7), "BANET_UNKNOWN_STATUS"},
+      {banet_stage_name((banet_stage)BANET_STAGE_COUNT), "unknown"},
+      {banet_precision_name((banet_precision)9), "unknown"},
+      {banet_storage_name((banet_storage)-1), "unknown"},
+      {banet_muladd_name((banet_muladd)1000), "unknown"},
+      {banet_tiles_name((banet_tiles)4), "unknown"},
+      {banet_timing_source_name((banet_timing_source)-1), "n/a"},
+  };
+  size_t i;
+  for (i = 0; i < sizeof(names) / sizeof(names[0]); ++i) {
+    if (strcmp(names[i].got, names[i].want) != 0) {
+      fprintf(stderr, "FAIL name %u of an unknown value: '%s', not '%s'\n", (unsigned)i,
+              names[i].got, names[i].want);
+      ++failures;
+    }
+  }
+  printf("ok   names of unknown enum values\n");
+}
+
 int main(void) {
   const char* path = BANET_TEST_DATA_DIR "/banet2d_fixture_weights.safetensors";
   static uint8_t left[H][W][3], right[H][W][3], gray[H][W];
@@ -217,6 +242,8 @@ int main(void) {
   bad_out = outputs;
   bad_out.struct_size = 0;
   expect(banet_compute(context, &l, &r, &bad_out), BANET_INVALID_ARGUMENT, "outputs struct_size");
+
+  checkNamesOfUnknownValues();
 
   /* the configuration in use */
   device.struct_size = sizeof(device);

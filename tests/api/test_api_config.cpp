@@ -189,7 +189,7 @@ TEST(ApiConfig, Fp16ArithmeticNeedsClKhrFp16) {
 
 TEST(ApiConfig, BadValuesAreInvalidArguments) {
   banet_options o = defaults();
-  o.precision = static_cast<banet_precision>(3);
+  storeInt(o.precision, 3);
   EXPECT_TRUE(createFails(o, BANET_INVALID_ARGUMENT, "options->precision 3"));
   for (int cb : {-4, 1, 2, 12, 32}) {
     o = defaults();
@@ -199,13 +199,13 @@ TEST(ApiConfig, BadValuesAreInvalidArguments) {
         "options->channel_block " + std::to_string(cb) + " is not 0 (auto), 4, 8 or 16"));
   }
   o = defaults();
-  o.storage = static_cast<banet_storage>(3);
+  storeInt(o.storage, 3);
   EXPECT_TRUE(createFails(o, BANET_INVALID_ARGUMENT, "options->storage 3 is not a banet_storage"));
   o = defaults();
-  o.muladd = static_cast<banet_muladd>(-1);
+  storeInt(o.muladd, -1);
   EXPECT_TRUE(createFails(o, BANET_INVALID_ARGUMENT, "options->muladd -1 is not a banet_muladd"));
   o = defaults();
-  o.tiles = static_cast<banet_tiles>(7);
+  storeInt(o.tiles, 7);
   EXPECT_TRUE(createFails(o, BANET_INVALID_ARGUMENT, "options->tiles 7 is not a banet_tiles"));
   for (const char* spec : {"cb=5", "storage=texture", "fast", "precision=fp8", "tiles=dsp,cb=4"}) {
     o = defaults();
@@ -213,15 +213,13 @@ TEST(ApiConfig, BadValuesAreInvalidArguments) {
     EXPECT_TRUE(createFails(o, BANET_INVALID_ARGUMENT,
                             std::string("options->config: config '") + spec + "'"));
   }
-  // The names of values outside the enums.
-  EXPECT_STREQ(banet_precision_name(static_cast<banet_precision>(9)), "unknown");
+  // The names (of values outside the enums: c_api_check.c).
   EXPECT_STREQ(banet_storage_name(BANET_STORAGE_AUTO), "auto");
   EXPECT_STREQ(banet_storage_name(BANET_STORAGE_IMAGE), "image");
   EXPECT_STREQ(banet_muladd_name(BANET_MULADD_MAD), "mad");
   EXPECT_STREQ(banet_tiles_name(BANET_TILES_GPU), "gpu");
   EXPECT_STREQ(banet_precision_name(BANET_PRECISION_FP16_STORAGE), "fp16-storage");
   EXPECT_STREQ(banet_timing_source_name(BANET_TIMING_HOST), "host");
-  EXPECT_STREQ(banet_timing_source_name(static_cast<banet_timing_source>(-1)), "n/a");
 }
 
 // Image storage holds 4 channels per texel: an explicit other channel block with images is

@@ -67,9 +67,8 @@ TEST(ApiErrors, CreateRejectsNullPointersAndBadOptions) {
                     BANET_INVALID_ARGUMENT, "options->struct_size 0"));
   EXPECT_TRUE(fails(withOptions([](banet_options& o) { o.struct_size = sizeof(o) - 1; }),
                     BANET_INVALID_ARGUMENT, "options->struct_size"));
-  EXPECT_TRUE(
-      fails(withOptions([](banet_options& o) { o.device = static_cast<banet_device_kind>(17); }),
-            BANET_INVALID_ARGUMENT, "options->device 17"));
+  EXPECT_TRUE(fails(withOptions([](banet_options& o) { storeInt(o.device, 17); }),
+                    BANET_INVALID_ARGUMENT, "options->device 17"));
   EXPECT_TRUE(fails(withOptions([](banet_options& o) {
                       o.device = BANET_DEVICE_EXPLICIT;
                       o.platform_index = -1;
@@ -80,9 +79,8 @@ TEST(ApiErrors, CreateRejectsNullPointersAndBadOptions) {
                       o.platform_index = 99;
                     }),
                     BANET_DEVICE_NOT_FOUND, "99:0"));
-  EXPECT_TRUE(
-      fails(withOptions([](banet_options& o) { o.precision = static_cast<banet_precision>(-2); }),
-            BANET_INVALID_ARGUMENT, "options->precision -2"));
+  EXPECT_TRUE(fails(withOptions([](banet_options& o) { storeInt(o.precision, -2); }),
+                    BANET_INVALID_ARGUMENT, "options->precision -2"));
 }
 
 class ApiComputeErrors : public ::testing::Test {
@@ -165,7 +163,7 @@ TEST_F(ApiComputeErrors, SizesStridesFormatsAndMismatchedPairs) {
 
   for (const int format : {5, -1, 1000}) {
     banet_image r = right_;
-    r.format = static_cast<banet_pixel_format>(format);
+    storeInt(r.format, format);
     EXPECT_TRUE(fails(compute(left_, r), BANET_INVALID_ARGUMENT,
                       "pixel format " + std::to_string(format) + ", not a banet_pixel_format"));
   }

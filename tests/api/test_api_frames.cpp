@@ -154,7 +154,7 @@ TEST(ApiFrames, BadInputsAreRefusedAndDoNotPoisonTheNextFrame) {
   add("too small", "32", [](Case& c) { c.left.width = c.right.width = 31; });
   add("too large", "32768", [](Case& c) { c.left.height = c.right.height = 40000; });
   add("short stride", "stride", [](Case& c) { c.left.stride = c.left.width * 3 - 1; });
-  add("bad format", "format", [](Case& c) { c.right.format = static_cast<banet_pixel_format>(7); });
+  add("bad format", "format", [](Case& c) { storeInt(c.right.format, 7); });
   add("null pixels", "data", [](Case& c) { c.left.data = nullptr; });
   add("null disparity", "disparity", [](Case& c) { c.outputs.disparity.data = nullptr; });
   add("short output stride", "stride", [](Case& c) { c.outputs.confidence.stride = 4; });
