@@ -20,7 +20,12 @@ cache="$PWD/build-sanitize/pocl-cache"
 # RelWithDebInfo's -O2 -g: tests/ops/test_conv2d.cpp compiles in 38 s instead of 111 s under
 # -fsanitize=address,undefined (2-core Xeon, beside another build); the whole build took 12
 # minutes there and the run below 12 more (736 tests, 2026-12-20).
+# clang, not the default g++: it compiles this instrumented build in about 60 % of g++'s time
+# (tests/ops/test_conv2d.cpp 14 s against 25 s, host/model/banet2d.cpp 12 s against 24 s,
+# 2-core Xeon), and CI then builds the project with a second compiler (scripts/test.sh
+# builds with the default one).
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBANET_SANITIZE=ON \
+  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
   -DBANET_OPENCL_DLOPEN=ON -DBUILD_SHARED_LIBS=ON -DBANET_BUILD_BENCH=OFF -DBANET_POCL_CACHE_DIR="$cache"
 cmake --build build-sanitize -j"$jobs"

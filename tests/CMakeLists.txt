@@ -9,7 +9,8 @@ add_library(banet_test_support STATIC ${BANET_REFERENCE_SOURCES})
 target_link_libraries(banet_test_support PUBLIC banet_internal Eigen3::Eigen GTest::gtest)
 target_compile_options(banet_test_support PRIVATE ${BANET_WARNINGS})
 
-# One executable for all the unit tests; every TEST is its own CTest case.
+# One executable for all the unit tests. Every TEST is its own CTest case, except those run
+# in every kernel configuration (Ops/*, Configs/*): one case per suite and configuration.
 file(GLOB BANET_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/test_*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/ops/test_*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/model/test_*.cpp)
 add_executable(banet_tests ${BANET_TEST_SOURCES})
@@ -27,9 +28,19 @@ set(BANET_POCL_CACHE_DIR ${CMAKE_BINARY_DIR}/pocl-cache CACHE PATH
     "PoCL kernel cache the tests use (inside the build tree by default)")
 set(BANET_TEST_ENV "POCL_CACHE_DIR=${BANET_POCL_CACHE_DIR}")
 
-gtest_discover_tests(banet_tests
+set(_grouped "Ops/*:Configs/*")
+gtest_discover_tests(banet_tests TEST_FILTER "-${_grouped}"
   PROPERTIES ENVIRONMENT "${BANET_TEST_ENV}" LABELS unit
   DISCOVERY_TIMEOUT 60)
+set(_groups_file ${CMAKE_CURRENT_BINARY_DIR}/banet_tests_config_groups.cmake)
+string(REPLACE ";" "|" _emulator "${CMAKE_CROSSCOMPILING_EMULATOR}")  # a list, as one argument
+add_custom_command(TARGET banet_tests POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -D "TEST_EXECUTABLE=$<TARGET_FILE:banet_tests>"
+          -D "EMULATOR=${_emulator}" -D "FILTER=${_grouped}"
+          -D "TEST_ENV=${BANET_TEST_ENV}" -D "OUTPUT=${_groups_file}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/register_config_groups.cmake
+  BYPRODUCTS ${_groups_file} VERBATIM)
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${_groups_file})
 
 add_test(NAME banet_devices.lists_a_device COMMAND banet_devices)
 set_tests_properties(banet_devices.lists_a_device PROPERTIES

@@ -17,7 +17,8 @@ endif()
 
 add_test(NAME BenchSmoke.runs_at_64x64 COMMAND banet_bench ${_bench_args})
 set_tests_properties(BenchSmoke.runs_at_64x64 PROPERTIES
-  LABELS bench TIMEOUT 600 FIXTURES_SETUP bench_json PASS_REGULAR_EXPRESSION "slowest of")
+  LABELS bench TIMEOUT 600 FIXTURES_SETUP bench_json PASS_REGULAR_EXPRESSION "slowest of"
+  COST 100)  # 100-130 s (four cold starts): started first, a cold parallel run ends sooner
 add_test(NAME BenchSmoke.json_has_every_field COMMAND bench_json_check ${_check_args})
 set_tests_properties(BenchSmoke.json_has_every_field PROPERTIES
   LABELS bench FIXTURES_REQUIRED bench_json)
@@ -29,7 +30,7 @@ add_test(NAME BenchSmoke.runs_a_config_spec
           --size 64x64 --warmup 0 --runs 1 --config cb=8,storage=buffer,muladd=mad,tiles=gpu
           --json ${_bench_config_json})
 set_tests_properties(BenchSmoke.runs_a_config_spec PROPERTIES
-  LABELS bench TIMEOUT 600 FIXTURES_SETUP bench_config_json
+  LABELS bench TIMEOUT 600 FIXTURES_SETUP bench_config_json COST 100
   PASS_REGULAR_EXPRESSION "config f32_cb8_mad_gpu from --config cb=8,storage=buffer,muladd=mad,tiles=gpu.*kernel times: (device timestamps|host clock)")
 add_test(NAME BenchSmoke.config_json_has_every_field
   COMMAND bench_json_check ${_bench_config_json} --config-prefix f32_cb8_mad_gpu)

@@ -4,8 +4,7 @@
 # In the BANET_OPENCL_DLOPEN build the library looks its entry points up at run time, in the
 # process's global scope first (host/runtime/opencl_loader.cpp): there the interposer is a
 # shared library the executable links, whose exported entry points that lookup finds.
-add_executable(banet_fault_tests test_fault_sweep.cpp test_soak.cpp test_cl_interop_calls.cpp
-                                 ${CMAKE_CURRENT_SOURCE_DIR}/../api/api_test_support.cpp)
+add_executable(banet_fault_tests test_fault_sweep.cpp test_soak.cpp test_cl_interop_calls.cpp)
 if(BANET_OPENCL_DLOPEN)
   add_library(banet_cl_interposer SHARED cl_interposer.cpp)
   target_include_directories(banet_cl_interposer PRIVATE ${CMAKE_SOURCE_DIR})
@@ -20,7 +19,7 @@ target_include_directories(banet_fault_tests PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_definitions(banet_fault_tests PRIVATE CL_TARGET_OPENCL_VERSION=120
                            BANET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data")
 find_package(Threads REQUIRED)
-target_link_libraries(banet_fault_tests PRIVATE banet GTest::gtest_main
+target_link_libraries(banet_fault_tests PRIVATE banet_api_test_support GTest::gtest_main
                                                 nlohmann_json::nlohmann_json Threads::Threads
                                                 ${CMAKE_DL_LIBS})
 target_compile_options(banet_fault_tests PRIVATE ${BANET_WARNINGS})
@@ -31,4 +30,5 @@ if(BANET_SANITIZE)
 endif()
 gtest_discover_tests(banet_fault_tests
   PROPERTIES ENVIRONMENT "${BANET_TEST_ENV}" LABELS fault TIMEOUT 1800
+             COST 60  # 10-120 s each: started first, a cold parallel run ends sooner
   DISCOVERY_TIMEOUT 60)

@@ -73,6 +73,13 @@ set(BANET_OCLGRIND_FAMILIES
     "CropOutput|Ops/CropOutput*:CropOutput*|CropOutputPlane.*|uninit"
     "ImageInput|Ops/ImageInput*:ImageInput*||uninit")
 
+# Two configurations of the ten are left out, as they address memory exactly as another
+# does: mad() instead of fma() (f32_cb8_mad_cpu is f32_cb8_cpu) and fp16 arithmetic emulated
+# in float (f16e_* is f16s_*): USE_FMA and FP16_EMULATED change arithmetic only
+# (cl_kernels/common.clh), no index, barrier or store. Oclgrind simulates every work-item,
+# so these two took a third of the label's time (567 s of 2 cores' time, 2026-12-20).
+set(_same_accesses "*_mad_cpu:*f16e_*")
+
 # Oclgrind is the only platform under its launcher: 0:0, named so a BANET_DEVICE of the
 # caller's cannot pick another index.
 set(_oclgrind_env "${BANET_TEST_ENV}" "BANET_DEVICE=0:0")
@@ -87,7 +94,7 @@ foreach(entry IN LISTS BANET_OCLGRIND_FAMILIES)
   if(mode STREQUAL "uninit")
     list(APPEND checks --uninitialized)
   endif()
-  set(negative "*_img_*")
+  set(negative "*_img_*:${_same_accesses}")
   if(left_out)
     string(APPEND negative ":${left_out}")
   endif()
@@ -98,10 +105,11 @@ foreach(entry IN LISTS BANET_OCLGRIND_FAMILIES)
     ENVIRONMENT "${_oclgrind_env};BANET_WHOLE_WRITES=1;BANET_CONFIG=storage=buffer")
   add_test(NAME Oclgrind.${family}_images
            COMMAND ${BANET_OCLGRIND} ${_oclgrind_checks} $<TARGET_FILE:banet_tests>
-                   --gtest_filter=Ops/${family}*_img_*:${family}Errors.*:${family}Stability.*:${family}Plane.*)
+                   --gtest_filter=Ops/${family}*_img_*:${family}Errors.*:${family}Stability.*:${family}Plane.*:-${_same_accesses})
   set_tests_properties(Oclgrind.${family}_images PROPERTIES ENVIRONMENT "${_oclgrind_env}")
   set_tests_properties(Oclgrind.${family} Oclgrind.${family}_images PROPERTIES
-    LABELS oclgrind TIMEOUT 600 FAIL_REGULAR_EXPRESSION "${BANET_OCLGRIND_DIAGNOSTICS}")
+    LABELS oclgrind TIMEOUT 600 FAIL_REGULAR_EXPRESSION "${BANET_OCLGRIND_DIAGNOSTICS}"
+    COST 40)  # 10-130 s each: started before the short tests, a cold run ends sooner
 endforeach()
 
 # Canaries: a kernel that does each wrong thing on purpose must be caught by the very

@@ -31,9 +31,19 @@ set(_rusticl_env "${BANET_TEST_ENV}" "RUSTICL_ENABLE=llvmpipe"
 set(_ops Conv2d PointwiseConv DepthwiseConv ConvTranspose2d CorrelationVolume
          DisparityRegression ContextUpsample BilateralSplit Elementwise ResizeBilinear
          CropOutput ImageInput)
+# The operators in six of their ten kernel configurations: the four with GPU launch sizes
+# (the GPU-like driver's own) and the half buffers, so each storage and precision runs here.
+# The other four are float buffers with CPU launch sizes (cb 4, 8, 16, mad): PoCL's, which
+# runs all ten (label unit).
+set(_configs f32_cb4_gpu f32_cb4_img_gpu f16s_cb4_img_gpu f16e_cb4_img_gpu f16s_cb8_cpu
+             f16e_cb8_cpu)
 set(_groups)
 foreach(family IN LISTS _ops)
-  list(APPEND _groups "ops.${family}|banet_tests|Ops/${family}*:${family}*")
+  set(filter "${family}*")
+  foreach(config IN LISTS _configs)
+    string(APPEND filter ":Ops/${family}*${config}")
+  endforeach()
+  list(APPEND _groups "ops.${family}|banet_tests|${filter}")
 endforeach()
 list(APPEND _groups
   # RuntimeBinaryCache.ABinaryTheDriverRefusesIsRebuilt is left out: rusticl (Mesa 22.3)
