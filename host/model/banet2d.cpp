@@ -189,9 +189,8 @@ struct Banet2d::Impl {
 
   // Bytes of a graph tensor at a padded size, as DeviceTensor allocates them.
   std::uint64_t tensorBytesAt(int tensor, int padded_h, int padded_w) const {
-    const Shape s = tensorShape(tensor, padded_h, padded_w);
-    const std::uint64_t blocks = static_cast<std::uint64_t>(ceilDiv(s.c, config.cb));
-    return blocks * config.cb * static_cast<std::uint64_t>(s.h) * s.w * config.storageBytes();
+    return tensorElements(graph.tensors[tensor], config.cb, padded_h, padded_w) *
+           config.storageBytes();
   }
   std::uint64_t plannedBytes(int padded_h, int padded_w) const {
     std::uint64_t total = 0;

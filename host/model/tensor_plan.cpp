@@ -7,9 +7,22 @@
 
 namespace banet::model {
 
+namespace {
+
+int paddedChannels(const TensorSpec& tensor, int cb) {
+  return (tensor.channels + cb - 1) / cb * cb;
+}
+
+}  // namespace
+
 double relativeSize(const TensorSpec& tensor, int cb) {
-  const int blocks = (tensor.channels + cb - 1) / cb;
-  return static_cast<double>(blocks) * cb / (static_cast<double>(tensor.scale) * tensor.scale);
+  return paddedChannels(tensor, cb) / (static_cast<double>(tensor.scale) * tensor.scale);
+}
+
+std::uint64_t tensorElements(const TensorSpec& tensor, int cb, int padded_h, int padded_w) {
+  return static_cast<std::uint64_t>(paddedChannels(tensor, cb)) *
+         static_cast<std::uint64_t>(padded_h / tensor.scale) *
+         static_cast<std::uint64_t>(padded_w / tensor.scale);
 }
 
 TensorPlan planTensors(const Graph& graph, const std::set<std::string>& keep, bool keep_all,
@@ -38,7 +51,8 @@ TensorPlan planTensors(const Graph& graph, const std::set<std::string>& keep, bo
     if (plan.kept[i]) last[i] = kForever;
   }
 
-  const auto size = [&](int t) { return relativeSize(graph.tensors[t], rules.cb); };
+  std::vector<double> size(n);
+  for (int i = 0; i < n; ++i) size[i] = relativeSize(graph.tensors[i], rules.cb);
   const auto wholeBlocks = [&](int t) { return graph.tensors[t].channels % rules.cb == 0; };
   const auto sameShape = [&](int a, int b) {
     return graph.tensors[a].channels == graph.tensors[b].channels &&
@@ -48,7 +62,7 @@ TensorPlan planTensors(const Graph& graph, const std::set<std::string>& keep, bo
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    if (size(a) != size(b)) return size(a) > size(b);
+    if (size[a] != size[b]) return size[a] > size[b];
     return first[a] < first[b];
   });
   std::vector<std::vector<int>> members;  // per slot: its tensors

@@ -4,6 +4,7 @@
 // tensors tests and debugging read) get slots of their own.
 #pragma once
 
+#include <cstdint>
 #include <set>
 #include <string>
 #include <vector>
@@ -39,5 +40,9 @@ TensorPlan planTensors(const Graph& graph, const std::set<std::string>& keep, bo
 
 // A tensor's size relative to the padded input's pixels: blocks × cb / scale².
 double relativeSize(const TensorSpec& tensor, int cb);
+
+// Elements of a tensor at a padded input size, as DeviceTensor allocates it: ceil(C / cb)
+// blocks of cb lanes at (padded_h / scale) × (padded_w / scale).
+std::uint64_t tensorElements(const TensorSpec& tensor, int cb, int padded_h, int padded_w);
 
 }  // namespace banet::model

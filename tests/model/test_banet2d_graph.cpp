@@ -86,7 +86,8 @@ TEST(Banet2dGraph, DisparityCountIsAParameter) {
   EXPECT_EQ(keys.at("cost_agg1.conv_final.weight"), (TensorShape{40, 32, 1, 1}));
 }
 
-// fp32 bytes of a tensor `t` at a padded H×W with channel block cb.
+// fp32 bytes of a tensor `t` at a padded H×W with channel block cb, written out here rather
+// than taken from tensorElements(): the test's own reference for the planner's totals.
 double tensorBytes(const TensorSpec& t, int h, int w, int cb) {
   return 4.0 * ((t.channels + cb - 1) / cb * cb) * (h / t.scale) * (w / t.scale);
 }
@@ -138,6 +139,18 @@ double plannedBytes(const Graph& g, const TensorPlan& plan, int cb) {
   double planned = 0;
   for (int t : plan.slot_tensor) planned += tensorBytes(g.tensors[t], 544, 960, cb);
   return planned;
+}
+
+// tensorElements (what Banet2d allocates, checks against the device and reports) against
+// the formula above, for every tensor of the graph in each channel block.
+TEST(Banet2dGraph, TensorElementsAreBlocksTimesPixels) {
+  const Graph g = buildBanet2dGraph(48);
+  for (int cb : {4, 8, 16})
+    for (const auto& t : g.tensors)
+      EXPECT_EQ(4.0 * static_cast<double>(tensorElements(t, cb, 544, 960)),
+                tensorBytes(t, 544, 960, cb))
+          << t.name << " cb " << cb;
+  EXPECT_EQ(tensorElements(TensorSpec{"nine", 9, 4}, 8, 64, 96), 16u * 16 * 24);
 }
 
 TEST(Banet2dGraph, TensorPlanSharesOnlyDisjointLifetimes) {
