@@ -58,7 +58,8 @@ list(APPEND _groups
   "model.golden_f16|banet_tests|Fixtures/Banet2dGolden.F16StorageDisparityIsClose/pair_64x96"
   # Emulated fp16 arithmetic in each fp16 configuration (buffers cb 8, images cb 4).
   "model.golden_f16e|banet_tests|Configs/Banet2dGoldenF16.*_pair_64x96"
-  "model.layouts|banet_tests|Configs/Banet2dGoldenLayouts.*"
+  # The network in the layouts with GPU launch sizes (the CPU-tile ones are PoCL's, as above).
+  "model.layouts|banet_tests|Configs/Banet2dGoldenLayouts.*/f32_cb4_gpu:Configs/Banet2dGoldenLayouts.*/f32_cb4_img_gpu"
   "model.shipped|banet_tests|ShippedModel.DisparityMatchesPyTorch"
   # The loader's checks; RunsAnyInputSize (three sizes, 80 s) and ModulePrefixedKeys (two
   # loads and runs, 40 s) test loading, not the device.
