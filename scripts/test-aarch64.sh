@@ -123,32 +123,26 @@ export OCL_ICD_VENDORS="$root/icd"
 export POCL_CACHE_DIR="$root/pocl-cache"
 run() { qemu-aarch64-static -L "$sysroot" "$@"; }
 run "$root/bin/banet_devices" | grep -E '^\[|selected|OpenCL library'
-# Worker 0 runs the golden tests first (one build of the network's kernels, shared through
-# PoCL's cache); the operator tests are cut into shares that the workers take in turn as
-# they finish (a counter under flock), so the golden worker takes fewer and none sits idle.
+# Worker 0 runs the golden tests (one build of the network's kernels, shared through
+# PoCL's cache) and one share of the operator tests; each other worker two shares.
 if [ $all -eq 1 ]; then
   golden='-'
   operators='*'
 fi
-shares=$((4 * jobs))
+shares=$((2 * jobs - 1))
 count=$(run "$root/bin/banet_tests" --gtest_list_tests --gtest_filter="$operators:$golden" |
         grep -c '^  ')
 echo "banet_tests: $count tests, $jobs processes side by side"
-next_share() {  # prints the next share no worker has taken
-  flock "$root/shares.lock" sh -c 'n=$(cat "$1"); echo $((n + 1)) >"$1"; echo "$n"' _ \
-    "$root/shares.next"
-}
 worker() {
   local w=$1 share
   if [ "$w" -eq 0 ] && [ "$golden" != - ]; then
     run "$root/bin/banet_tests" --gtest_filter="$golden" --gtest_brief=1 || return 1
   fi
-  while share=$(next_share) && [ "$share" -lt $shares ]; do
+  for ((share = (w == 0 ? 0 : 2 * w - 1); share <= (w == 0 ? 0 : 2 * w); ++share)); do
     GTEST_TOTAL_SHARDS=$shares GTEST_SHARD_INDEX=$share \
       run "$root/bin/banet_tests" --gtest_filter="$operators" --gtest_brief=1 || return 1
   done
 }
-echo 0 >"$root/shares.next"
 rm -f "$root"/tests-*.log
 start=$SECONDS
 pids=()
