@@ -17,13 +17,13 @@ jobs=$(nproc 2>/dev/null || echo 2)
 cache="$PWD/build-sanitize/pocl-cache"
 [ -d build/pocl-cache ] && cache="$PWD/build/pocl-cache"
 # -O1 -g1 (line tables: enough for the sanitizers' symbolised stack traces), not
-# RelWithDebInfo's -O2 -g: tests/ops/test_conv2d.cpp compiles in 38 s instead of 111 s under
-# -fsanitize=address,undefined (2-core Xeon, beside another build); the whole build took 12
-# minutes there and the run below 12 more (736 tests, 2026-12-20).
-# clang, not the default g++: it compiles this instrumented build in about 60 % of g++'s time
-# (tests/ops/test_conv2d.cpp 14 s against 25 s, host/model/banet2d.cpp 12 s against 24 s,
-# 2-core Xeon), and CI then builds the project with a second compiler (scripts/test.sh
-# builds with the default one).
+# RelWithDebInfo's -O2 -g: with g++, tests/ops/test_conv2d.cpp compiled in 38 s instead of
+# 111 s under -fsanitize=address,undefined (2-core Xeon, beside another build).
+# clang, not the default g++: it compiles this instrumented build in about half g++'s time
+# (test_conv2d.cpp 14 s against 25 s, host/model/banet2d.cpp 12 s against 24 s, 2-core Xeon,
+# beside a test run), and CI then builds the project with a second compiler (scripts/test.sh
+# builds with the default one). In CI there (2026-12-20) the build took about 6 minutes and
+# the run below 401 s (434 tests).
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBANET_SANITIZE=ON \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \

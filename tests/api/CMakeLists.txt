@@ -5,20 +5,18 @@ find_package(Threads REQUIRED)
 # The helpers the API, interop and fault tests share (api_test_support.h), compiled once for
 # the three programs.
 add_library(banet_api_test_support STATIC api_test_support.cpp)
+# Its include root and BANET_TEST_DATA_DIR are public: the programs that link it use both.
 target_include_directories(banet_api_test_support PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(banet_api_test_support PUBLIC banet GTest::gtest
                                              nlohmann_json::nlohmann_json)
-target_compile_definitions(banet_api_test_support PRIVATE
+target_compile_definitions(banet_api_test_support PUBLIC
                            BANET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data")
 target_compile_options(banet_api_test_support PRIVATE ${BANET_WARNINGS})
 
 file(GLOB BANET_API_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_api_*.cpp)
 add_executable(banet_api_tests ${BANET_API_TEST_SOURCES})
-target_include_directories(banet_api_tests PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(banet_api_tests PRIVATE banet_api_test_support GTest::gtest_main
                                               Threads::Threads)
-target_compile_definitions(banet_api_tests PRIVATE
-                           BANET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data")
 target_compile_options(banet_api_tests PRIVATE ${BANET_WARNINGS})
 
 # The header from C99, strict: a C program that runs a pair and gets every bad-input status.
@@ -52,11 +50,9 @@ if(NOT TARGET OpenCL::OpenCL)
 endif()
 if(TARGET OpenCL::OpenCL)
   add_executable(banet_api_cl_tests test_cl_interop.cpp)
-  target_include_directories(banet_api_cl_tests PRIVATE ${CMAKE_SOURCE_DIR})
   target_link_libraries(banet_api_cl_tests PRIVATE banet_api_test_support OpenCL::OpenCL
                                                    GTest::gtest_main)
-  target_compile_definitions(banet_api_cl_tests PRIVATE CL_TARGET_OPENCL_VERSION=120
-                             BANET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data")
+  target_compile_definitions(banet_api_cl_tests PRIVATE CL_TARGET_OPENCL_VERSION=120)
   target_compile_options(banet_api_cl_tests PRIVATE ${BANET_WARNINGS})
   if(BANET_SANITIZE)
     target_sources(banet_api_cl_tests PRIVATE

@@ -6,8 +6,8 @@
 # programs (a golden at two sizes) build them once. --output-on-failure shows which test of
 # a case failed; `banet_tests --gtest_filter=...` runs one alone.
 #
-# In: TEST_EXECUTABLE, EMULATOR (its words separated by |; may be empty), FILTER (gtest filter of the tests to group),
-#     TEST_ENV (one NAME=VALUE), OUTPUT (the CTest file written).
+# In: TEST_EXECUTABLE, EMULATOR (its words separated by |; may be empty), FILTER (gtest
+#     filter of the tests to group), TEST_ENV (one NAME=VALUE), OUTPUT (the file written).
 string(REPLACE "|" ";" EMULATOR "${EMULATOR}")
 execute_process(COMMAND ${EMULATOR} "${TEST_EXECUTABLE}" --gtest_list_tests
                         "--gtest_filter=${FILTER}"

@@ -15,9 +15,7 @@ if(BANET_OPENCL_DLOPEN)
 else()
   target_sources(banet_fault_tests PRIVATE cl_interposer.cpp)
 endif()
-target_include_directories(banet_fault_tests PRIVATE ${CMAKE_SOURCE_DIR})
-target_compile_definitions(banet_fault_tests PRIVATE CL_TARGET_OPENCL_VERSION=120
-                           BANET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data")
+target_compile_definitions(banet_fault_tests PRIVATE CL_TARGET_OPENCL_VERSION=120)
 find_package(Threads REQUIRED)
 target_link_libraries(banet_fault_tests PRIVATE banet_api_test_support GTest::gtest_main
                                                 nlohmann_json::nlohmann_json Threads::Threads
