@@ -10,6 +10,7 @@
 
 #include "banet/banet.hpp"
 #include "tests/api/api_test_support.h"
+#include "tests/support/temp_dir.h"
 
 namespace banet_api_test {
 namespace {
@@ -17,7 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("banet-api-cache-" + name);
+  const fs::path dir = banet::test::processTempDir("banet-api-cache-" + name);
   fs::remove_all(dir);
   return dir;
 }

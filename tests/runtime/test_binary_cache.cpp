@@ -14,6 +14,7 @@
 
 #include "host/ops/elementwise.h"
 #include "host/runtime/runtime.h"
+#include "tests/support/temp_dir.h"
 #include "tests/support/test_support.h"
 
 namespace banet::runtime {
@@ -23,7 +24,7 @@ namespace fs = std::filesystem;
 
 // A fresh, empty directory per test under the system temp dir.
 fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("banet-test-binary-cache-" + name);
+  const fs::path dir = test::processTempDir("banet-test-binary-cache-" + name);
   fs::remove_all(dir);
   return dir;
 }

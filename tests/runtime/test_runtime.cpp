@@ -10,6 +10,7 @@
 #include "host/runtime/cl_error.h"
 #include "host/runtime/embedded_kernels.h"
 #include "host/runtime/kernel_source.h"
+#include "tests/support/temp_dir.h"
 #include "tests/support/test_support.h"
 
 namespace banet::runtime {
@@ -20,7 +21,7 @@ namespace fs = std::filesystem;
 // A kernel directory under the build tree holding the embedded common header plus
 // whatever families a test writes.
 fs::path makeKernelDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("banet-test-kernels-" + name);
+  const fs::path dir = test::processTempDir("banet-test-kernels-" + name);
   fs::create_directories(dir);
   for (const auto& f : embeddedKernelFiles())
     if (f.name == "common.clh") std::ofstream(dir / "common.clh") << f.text;
