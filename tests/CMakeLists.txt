@@ -9,6 +9,12 @@ add_library(banet_test_support STATIC ${BANET_REFERENCE_SOURCES})
 target_link_libraries(banet_test_support PUBLIC banet_internal Eigen3::Eigen GTest::gtest)
 target_compile_options(banet_test_support PRIVATE ${BANET_WARNINGS})
 
+# The test programs themselves are glue between GoogleTest, the library and the references
+# above: the library and the references keep the build type's optimisation, the tests'
+# own files are built with -Og in Release builds, which halves their compile time (a
+# third of a clean build) and changes no measured run time (the kernels are the library's).
+add_compile_options($<$<CONFIG:Release>:-Og>)
+
 # One executable for all the unit tests. Every TEST is its own CTest case, except those run
 # in every kernel configuration (Ops/*, Configs/*): one case per suite and configuration.
 file(GLOB BANET_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/test_*.cpp
