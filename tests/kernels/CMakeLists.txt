@@ -14,9 +14,10 @@ file(GLOB _banet_cl_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cl_kernels/*.cl)
 set(_fp16_macros -DFLT=half -DFLT_IS_HALF=1 -DACC=half -DACC_IS_HALF=1 -DFP16_EMULATED=0
                  -DCB=4 -DUSE_FMA=1 -DGPU_TILES=1)
 # One value per specialisation macro any family needs (KSIZE 3, stride 2, sigmoid with a
-# residual: the branchiest epilogue; D = 48 as BANet-2D; the GPU tile widths).
+# residual: the branchiest epilogue; D = 48 as BANet-2D; the GPU tile widths; ReLU6
+# expansions as the inverted-residual blocks have).
 set(_spec_macros -DKSIZE=3 -DSTRIDE=2 -DACT=3 -DHAS_RESIDUAL=1 -DHAS_CONFIDENCE=1
-                 -DDISPARITIES=48 -DTW=2 -DOB=1 -DTB=2)
+                 -DDISPARITIES=48 -DTW=2 -DOB=1 -DTB=2 -DEXPAND_ACT=2)
 foreach(_cl IN LISTS _banet_cl_files)
   get_filename_component(_family ${_cl} NAME_WE)
   foreach(_storage buffer image)

@@ -63,6 +63,7 @@ set(BANET_OCLGRIND_FAMILIES
     "Conv2d|Ops/Conv2d*:Conv2d*||uninit"
     "PointwiseConv|Ops/PointwiseConv*:PointwiseConv*||uninit"
     "DepthwiseConv|Ops/DepthwiseConv*:DepthwiseConv*||uninit"
+    "ExpandDepthwise|Ops/ExpandDepthwise*:ExpandDepthwise*||uninit"
     "ConvTranspose2d|Ops/ConvTranspose2d*:ConvTranspose2d*||uninit"
     "CorrelationVolume|Ops/CorrelationVolume*:CorrelationVolume*||no-uninit"
     "DisparityRegression|Ops/DisparityRegression*:DisparityRegression*|DisparityRegressionStability.*|uninit"
