@@ -107,6 +107,7 @@ int runBench(const BenchOptions& options) {
   result.device = s.rt->device().name;
   result.config = s.net->config().name();
   result.config_spec = options.config;
+  result.fusion = model::expandFusionName(options.fusion);
   result.weight_bytes = s.weight_bytes;
 
   // The peaks before and after the network passes, the better of each kept: a machine

@@ -44,6 +44,12 @@ LayerCost layerCost(const model::Graph& graph, const model::LayerSpec& layer, in
       weights = static_cast<double>(layer.cout) * 9;
       cost.macs = weights * out_pixels;
       break;
+    case LayerKind::kExpandDepthwise: {  // the useful MACs: each expanded pixel once
+      const double expand = static_cast<double>(layer.cin) * layer.cout;
+      weights = expand + static_cast<double>(layer.cout) * 9;
+      cost.macs = expand * in_pixels + static_cast<double>(layer.cout) * 9 * out_pixels;
+      break;
+    }
     case LayerKind::kDeconv:
       weights = static_cast<double>(layer.cin) * layer.cout * k2;
       cost.macs = weights * in_pixels;

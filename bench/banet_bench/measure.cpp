@@ -81,7 +81,10 @@ Session startSession(const BenchOptions& options, std::pair<int, int> first_size
   const KernelConfig config = s.rt->resolve(s.rt->defaultConfig());
   const std::uint64_t before = s.rt->allocatedBytes();
   t0 = Clock::now();
-  s.net = std::make_unique<model::Banet2d>(model::Banet2d::load(*s.rt, options.model, config));
+  model::Banet2dOptions net_options;
+  net_options.expand_fusion = options.fusion;
+  s.net = std::make_unique<model::Banet2d>(
+      model::Banet2d::load(*s.rt, options.model, config, net_options));
   s.startup.load_ms = msSince(t0);
   s.weight_bytes = s.rt->allocatedBytes() - before;
 

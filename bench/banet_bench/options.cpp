@@ -18,7 +18,8 @@ namespace {
 constexpr const char* kDescription =
     "usage: banet_bench [--model PATH] [--size WxH]... [--warmup N] [--runs N]\n"
     "                   [--json OUT.json] [--plot OUT.png] [--device SPEC] [--config SPEC]\n"
-    "                   [--peak-only] [--stream N [--in-flight K]]\n\n"
+    "                   [--fusion none|auto|strided|all] [--peak-only]\n"
+    "                   [--stream N [--in-flight K]]\n\n"
     "Profiles one BANet-2D forward pass per size: whole-network wall time of compute()\n"
     "(upload, every launch, one wait, read-back; median/min/max over --runs), every kernel\n"
     "launch from profiling events, or the host clock where the driver's timestamps are\n"
@@ -99,6 +100,14 @@ void defineOptions(CLI::App& app, BenchOptions& o) {
       "(as BANET_CONFIG: gpu, cpu, cb=4|8|16, storage=buffer|image,\n"
       "precision=fp32|fp16-storage|fp16|fp16-emulated,\n"
       "muladd=fma|mad|auto, tiles=cpu|gpu|auto, comma-separated)");
+  auto fusion = [&o](const std::string& v) {
+    return model::expandFusionFromName(v, &o.fusion)
+               ? std::string()
+               : std::string("needs none, auto, strided or all");
+  };
+  cli::addValue(app, "--fusion", "none|auto|strided|all", fusion,
+                "which inverted-residual expansions run fused into their\n"
+                "depthwise conv (default auto: where measured faster;\ndocs/fusion.md)");
   app.add_flag("--peak-only", o.peak_only, "print the measured peaks and stop");
   cli::addValue(app, "--stream", "N", atLeast(1, &o.stream),
                 "frames/s synchronous vs asynchronous over N frames per size\n"

@@ -96,6 +96,7 @@ json toJson(const BenchResult& b) {
   j["device"] = b.device;
   j["config"] = b.config;
   j["config_spec"] = b.config_spec;
+  j["fusion"] = b.fusion;
   j["timing_source"] = b.timing_source;
   j["model"] = b.model;
   j["warmup"] = b.warmup;
@@ -180,9 +181,9 @@ json toJson(const BenchResult& b) {
 
 void printTable(std::FILE* out, const BenchResult& b, std::size_t top) {
   const StartupResult& st = b.startup;
-  std::fprintf(out, "device: %s, config %s%s%s, model %s\n", b.device.c_str(), b.config.c_str(),
-               b.config_spec.empty() ? "" : " from --config ", b.config_spec.c_str(),
-               b.model.c_str());
+  std::fprintf(out, "device: %s, config %s%s%s, fusion %s, model %s\n", b.device.c_str(),
+               b.config.c_str(), b.config_spec.empty() ? "" : " from --config ",
+               b.config_spec.c_str(), b.fusion.c_str(), b.model.c_str());
   std::fprintf(out, "kernel times: %s\n", timingSourceText(b.timing_source).c_str());
   std::fprintf(out, "peak: FMA %.1f GFLOP/s (float%d), copy %.1f GB/s, triad %.1f GB/s\n",
                b.peak.fma_gflops, b.peak.fma_vector_width, b.peak.copy_gbps, b.peak.triad_gbps);

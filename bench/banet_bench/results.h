@@ -101,6 +101,7 @@ struct SizeResult {
 struct BenchResult {
   std::string device, config, model;
   std::string config_spec;            // --config (RuntimeOptions::config), "" if none
+  std::string fusion;                 // --fusion: which expansions ran fused
   std::string timing_source = "n/a";  // over every size: "device", "host", "n/a", "mixed"
   int warmup = 0, runs = 0;
   PeakResult peak;

@@ -74,6 +74,7 @@ ProbedPhase runStartupProbe(const BenchOptions& o, std::pair<int, int> size,
                     std::to_string(size.second);
   if (!o.device.empty()) cmd += " --device " + shellQuote(o.device);
   if (!o.config.empty()) cmd += " --config " + shellQuote(o.config);
+  cmd += std::string(" --fusion ") + model::expandFusionName(o.fusion);
   if (!extra_args.empty()) cmd += " " + extra_args;
   ProbedPhase probe;
   FILE* pipe = popen(cmd.c_str(), "r");

@@ -358,6 +358,7 @@ Banet2d Banet2d::load(runtime::Runtime& rt, const SafeTensors& weights, const Ke
   std::map<std::string, TensorShape> expected;
   for (const LayerSpec& l : graph.layers) expectedWeights(l, expected);
   store.requireExactly(expected);
+  if (!options.keep_all_tensors) fuseExpansions(graph, options.expand_fusion, options.keep);
   auto impl = std::make_unique<Impl>(rt, config, std::move(graph), options);
   impl->bind(store);
   return Banet2d(std::move(impl));

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "host/model/banet2d_graph.h"
+#include "host/model/graph_fusion.h"
 #include "host/model/safetensors.h"
 #include "host/ops/crop_output.h"
 #include "host/ops/image_input.h"
@@ -27,6 +28,9 @@ struct Banet2dOptions {
   // (left_padded, right_padded) and the output (disp_padded) always stay.
   std::set<std::string> keep;
   bool keep_all_tensors = false;
+  // Inverted-residual expansions run fused into their depthwise conv (graph_fusion.h), the
+  // expanded tensors never stored; none with keep_all_tensors, which keeps every tensor.
+  ExpandFusion expand_fusion = ExpandFusion::kAuto;
 };
 
 // A caller's float plane of the input's size: rows `stride` bytes apart (stride >= width · 4;

@@ -358,6 +358,8 @@ const char* layerKindName(LayerKind kind) {
       return "regression";
     case LayerKind::kUpsample:
       return "upsample";
+    case LayerKind::kExpandDepthwise:
+      return "expand_depthwise";
   }
   return "unknown";
 }

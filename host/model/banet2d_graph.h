@@ -23,6 +23,10 @@ enum class LayerKind {
   kMultiply,     // ops::Elementwise multiply: image guide x ⊙ G
   kRegression,   // ops::DisparityRegression: fusion, softmax, soft-argmin
   kUpsample,     // ops::ContextUpsample: softmax of 9 logits, ×4 convex upsampling
+  // ops::ExpandDepthwise: a kPointwise expansion fused into the kDepthwise conv that reads it
+  // (graph_fusion.h); the layer's own fields are the depthwise conv's, `fused_before` holds
+  // the expansion.
+  kExpandDepthwise,
 };
 
 const char* layerKindName(LayerKind kind);
@@ -46,6 +50,9 @@ struct LayerSpec {
   std::string bn;                    // prefix of a BatchNorm folded into the layer, or empty
   int cin = 0, cout = 0, ksize = 1, stride = 1;
   ops::Activation act = ops::Activation::kNone;
+  // The layers fused in front of this one, in execution order (kExpandDepthwise: the
+  // expansion, whose output tensor no longer exists); empty for every other kind.
+  std::vector<LayerSpec> fused_before;
 };
 
 struct Graph {

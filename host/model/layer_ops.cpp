@@ -11,6 +11,7 @@
 #include "host/ops/depthwise_conv.h"
 #include "host/ops/disparity_regression.h"
 #include "host/ops/elementwise.h"
+#include "host/ops/expand_depthwise.h"
 #include "host/ops/pointwise_conv.h"
 #include "host/ops/resize_bilinear.h"
 
@@ -23,6 +24,7 @@ TensorShape weightShape(const LayerSpec& l) {
     case LayerKind::kPointwise:
       return {l.cout, l.cin, l.ksize, l.ksize};
     case LayerKind::kDepthwise:
+    case LayerKind::kExpandDepthwise:  // its own weight is the depthwise conv's
       return {l.cout, 1, 3, 3};
     case LayerKind::kDeconv:
       return {l.cin, l.cout, l.ksize, l.ksize};
@@ -161,6 +163,7 @@ void expectedWeights(const LayerSpec& l, std::map<std::string, TensorShape>& sha
     if (!inserted && it->second != shape)
       throw std::logic_error("layers disagree on the shape of " + key);
   };
+  for (const LayerSpec& part : l.fused_before) expectedWeights(part, shapes);
   if (l.weight.empty()) return;
   add(l.weight, weightShape(l));
   if (!l.bias.empty()) add(l.bias, {l.cout});
@@ -185,6 +188,14 @@ std::unique_ptr<LayerOp> makeLayerOp(runtime::Runtime& rt, const LayerSpec& l,
       const Folded f = readFolded(l, store);
       return std::make_unique<EpilogueLayer<ops::DepthwiseConv3x3>>(
           rt, ops::DepthwiseConvDesc{l.cout, l.stride, l.act}, f.weight, f.bias, config);
+    }
+    case LayerKind::kExpandDepthwise: {
+      const LayerSpec& e = l.fused_before.at(0);
+      const Folded fe = readFolded(e, store);
+      const Folded fd = readFolded(l, store);
+      return std::make_unique<EpilogueLayer<ops::ExpandDepthwise>>(
+          rt, ops::ExpandDepthwiseDesc{e.cin, l.cout, l.stride, e.act, l.act}, fe.weight, fe.bias,
+          fd.weight, fd.bias, config);
     }
     case LayerKind::kDeconv: {
       const Folded f = readFolded(l, store);

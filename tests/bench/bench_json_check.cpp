@@ -78,7 +78,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_json_check: cannot parse %s: %s\n", argv[1], e.what());
     return 1;
   }
-  require(j, "", {"warmup", "runs"}, {"device", "config", "config_spec", "model"}, {"sizes"});
+  require(j, "", {"warmup", "runs"}, {"device", "config", "config_spec", "fusion", "model"},
+          {"sizes"});
   if (!isTimingSource(j["timing_source"])) fail("timing_source missing or not a source");
   if (j["config"].is_string() && j["config"].get<std::string>().rfind(config_prefix, 0) != 0)
     fail("config " + j["config"].get<std::string>() + " does not start with " + config_prefix);

@@ -9,6 +9,7 @@
 #include <map>
 #include <set>
 
+#include "host/model/graph_fusion.h"
 #include "host/model/layer_ops.h"
 #include "host/model/tensor_plan.h"
 
@@ -185,6 +186,30 @@ TEST(Banet2dGraph, TensorPlanSharesOnlyDisjointLifetimes) {
 
   const TensorPlan every = planTensors(g, {}, true, across);
   EXPECT_EQ(every.slot_tensor.size(), g.tensors.size());
+}
+
+// What the expansion fusion (graph_fusion.h) saves in planned tensor memory, on plans that
+// replay validly, at 544×960 f32 cb8 with buffer storage.
+TEST(Banet2dGraph, FusedPlansAreValidAndSmaller) {
+  const std::set<std::string> keep = {"f4_left", "corr", "d0"};
+  const PlanRules across{8, true};
+  std::map<ExpandFusion, double> bytes;
+  for (ExpandFusion f :
+       {ExpandFusion::kNone, ExpandFusion::kAuto, ExpandFusion::kStrided, ExpandFusion::kAll}) {
+    SCOPED_TRACE(expandFusionName(f));
+    Graph g = buildBanet2dGraph(48);
+    fuseExpansions(g, f, keep);
+    const TensorPlan plan = planTensors(g, keep, false, across);
+    expectValidPlan(g, plan, across, keep);
+    bytes[f] = plannedBytes(g, plan, 8);
+    std::cout << "[plan] 544x960 f32_cb8 fusion " << expandFusionName(f) << ": " << bytes[f] / 1e6
+              << " MB of tensors in " << plan.slot_tensor.size() << " slots\n";
+  }
+  // The auto set includes the largest tensor of the pass (fnet.block1.0's expansion, 96
+  // channels at 1/2 resolution): fusing it must lower the total, fusing more not raise it.
+  EXPECT_LT(bytes[ExpandFusion::kAuto], bytes[ExpandFusion::kNone]);
+  EXPECT_LE(bytes[ExpandFusion::kStrided], bytes[ExpandFusion::kAuto]);
+  EXPECT_LE(bytes[ExpandFusion::kAll], bytes[ExpandFusion::kStrided]);
 }
 
 // A partial block (9 channels in blocks of 8) keeps its padding lanes zero only in a slot

@@ -1,0 +1,124 @@
+// Tests of the expansion fusion (host/model/graph_fusion.cpp) on the BANet-2D layer list,
+// without a device: which pairs it fuses, that the fused graph reads the same weights and
+// is still a valid pass (its memory plan: Banet2dGraph.FusedPlansAreValidAndSmaller). That the
+// fused network computes the same bits: Banet2dGoldenRepeat.RunsAreBitIdentical (unfused with
+// keep_all_tensors) and the golden tests, which run the default fusion.
+#include "host/model/graph_fusion.h"
+
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <map>
+#include <set>
+
+#include "host/model/layer_ops.h"
+
+namespace banet::model {
+namespace {
+
+std::map<std::string, TensorShape> expectedKeys(const Graph& g) {
+  std::map<std::string, TensorShape> keys;
+  for (const auto& l : g.layers) expectedWeights(l, keys);
+  return keys;
+}
+
+int count(const Graph& g, LayerKind kind) {
+  int n = 0;
+  for (const auto& l : g.layers) n += l.kind == kind;
+  return n;
+}
+
+// Every layer reads tensors an earlier layer wrote (or the inputs), and writes tensors of
+// the graph; no tensor is left that nothing writes.
+void expectValidPass(const Graph& g) {
+  std::set<std::string> names, written = {g.left_input, g.right_input};
+  for (const auto& t : g.tensors) names.insert(t.name);
+  for (const auto& l : g.layers) {
+    SCOPED_TRACE(l.name);
+    for (const auto& in : l.inputs) EXPECT_TRUE(written.count(in)) << in << " read before written";
+    for (const auto& out : l.outputs) {
+      EXPECT_TRUE(names.count(out)) << out << " is not a tensor of the graph";
+      written.insert(out);
+    }
+  }
+  for (const auto& name : names) EXPECT_TRUE(written.count(name)) << name << " never written";
+}
+
+TEST(GraphFusion, StridedFusesTheStrideTwoExpansions) {
+  const Graph plain = buildBanet2dGraph(48);
+  Graph g = plain;
+  // Per image block1.0, block2.0, block3.3.0, block4.0; per aggregation branch conv1, conv3.
+  EXPECT_EQ(fuseExpansions(g, ExpandFusion::kStrided, {}), 2 * 4 + 2 * 2);
+  EXPECT_EQ(count(g, LayerKind::kExpandDepthwise), 12);
+  EXPECT_EQ(g.layers.size(), plain.layers.size() - 12);
+  EXPECT_EQ(g.tensors.size(), plain.tensors.size() - 12);
+  for (const auto& l : g.layers) {
+    if (l.kind != LayerKind::kExpandDepthwise) continue;
+    SCOPED_TRACE(l.name);
+    EXPECT_EQ(l.stride, 2);
+    ASSERT_EQ(l.fused_before.size(), 1u);
+    const LayerSpec& e = l.fused_before[0];
+    EXPECT_EQ(e.kind, LayerKind::kPointwise);
+    EXPECT_EQ(e.cout, l.cout);
+    EXPECT_EQ(e.cin, l.cin);
+    EXPECT_EQ(e.act, ops::Activation::kRelu6);
+    EXPECT_NE(l.name.find("dw"), std::string::npos);  // named as the depthwise conv
+  }
+  expectValidPass(g);
+  EXPECT_EQ(expectedKeys(g), expectedKeys(plain));  // the same checkpoint, the same shapes
+}
+
+TEST(GraphFusion, AutoFusesTheStrideTwoExpansionsOfFewInputChannels) {
+  const Graph plain = buildBanet2dGraph(48);
+  Graph g = plain;
+  // Per image block1.0 (16 input channels), block2.0 (24), block3.3.0 (32), not block4.0
+  // (96); per aggregation branch conv1 (32), not conv3 (64).
+  EXPECT_EQ(fuseExpansions(g, ExpandFusion::kAuto, {}), 2 * 3 + 2 * 1);
+  for (const auto& l : g.layers) {
+    if (l.kind != LayerKind::kExpandDepthwise) continue;
+    SCOPED_TRACE(l.name);
+    EXPECT_EQ(l.stride, 2);
+    EXPECT_LE(l.cin, kAutoMaxInputChannels);
+  }
+  EXPECT_NO_THROW((void)g.tensor("fnet.block4.0.conv_pw[left]"));
+  EXPECT_THROW((void)g.tensor("fnet.block1.0.conv_pw[left]"), std::out_of_range);
+  expectValidPass(g);
+  EXPECT_EQ(expectedKeys(g), expectedKeys(plain));
+}
+
+TEST(GraphFusion, AllFusesEveryExpansionAndNoneNothing) {
+  const Graph plain = buildBanet2dGraph(48);
+  Graph all = plain;
+  // 15 inverted residuals per image (block0 has no expansion), 22 MV2 per branch.
+  EXPECT_EQ(fuseExpansions(all, ExpandFusion::kAll, {}), 2 * 15 + 2 * 22);
+  EXPECT_EQ(count(all, LayerKind::kDepthwise), 2);  // block0's, one per image
+  expectValidPass(all);
+  EXPECT_EQ(expectedKeys(all), expectedKeys(plain));
+  Graph none = plain;
+  EXPECT_EQ(fuseExpansions(none, ExpandFusion::kNone, {}), 0);
+  EXPECT_EQ(none.layers.size(), plain.layers.size());
+}
+
+TEST(GraphFusion, KeptTensorsAreNotFusedAway) {
+  Graph g = buildBanet2dGraph(48);
+  const std::string expanded = "fnet.block1.0.conv_pw[left]";
+  ASSERT_NO_THROW((void)g.tensor(expanded));
+  EXPECT_EQ(fuseExpansions(g, ExpandFusion::kStrided, {expanded}), 11);
+  EXPECT_NO_THROW((void)g.tensor(expanded));
+  EXPECT_THROW((void)g.tensor("fnet.block1.0.conv_pw[right]"), std::out_of_range);
+}
+
+TEST(GraphFusion, NamesParseBack) {
+  for (ExpandFusion f :
+       {ExpandFusion::kNone, ExpandFusion::kAuto, ExpandFusion::kStrided, ExpandFusion::kAll}) {
+    ExpandFusion parsed = ExpandFusion::kNone;
+    EXPECT_TRUE(expandFusionFromName(expandFusionName(f), &parsed));
+    EXPECT_EQ(parsed, f);
+  }
+  ExpandFusion unchanged = ExpandFusion::kAll;
+  EXPECT_FALSE(expandFusionFromName("Strided", &unchanged));
+  EXPECT_EQ(unchanged, ExpandFusion::kAll);
+}
+
+}  // namespace
+}  // namespace banet::model
