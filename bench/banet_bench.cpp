@@ -72,15 +72,9 @@ int runStream(const BenchOptions& options) {
   return 0;
 }
 
-int runBench(const BenchOptions& options) {
-  BenchResult result;
-  result.model = options.model;
-  result.warmup = options.warmup;
-  result.runs = options.runs;
-  if (!options.plot_path.empty() && !plotAvailable())
-    throw std::invalid_argument("--plot needs OpenCV, which this build did not find");
-
-  StartupResult& st = result.startup;
+// The start-up with empty caches in this process, then in three probe processes (the
+// PoCL cache filled, the kernel cache alone, both); leaves POCL_CACHE_DIR fresh and filled.
+Session coldStartup(const BenchOptions& options, StartupResult& st) {
   st.pocl_cache_dir = useFreshPoclCache();
   st.kernel_cache_dir = freshTempDir("kernels");
   std::fprintf(stderr, "start-up with an empty PoCL cache (%s) and kernel cache (%s)...\n",
@@ -97,7 +91,21 @@ int runBench(const BenchOptions& options) {
   st.kernel_cache = runStartupProbe(options, first, "--fresh-pocl-cache " + kernel_cache);
   std::fprintf(stderr, "... in a fourth on both filled caches...\n");
   st.both_caches = runStartupProbe(options, first, kernel_cache);
-  {
+  return s;
+}
+
+int runBench(const BenchOptions& options) {
+  BenchResult result;
+  result.model = options.model;
+  result.warmup = options.warmup;
+  result.runs = options.runs;
+  if (!options.plot_path.empty() && !plotAvailable())
+    throw std::invalid_argument("--plot needs OpenCV, which this build did not find");
+
+  StartupResult& st = result.startup;
+  st.measured = !options.no_startup;
+  Session s = st.measured ? coldStartup(options, st) : startSession(options, options.sizes.front());
+  if (st.measured) {
     std::unique_ptr<model::SafeTensors> weights;
     st.weights_read_ms = timeMs([&] {
       weights = std::make_unique<model::SafeTensors>(model::SafeTensors::fromFile(options.model));
@@ -125,8 +133,10 @@ int runBench(const BenchOptions& options) {
   }
   std::fprintf(stderr, "peak FMA and bandwidth again...\n");
   result.peak = betterOf(before, measurePeak(peak_rt));
-  removeTempDir(st.pocl_cache_dir);
-  removeTempDir(st.kernel_cache_dir);
+  if (st.measured) {
+    removeTempDir(st.pocl_cache_dir);
+    removeTempDir(st.kernel_cache_dir);
+  }
 
   printTable(stdout, result);
   if (!options.json_path.empty()) {

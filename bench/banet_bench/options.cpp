@@ -18,7 +18,7 @@ namespace {
 constexpr const char* kDescription =
     "usage: banet_bench [--model PATH] [--size WxH]... [--warmup N] [--runs N]\n"
     "                   [--json OUT.json] [--plot OUT.png] [--device SPEC] [--config SPEC]\n"
-    "                   [--fusion none|auto|strided|all] [--peak-only]\n"
+    "                   [--fusion none|auto|strided|all] [--no-startup] [--peak-only]\n"
     "                   [--stream N [--in-flight K]]\n\n"
     "Profiles one BANet-2D forward pass per size: whole-network wall time of compute()\n"
     "(upload, every launch, one wait, read-back; median/min/max over --runs), every kernel\n"
@@ -32,7 +32,8 @@ constexpr const char* kDescription =
     "banet_compute one after the other, then banet_submit/banet_wait with K frames in\n"
     "flight, every asynchronous result checked bit for bit against the synchronous one.";
 constexpr const char* kFooter =
-    "POCL_CACHE_DIR is set to a fresh temporary directory (PoCL only).\n"
+    "POCL_CACHE_DIR is set to a fresh temporary directory (PoCL only), except with\n"
+    "--no-startup.\n"
     "exit codes: 0 ok, 2 usage, 1 failure";
 
 // An integer >= `minimum` into `field`.
@@ -108,6 +109,9 @@ void defineOptions(CLI::App& app, BenchOptions& o) {
   cli::addValue(app, "--fusion", "none|auto|strided|all", fusion,
                 "which inverted-residual expansions run fused into their\n"
                 "depthwise conv (default auto: where measured faster;\ndocs/fusion.md)");
+  app.add_flag("--no-startup", o.no_startup,
+               "skip the cold start-up: keep POCL_CACHE_DIR as it is, no probe\n"
+               "processes (start-up in the JSON is null)");
   app.add_flag("--peak-only", o.peak_only, "print the measured peaks and stop");
   cli::addValue(app, "--stream", "N", atLeast(1, &o.stream),
                 "frames/s synchronous vs asynchronous over N frames per size\n"

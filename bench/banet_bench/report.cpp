@@ -107,19 +107,23 @@ json toJson(const BenchResult& b) {
                {"triad_gbps", b.peak.triad_gbps},
                {"bandwidth_gbps", b.peak.bandwidth_gbps()},
                {"stream_bytes", b.peak.stream_bytes}};
-  j["startup"] = {{"pocl_cache_dir", st.pocl_cache_dir},
-                  {"cold", phase(st.cold)},
-                  {"warm", probed(st.warm)},
-                  {"warm_error", st.warm.error},
-                  {"kernel_cache_dir", st.kernel_cache_dir},
-                  {"kernel_cache", probed(st.kernel_cache)},
-                  {"kernel_cache_error", st.kernel_cache.error},
-                  {"both_caches", probed(st.both_caches)},
-                  {"both_caches_error", st.both_caches.error},
-                  {"program_build_ms_estimate",
-                   st.warm.measured ? st.cold.total_ms() - st.warm.phase.total_ms() : 0.0},
-                  {"weights_read_ms", st.weights_read_ms},
-                  {"model_load_ms", st.reload_ms}};
+  if (!st.measured) {
+    j["startup"] = nullptr;  // --no-startup
+  } else {
+    j["startup"] = {{"pocl_cache_dir", st.pocl_cache_dir},
+                    {"cold", phase(st.cold)},
+                    {"warm", probed(st.warm)},
+                    {"warm_error", st.warm.error},
+                    {"kernel_cache_dir", st.kernel_cache_dir},
+                    {"kernel_cache", probed(st.kernel_cache)},
+                    {"kernel_cache_error", st.kernel_cache.error},
+                    {"both_caches", probed(st.both_caches)},
+                    {"both_caches_error", st.both_caches.error},
+                    {"program_build_ms_estimate",
+                     st.warm.measured ? st.cold.total_ms() - st.warm.phase.total_ms() : 0.0},
+                    {"weights_read_ms", st.weights_read_ms},
+                    {"model_load_ms", st.reload_ms}};
+  }
   j["sizes"] = json::array();
   for (const SizeResult& s : b.sizes) {
     const std::string n = s.name();
@@ -187,13 +191,17 @@ void printTable(std::FILE* out, const BenchResult& b, std::size_t top) {
   std::fprintf(out, "kernel times: %s\n", timingSourceText(b.timing_source).c_str());
   std::fprintf(out, "peak: FMA %.1f GFLOP/s (float%d), copy %.1f GB/s, triad %.1f GB/s\n",
                b.peak.fma_gflops, b.peak.fma_vector_width, b.peak.copy_gbps, b.peak.triad_gbps);
-  printPhase(out, "empty caches (this process)", st.cold);
-  printProbed(out, "warm PoCL cache (2nd process)", st.warm);
-  printProbed(out, "kernel cache only (3rd process, empty PoCL cache)", st.kernel_cache);
-  printProbed(out, "both caches (4th process)", st.both_caches);
-  std::fprintf(out,
-               "model load (programs cached in-process): %.0f ms (weights file read %.0f ms)\n",
-               st.reload_ms, st.weights_read_ms);
+  if (st.measured) {
+    printPhase(out, "empty caches (this process)", st.cold);
+    printProbed(out, "warm PoCL cache (2nd process)", st.warm);
+    printProbed(out, "kernel cache only (3rd process, empty PoCL cache)", st.kernel_cache);
+    printProbed(out, "both caches (4th process)", st.both_caches);
+    std::fprintf(out,
+                 "model load (programs cached in-process): %.0f ms (weights file read %.0f ms)\n",
+                 st.reload_ms, st.weights_read_ms);
+  } else {
+    std::fprintf(out, "start-up: not measured (--no-startup)\n");
+  }
   std::fprintf(out, "weights on device: %.1f MB\n\n", b.weight_bytes / 1e6);
 
   std::fprintf(out, "%-10s %-10s %9s %9s %9s %9s %9s %8s %10s %12s\n", "size", "padded", "median",

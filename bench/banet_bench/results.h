@@ -38,6 +38,7 @@ struct ProbedPhase {
 };
 
 struct StartupResult {
+  bool measured = true;  // false with --no-startup: nothing below holds a number
   std::string pocl_cache_dir;
   std::string kernel_cache_dir;
   StartupPhase cold;  // this process, empty POCL_CACHE_DIR and kernel cache (filling both)

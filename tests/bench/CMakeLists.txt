@@ -24,16 +24,18 @@ set_tests_properties(BenchSmoke.json_has_every_field PROPERTIES
   LABELS bench FIXTURES_REQUIRED bench_json)
 # --config reaches the runtime: a buffer CB 8 configuration with mad() and GPU tiles on any
 # device, reported in the JSON (config, and each launch's precision, storage, local size).
+# --no-startup: the cold start-up is runs_at_64x64's to check; this run keeps the suite's
+# PoCL cache (a second cold set of builds and probes cost ~60 s).
 set(_bench_config_json ${CMAKE_CURRENT_BINARY_DIR}/bench_config.json)
 add_test(NAME BenchSmoke.runs_a_config_spec
   COMMAND banet_bench --model ${CMAKE_SOURCE_DIR}/tests/data/banet2d_fixture_weights.safetensors
           --size 64x64 --warmup 0 --runs 1 --config cb=8,storage=buffer,muladd=mad,tiles=gpu
-          --json ${_bench_config_json})
+          --no-startup --json ${_bench_config_json})
 set_tests_properties(BenchSmoke.runs_a_config_spec PROPERTIES
   LABELS bench TIMEOUT 600 FIXTURES_SETUP bench_config_json COST 100
   PASS_REGULAR_EXPRESSION "config f32_cb8_mad_gpu from --config cb=8,storage=buffer,muladd=mad,tiles=gpu.*kernel times: (device timestamps|host clock)")
 add_test(NAME BenchSmoke.config_json_has_every_field
-  COMMAND bench_json_check ${_bench_config_json} --config-prefix f32_cb8_mad_gpu)
+  COMMAND bench_json_check ${_bench_config_json} --config-prefix f32_cb8_mad_gpu --no-startup)
 set_tests_properties(BenchSmoke.config_json_has_every_field PROPERTIES
   LABELS bench FIXTURES_REQUIRED bench_config_json)
 add_test(NAME BenchSmoke.rejects_a_bad_config COMMAND banet_bench --size 64x64 --config cb=5)
@@ -48,7 +50,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/../cli/tool_test.cmake)
 set(_work ${CMAKE_CURRENT_BINARY_DIR})
 set(_bench $<TARGET_FILE:banet_bench>)
 banet_tool_test(BenchOptions.HelpListsEveryOption LABEL bench RC 0 COMMAND ${_bench} --help
-  OUTPUT "--model PATH.*--size WxH.*--warmup N.*--runs N.*--json OUT.json.*--plot OUT.png.*--device SPEC.*--config SPEC.*--peak-only.*exit codes: 0 ok, 2 usage")
+  OUTPUT "--model PATH.*--size WxH.*--warmup N.*--runs N.*--json OUT.json.*--plot OUT.png.*--device SPEC.*--config SPEC.*--fusion none.auto.strided.all.*--no-startup.*--peak-only.*exit codes: 0 ok, 2 usage")
 banet_tool_test(BenchOptions.UnknownOptionIsUsage LABEL bench RC 2
   COMMAND ${_bench} --frobnicate OUTPUT "banet_bench: unknown argument '--frobnicate' \\(try --help\\)")
 banet_tool_test(BenchOptions.MissingValueIsUsage LABEL bench RC 2 COMMAND ${_bench} --runs

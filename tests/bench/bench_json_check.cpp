@@ -2,8 +2,9 @@
 // top-level key, every per-size section, and every field of each stage and kernel entry,
 // with the right JSON type. Times are numbers, or null where the timing source is "n/a"
 // (the driver gave no usable time). Values are not judged (no timing assertions), except
-// that the configuration starts with CONFIG_PREFIX when given (--config runs).
-// Usage: bench_json_check OUT.json [OUT.png] [--config-prefix PREFIX]
+// that the configuration starts with CONFIG_PREFIX when given (--config runs), and that
+// start-up is null, not measured, with --no-startup (a run given that option).
+// Usage: bench_json_check OUT.json [OUT.png] [--config-prefix PREFIX] [--no-startup]
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -60,14 +61,18 @@ void checkPhase(const json& j, const std::string& where) {
 
 int main(int argc, char** argv) {
   std::string plot, config_prefix;
+  bool no_startup = false;
   for (int i = 2; i < argc; ++i) {
     if (std::string(argv[i]) == "--config-prefix" && i + 1 < argc)
       config_prefix = argv[++i];
+    else if (std::string(argv[i]) == "--no-startup")
+      no_startup = true;
     else
       plot = argv[i];
   }
   if (argc < 2) {
-    std::fprintf(stderr, "usage: bench_json_check OUT.json [OUT.png] [--config-prefix P]\n");
+    std::fprintf(stderr,
+                 "usage: bench_json_check OUT.json [OUT.png] [--config-prefix P] [--no-startup]\n");
     return 2;
   }
   json j;
@@ -86,19 +91,23 @@ int main(int argc, char** argv) {
   require(j["peak"], "peak",
           {"fma_gflops", "fma_vector_width", "copy_gbps", "triad_gbps", "bandwidth_gbps",
            "stream_bytes"});
-  require(j["startup"], "startup",
-          {"program_build_ms_estimate", "weights_read_ms", "model_load_ms"},
-          {"pocl_cache_dir", "warm_error", "kernel_cache_dir", "kernel_cache_error",
-           "both_caches_error"});
-  checkPhase(j["startup"]["cold"], "startup.cold");
-  checkPhase(j["startup"]["warm"], "startup.warm");
-  checkPhase(j["startup"]["kernel_cache"], "startup.kernel_cache");
-  checkPhase(j["startup"]["both_caches"], "startup.both_caches");
-  // The third process must have found every program the first one built in the cache.
-  const json& kc = j["startup"]["kernel_cache"];
-  if (kc.is_object() && (kc["program_builds"] != 0 ||
-                         kc["programs_loaded"] != j["startup"]["cold"]["program_builds"]))
-    fail("startup.kernel_cache built programs or did not load all of them");
+  if (no_startup) {
+    if (!j.contains("startup") || !j["startup"].is_null()) fail("startup is not null");
+  } else {
+    require(j["startup"], "startup",
+            {"program_build_ms_estimate", "weights_read_ms", "model_load_ms"},
+            {"pocl_cache_dir", "warm_error", "kernel_cache_dir", "kernel_cache_error",
+             "both_caches_error"});
+    checkPhase(j["startup"]["cold"], "startup.cold");
+    checkPhase(j["startup"]["warm"], "startup.warm");
+    checkPhase(j["startup"]["kernel_cache"], "startup.kernel_cache");
+    checkPhase(j["startup"]["both_caches"], "startup.both_caches");
+    // The third process must have found every program the first one built in the cache.
+    const json& kc = j["startup"]["kernel_cache"];
+    if (kc.is_object() && (kc["program_builds"] != 0 ||
+                           kc["programs_loaded"] != j["startup"]["cold"]["program_builds"]))
+      fail("startup.kernel_cache built programs or did not load all of them");
+  }
   for (const char* section : {"network", "macs", "memory", "stages", "kernels"})
     if (!j.contains(section) || !j[section].is_object()) fail(std::string(section) + " missing");
   if (failures) return 1;
