@@ -25,6 +25,11 @@ target_link_libraries(banet_tests PRIVATE banet_test_support GTest::gtest_main
 target_compile_definitions(banet_tests PRIVATE
                            BANET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_compile_options(banet_tests PRIVATE ${BANET_WARNINGS})
+# GoogleTest's header and the tests' support header parsed once per program, not per file:
+# banet_tests' objects 125 -> 78-88 CPU-s (g++ -Og, 2-core Xeon). The smaller test programs
+# gained nothing (the header costs what it saves there).
+target_precompile_headers(banet_tests PRIVATE <gtest/gtest.h>
+                          ${CMAKE_SOURCE_DIR}/tests/support/test_support.h)
 if(BANET_SANITIZE)
   target_sources(banet_tests PRIVATE sanitizer/sanitizer_defaults.cpp)
 endif()
