@@ -355,9 +355,7 @@ Banet2d Banet2d::load(runtime::Runtime& rt, const SafeTensors& weights, const Ke
   requireDisparities(store, weights.metadata());
   // The key set is checked before anything touches the device.
   Graph graph = buildBanet2dGraph(kDisparities);
-  std::map<std::string, TensorShape> expected;
-  for (const LayerSpec& l : graph.layers) expectedWeights(l, expected);
-  store.requireExactly(expected);
+  store.requireExactly(expectedWeights(graph));
   if (!options.keep_all_tensors) fuseExpansions(graph, options.expand_fusion, options.keep);
   auto impl = std::make_unique<Impl>(rt, config, std::move(graph), options);
   impl->bind(store);

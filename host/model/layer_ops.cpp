@@ -157,6 +157,12 @@ class UpsampleLayer : public LayerOp {
 
 }  // namespace
 
+std::map<std::string, TensorShape> expectedWeights(const Graph& graph) {
+  std::map<std::string, TensorShape> shapes;
+  for (const LayerSpec& l : graph.layers) expectedWeights(l, shapes);
+  return shapes;
+}
+
 void expectedWeights(const LayerSpec& l, std::map<std::string, TensorShape>& shapes) {
   auto add = [&](const std::string& key, const TensorShape& shape) {
     const auto [it, inserted] = shapes.emplace(key, shape);

@@ -28,6 +28,8 @@ class LayerOp {
 // PyTorch layout (transposed conv [cin][cout][k][k]), its own bias, and the four BatchNorm
 // vectors of the folded BN.
 void expectedWeights(const LayerSpec& layer, std::map<std::string, TensorShape>& shapes);
+// Every key the graph's layers read (fused or not: the same checkpoint loads either).
+std::map<std::string, TensorShape> expectedWeights(const Graph& graph);
 
 // The layer's op with its weights from `store`; throws ModelFormatError for a weight that
 // is mis-shaped or not finite.

@@ -16,16 +16,10 @@
 namespace banet::model {
 namespace {
 
-std::map<std::string, TensorShape> expectedKeys(const Graph& g) {
-  std::map<std::string, TensorShape> keys;
-  for (const auto& l : g.layers) expectedWeights(l, keys);
-  return keys;
-}
-
 TEST(Banet2dGraph, ReadsExactlyTheCheckpointKeysAndShapes) {
   const auto file = SafeTensors::fromFile(std::string(BANET_TEST_DATA_DIR) +
                                           "/banet2d_fixture_weights.safetensors");
-  const auto keys = expectedKeys(buildBanet2dGraph(48));
+  const auto keys = expectedWeights(buildBanet2dGraph(48));
   EXPECT_EQ(keys.size(), 1079u);  // tools/README.md: the spec without num_batches_tracked
   EXPECT_EQ(keys.size(), file.tensors().size());
   for (const auto& t : file.tensors()) {
@@ -82,7 +76,7 @@ TEST(Banet2dGraph, DisparityCountIsAParameter) {
   const Graph g = buildBanet2dGraph(40);
   EXPECT_EQ(g.tensor("corr").channels, 40);
   EXPECT_EQ(g.tensor("agg0").channels, 40);
-  const auto keys = expectedKeys(g);
+  const auto keys = expectedWeights(g);
   EXPECT_EQ(keys.at("cost_stem.conv.weight"), (TensorShape{32, 40, 3, 3}));
   EXPECT_EQ(keys.at("cost_agg1.conv_final.weight"), (TensorShape{40, 32, 1, 1}));
 }

@@ -16,12 +16,6 @@
 namespace banet::model {
 namespace {
 
-std::map<std::string, TensorShape> expectedKeys(const Graph& g) {
-  std::map<std::string, TensorShape> keys;
-  for (const auto& l : g.layers) expectedWeights(l, keys);
-  return keys;
-}
-
 int count(const Graph& g, LayerKind kind) {
   int n = 0;
   for (const auto& l : g.layers) n += l.kind == kind;
@@ -65,7 +59,7 @@ TEST(GraphFusion, StridedFusesTheStrideTwoExpansions) {
     EXPECT_NE(l.name.find("dw"), std::string::npos);  // named as the depthwise conv
   }
   expectValidPass(g);
-  EXPECT_EQ(expectedKeys(g), expectedKeys(plain));  // the same checkpoint, the same shapes
+  EXPECT_EQ(expectedWeights(g), expectedWeights(plain));  // the same checkpoint, the same shapes
 }
 
 TEST(GraphFusion, AutoFusesTheStrideTwoExpansionsOfFewInputChannels) {
@@ -83,7 +77,7 @@ TEST(GraphFusion, AutoFusesTheStrideTwoExpansionsOfFewInputChannels) {
   EXPECT_NO_THROW((void)g.tensor("fnet.block4.0.conv_pw[left]"));
   EXPECT_THROW((void)g.tensor("fnet.block1.0.conv_pw[left]"), std::out_of_range);
   expectValidPass(g);
-  EXPECT_EQ(expectedKeys(g), expectedKeys(plain));
+  EXPECT_EQ(expectedWeights(g), expectedWeights(plain));
 }
 
 TEST(GraphFusion, AllFusesEveryExpansionAndNoneNothing) {
@@ -93,7 +87,7 @@ TEST(GraphFusion, AllFusesEveryExpansionAndNoneNothing) {
   EXPECT_EQ(fuseExpansions(all, ExpandFusion::kAll, {}), 2 * 15 + 2 * 22);
   EXPECT_EQ(count(all, LayerKind::kDepthwise), 2);  // block0's, one per image
   expectValidPass(all);
-  EXPECT_EQ(expectedKeys(all), expectedKeys(plain));
+  EXPECT_EQ(expectedWeights(all), expectedWeights(plain));
   Graph none = plain;
   EXPECT_EQ(fuseExpansions(none, ExpandFusion::kNone, {}), 0);
   EXPECT_EQ(none.layers.size(), plain.layers.size());

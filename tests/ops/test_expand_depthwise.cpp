@@ -53,16 +53,27 @@ void PrintTo(const ExpandDepthwiseCase& c, std::ostream* os) {
   *os << c.name;
 }
 
-struct Weights {
-  std::vector<float> expand, expand_bias, depthwise, depthwise_bias;
+// A case's input and weights, in the storage precision as a network layer would hold them.
+struct Inputs {
+  Shape shape;
+  std::vector<float> in, expand, expand_bias, depthwise, depthwise_bias;
 };
 
-Weights makeWeights(const ExpandDepthwiseCase& c, Precision precision) {
+Inputs makeInputs(const ExpandDepthwiseCase& c, Precision precision) {
   const auto hidden = static_cast<std::size_t>(c.hidden);
-  return {roundToStorage(randomValues(hidden * c.cin, 2), precision),
+  const Shape shape{c.cin, c.h, c.w};
+  return {shape,
+          roundToStorage(randomValues(shape.elements(), 1), precision),
+          roundToStorage(randomValues(hidden * c.cin, 2), precision),
           roundToStorage(randomValues(hidden, 3), precision),
           roundToStorage(randomValues(hidden * 9, 4), precision),
           roundToStorage(randomValues(hidden, 5), precision)};
+}
+
+ops::ExpandDepthwise makeOp(runtime::Runtime& rt, const ExpandDepthwiseCase& c, const Inputs& x,
+                            const KernelConfig& config) {
+  return ops::ExpandDepthwise(rt, {c.cin, c.hidden, c.stride, c.expand_act, c.act}, x.expand,
+                              x.expand_bias, x.depthwise, x.depthwise_bias, config, c.tile_width);
 }
 
 class ExpandDepthwiseTest
@@ -71,14 +82,11 @@ class ExpandDepthwiseTest
 TEST_P(ExpandDepthwiseTest, MatchesNaiveReference) {
   const auto& [config, c] = GetParam();
   auto& rt = testRuntime();
-  const Shape in_shape{c.cin, c.h, c.w};
-  const auto in = roundToStorage(randomValues(in_shape.elements(), 1), config.precision);
-  const Weights wt = makeWeights(c, config.precision);
-  ops::ExpandDepthwise op(rt, {c.cin, c.hidden, c.stride, c.expand_act, c.act}, wt.expand,
-                          wt.expand_bias, wt.depthwise, wt.depthwise_bias, config, c.tile_width);
-  const Shape own = op.outputShape(in_shape);
+  const Inputs x = makeInputs(c, config.precision);
+  const ops::ExpandDepthwise op = makeOp(rt, c, x, config);
+  const Shape own = op.outputShape(x.shape);
   EpilogueCheck check(rt, config, own, c.residual, c.channel_offset, c.out_channels);
-  DeviceTensor din = makeTensor(rt, in_shape, config, in);
+  DeviceTensor din = makeTensor(rt, x.shape, config, x.in);
   if (check.imageRefuses()) {  // whole texels only: the op must refuse, not corrupt
     EXPECT_THROW(op.enqueue(din, check.output(), check.epilogue()), InvalidArgument);
     return;
@@ -87,11 +95,11 @@ TEST_P(ExpandDepthwiseTest, MatchesNaiveReference) {
   const auto got = download(rt, check.output());
   // The expanded tensor as the unfused network stores it: in the storage precision.
   const auto expanded = roundToStorage(
-      ref::pointwiseConv(in, in_shape, wt.expand, wt.expand_bias, c.hidden, c.expand_act),
+      ref::pointwiseConv(x.in, x.shape, x.expand, x.expand_bias, c.hidden, c.expand_act),
       config.precision);
   const auto expected = check.expected(
-      ref::depthwiseConv3x3(expanded, {c.hidden, c.h, c.w}, wt.depthwise, wt.depthwise_bias,
-                            c.stride, c.act, check.residualValues()));
+      ref::depthwiseConv3x3(expanded, {c.hidden, c.h, c.w}, x.depthwise, x.depthwise_bias, c.stride,
+                            c.act, check.residualValues()));
   // fp32: the expansion is a cin-deep sum of products in [-1, 1] (error ~cin·2^-24) that is
   // at most cin + 1 in size, and 9 taps weigh it, so 2e-6·(cin + 9) is a wide margin while a
   // dropped tap or channel errs by ~0.1. With fp16 storage the kernel rounds its expanded
@@ -115,16 +123,13 @@ TEST_P(ExpandDepthwiseTest, EqualsTheTwoUnfusedOpsBitForBit) {
   const auto& [config, c] = GetParam();
   if (config.storage == Storage::kImage) GTEST_SKIP() << "image stores may round otherwise";
   auto& rt = testRuntime();
-  const Shape in_shape{c.cin, c.h, c.w};
-  const auto in = roundToStorage(randomValues(in_shape.elements(), 1), config.precision);
-  const Weights wt = makeWeights(c, config.precision);
-  ops::ExpandDepthwise fused(rt, {c.cin, c.hidden, c.stride, c.expand_act, c.act}, wt.expand,
-                             wt.expand_bias, wt.depthwise, wt.depthwise_bias, config, c.tile_width);
-  ops::PointwiseConv expand(rt, {c.cin, c.hidden, c.expand_act}, wt.expand, wt.expand_bias, config);
-  ops::DepthwiseConv3x3 depthwise(rt, {c.hidden, c.stride, c.act}, wt.depthwise, wt.depthwise_bias,
+  const Inputs x = makeInputs(c, config.precision);
+  const ops::ExpandDepthwise fused = makeOp(rt, c, x, config);
+  ops::PointwiseConv expand(rt, {c.cin, c.hidden, c.expand_act}, x.expand, x.expand_bias, config);
+  ops::DepthwiseConv3x3 depthwise(rt, {c.hidden, c.stride, c.act}, x.depthwise, x.depthwise_bias,
                                   config, fused.tileWidth());
-  const Shape own = fused.outputShape(in_shape);
-  DeviceTensor din = makeTensor(rt, in_shape, config, in);
+  const Shape own = fused.outputShape(x.shape);
+  DeviceTensor din = makeTensor(rt, x.shape, config, x.in);
   DeviceTensor expanded(rt, {c.hidden, c.h, c.w}, config);
   DeviceTensor unfused(rt, own, config);
   DeviceTensor out(rt, own, config);
