@@ -97,21 +97,20 @@ class DeconvLayer(nn.Module):
         return self.concat(torch.cat([x, skip], 1))
 
 
-class FeatureNet(nn.Module):
-    """MobileNetV2-1.0 (timm ``mobilenetv2_100``) plus the upsampling path.
+class MobileNetV2Backbone(nn.Module):
+    """MobileNetV2-1.0 (timm ``mobilenetv2_100``) held the way the authors' FeatureNet holds
+    it (both networks): ``block0 = blocks[0]``, ``block1 = blocks[1]``, ``block2 =
+    blocks[2]``, ``block3 = blocks[3:5]`` (a Sequential of two stages, hence ``block3.0.*`` /
+    ``block3.1.*``), ``block4 = blocks[5]``; the 320-channel stage blocks[6] is not used and
+    not stored. Its blocks keep timm's ReLU6 in BANet-3D too."""
 
-    Holds the timm modules the way the authors' FeatureNet does: ``block0 = blocks[0]``,
-    ``block1 = blocks[1]``, ``block2 = blocks[2]``, ``block3 = blocks[3:5]`` (a Sequential of
-    two stages, hence ``block3.0.*`` / ``block3.1.*``), ``block4 = blocks[5]``; the 320-channel
-    stage blocks[6] is not used and not stored. Returns [F4' (32 ch), F8 (64), F16 (192)].
-    """
+    CHANNELS = [16, 24, 32, 96, 160]  # x2, x4, x8, x16, x32
 
     def __init__(self):
         super().__init__()
         import timm  # imported here so that --help works without timm
 
         model = timm.create_model('mobilenetv2_100', pretrained=False, features_only=True)
-        chans = [16, 24, 32, 96, 160]
         self.conv_stem = model.conv_stem
         # Recent timm: bn1 is BatchNormAct2d (BN + ReLU6); older timm had a separate act1.
         self.bn1 = model.bn1
@@ -122,18 +121,28 @@ class FeatureNet(nn.Module):
         self.block3 = model.blocks[3:5]
         self.block4 = model.blocks[5]
 
+    def backbone(self, x) -> Tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
+        """x4, x8, x16, x32 (24, 32, 96, 160 channels)."""
+        x2 = self.block0(self.act1(self.bn1(self.conv_stem(x))))
+        x4 = self.block1(x2)
+        x8 = self.block2(x4)
+        x16 = self.block3(x8)
+        return x4, x8, x16, self.block4(x16)
+
+
+class FeatureNet(MobileNetV2Backbone):
+    """The backbone plus the upsampling path. Returns [F4' (32 ch), F8 (64), F16 (192)]."""
+
+    def __init__(self):
+        super().__init__()
+        chans = self.CHANNELS
         self.deconv32_16 = DeconvLayer(chans[4], chans[3])
         self.deconv16_8 = DeconvLayer(chans[3] * 2, chans[2])
         self.deconv8_4 = DeconvLayer(chans[2] * 2, chans[1])
         self.conv4 = BasicConv(chans[1] * 2, 32, 3)
 
     def forward(self, x) -> List[torch.Tensor]:
-        x1 = self.act1(self.bn1(self.conv_stem(x)))
-        x2 = self.block0(x1)
-        x4 = self.block1(x2)
-        x8 = self.block2(x4)
-        x16 = self.block3(x8)
-        x32 = self.block4(x16)
+        x4, x8, x16, x32 = self.backbone(x)
         f16 = self.deconv32_16(x32, x16)
         f8 = self.deconv16_8(f16, x8)
         y4 = self.deconv8_4(f8, x4)

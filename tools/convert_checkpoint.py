@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""Convert an authors' BANet-2D PyTorch checkpoint (.pth) to safetensors for the C++ library.
+"""Convert an authors' BANet-2D or BANet-3D PyTorch checkpoint (.pth) to safetensors.
 
-    convert_checkpoint.py INPUT.pth OUTPUT.safetensors [--half]
+    convert_checkpoint.py INPUT.pth OUTPUT.safetensors [--half] [--network NAME]
     convert_checkpoint.py INPUT.pth --check-only
 
 What it accepts
@@ -10,19 +10,27 @@ What it accepts
   * keys with or without the `module.` prefix that nn.DataParallel adds;
   * float32 / float16 / bfloat16 / float64 tensors (written as float32, or float16 with --half).
 
+Which network (--network auto, the default)
+  * the keys that only one network has decide: BANet-2D's (build_cv.*, cost_stem.*, the
+    aggregation's MV2 blocks, ...) or BANet-3D's (corr_stem.*, the hourglasses' gce_*, ...).
+    A checkpoint with keys of both, or of neither, is refused with counts and examples;
+    --network banet-2d / banet-3d skips the detection.
+
 What it checks (every problem is listed, then it exits 1 and writes nothing)
   * the complete key set against the spec, i.e. the state_dict of tools/banet_ref.py's
-    BANet2D (max_disp 192, D 48): missing keys, unexpected keys;
+    BANet2D or tools/banet3d_ref.py's BANet3D (max_disp 192, D 48): missing keys,
+    unexpected keys;
   * every tensor's shape (mis-shaped keys, expected vs got);
   * floating dtype and finite values (and, with --half, no overflow of the float16 range).
 
 What it writes
   * every spec tensor (1079 for BANet-2D), named as in the spec, C-contiguous, in the layout
-    PyTorch uses (conv [cout, cin/groups, kh, kw], transposed conv [cin, cout, kh, kw]);
+    PyTorch uses (conv [cout, cin/groups, kh, kw], transposed conv [cin, cout, kh, kw], and
+    the same with a depth axis for BANet-3D's 3-D convs);
   * BatchNorm `num_batches_tracked` counters are DROPPED: they are int64 step counters that
     inference never reads (and some checkpoints lack them). They are accepted on input and
     not reported as unexpected when they belong to a spec BatchNorm;
-  * header metadata: format=pt, model=banet-2d, max_disp=192, num_disp=48, dtype.
+  * header metadata: format=pt, model=banet-2d or banet-3d, max_disp=192, num_disp=48, dtype.
 
 Exit codes: 0 converted (or checked) fine, 1 checkpoint problems, 2 usage / I/O error.
 """
@@ -47,6 +55,18 @@ FP16_MAX = 65504.0
 # re-packed into a fresh Sequential) is renamed to the authors' numbering 3/4, which is what
 # `self.block3 = model.blocks[3:5]` produces (Sequential slicing keeps the original indices).
 BLOCK3_ALIASES = (('fnet.block3.0.', 'fnet.block3.3.'), ('fnet.block3.1.', 'fnet.block3.4.'))
+
+
+NETWORKS = ('banet-2d', 'banet-3d')
+
+
+def reference(network: str):
+    """The reference module of a network: its checkpoint_spec, MAX_DISP, NUM_DISP."""
+    if network == 'banet-3d':
+        import banet3d_ref
+        return banet3d_ref
+    import banet_ref
+    return banet_ref
 
 
 class ConversionError(Exception):
@@ -122,21 +142,45 @@ def _fmt(shape) -> str:
     return '[' + ', '.join(str(s) for s in shape) + ']'
 
 
-def validate_and_convert(obj, half: bool = False):
-    """Check a loaded checkpoint against the spec and return (tensors, notes).
+def detect_network(keys) -> str:
+    """Which network a key set is, from the keys only one of the two specs has."""
+    specs = {n: set(reference(n).checkpoint_spec(include_num_batches_tracked=True))
+             for n in NETWORKS}
+    own = {n: sorted(k for k in keys if k in specs[n] and
+                     not any(k in specs[m] for m in NETWORKS if m != n)) for n in NETWORKS}
+    found = [n for n in NETWORKS if own[n]]
+    if len(found) == 1:
+        return found[0]
+    if found:
+        raise ConversionError(['a mixed key set: ' + '; '.join(
+            f'{len(own[n])} keys only {n} has (e.g. {", ".join(own[n][:3])})' for n in NETWORKS)
+            + ' (give --network to check against one of them)'])
+    shown = ', '.join(sorted(keys)[:5]) or 'none'
+    raise ConversionError(['neither BANet-2D nor BANet-3D: none of the keys that only one of '
+                           f'them has (e.g. build_cv.conv.conv.weight, corr_stem.conv.weight); '
+                           f'its first keys: {shown}'])
+
+
+def validate_and_convert(obj, half: bool = False, network: str = 'auto'):
+    """Check a loaded checkpoint against its network's spec and return
+    (tensors, notes, network).
 
     ``tensors`` is an OrderedDict in spec order, float32 (float16 if ``half``), contiguous.
-    Raises ConversionError listing every problem.
+    ``network`` 'auto' detects the network from the keys. Raises ConversionError listing
+    every problem.
     """
     import torch
-    import banet_ref
 
     sd, where = extract_state_dict(obj)
     sd, notes = normalise_keys(sd)
     notes.insert(0, f'state dict found at {where} ({len(sd)} entries)')
-    full_spec = banet_ref.checkpoint_spec(include_num_batches_tracked=True)
+    if network == 'auto':
+        network = detect_network(sd.keys())
+        notes.insert(1, f'network: {network} (from its keys)')
+    ref = reference(network)
+    full_spec = ref.checkpoint_spec(include_num_batches_tracked=True)
     spec = collections.OrderedDict((k, s) for k, s in full_spec.items()
-                                   if not banet_ref.is_num_batches_tracked(k))
+                                   if not ref.is_num_batches_tracked(k))
     spec_nbt = set(full_spec) - set(spec)
 
     missing = [k for k in spec if k not in sd]
@@ -178,7 +222,7 @@ def validate_and_convert(obj, half: bool = False):
     section('non-finite tensors', non_finite)
     section('float16 overflow (drop --half)', overflow)
     if problems:
-        problems.insert(0, f'checkpoint does not match BANet-2D (max_disp {banet_ref.MAX_DISP}, '
+        problems.insert(0, f'checkpoint does not match {network} (max_disp {ref.MAX_DISP}, '
                            f'{len(spec)} tensors expected):')
         raise ConversionError(problems)
 
@@ -188,17 +232,19 @@ def validate_and_convert(obj, half: bool = False):
         tensors[k] = sd[k].detach().to('cpu').to(out_dtype).contiguous().clone()
     if dropped:
         notes.append(f'dropped {len(dropped)} BatchNorm num_batches_tracked counters')
-    rm = tensors['build_cv.reduce_mean.weight'].float()
-    if not torch.allclose(rm, torch.full_like(rm, 1.0 / 32.0)):
-        notes.append('WARNING: build_cv.reduce_mean.weight is not all 1/32 '
-                     f'(min {rm.min().item():.6g}, max {rm.max().item():.6g}); it is written as is')
-    return tensors, notes
+    if network == 'banet-2d':
+        rm = tensors['build_cv.reduce_mean.weight'].float()
+        if not torch.allclose(rm, torch.full_like(rm, 1.0 / 32.0)):
+            notes.append('WARNING: build_cv.reduce_mean.weight is not all 1/32 '
+                         f'(min {rm.min().item():.6g}, max {rm.max().item():.6g}); '
+                         'it is written as is')
+    return tensors, notes, network
 
 
-def metadata(half: bool) -> Dict[str, str]:
-    import banet_ref
-    return {'format': 'pt', 'model': 'banet-2d', 'max_disp': str(banet_ref.MAX_DISP),
-            'num_disp': str(banet_ref.NUM_DISP), 'dtype': 'F16' if half else 'F32',
+def metadata(half: bool, network: str = 'banet-2d') -> Dict[str, str]:
+    ref = reference(network)
+    return {'format': 'pt', 'model': network, 'max_disp': str(ref.MAX_DISP),
+            'num_disp': str(ref.MAX_DISP // 4), 'dtype': 'F16' if half else 'F32',
             'converter': 'tools/convert_checkpoint.py'}
 
 
@@ -266,8 +312,8 @@ def write_safetensors(path: str, tensors: Mapping, meta: Optional[Dict[str, str]
         raise
 
 
-def save_safetensors(tensors, path: str, half: bool) -> None:
-    write_safetensors(path, tensors, metadata(half))
+def save_safetensors(tensors, path: str, half: bool, network: str = 'banet-2d') -> None:
+    write_safetensors(path, tensors, metadata(half, network))
 
 
 def _stderr(line: str) -> None:
@@ -275,7 +321,7 @@ def _stderr(line: str) -> None:
 
 
 def convert_file(src: str, dst: Optional[str], half: bool = False, unsafe: bool = False,
-                 log=print, err=_stderr) -> int:
+                 log=print, err=_stderr, network: str = 'auto') -> int:
     """The CLI's work; returns the exit code. Notes go to ``log``, problems to ``err``."""
     try:
         obj = load_checkpoint(src, unsafe)
@@ -283,7 +329,7 @@ def convert_file(src: str, dst: Optional[str], half: bool = False, unsafe: bool 
         err(f'error: {e}')
         return 2
     try:
-        tensors, notes = validate_and_convert(obj, half)
+        tensors, notes, network = validate_and_convert(obj, half, network)
     except ConversionError as e:
         for line in e.problems:
             err(line)
@@ -292,14 +338,15 @@ def convert_file(src: str, dst: Optional[str], half: bool = False, unsafe: bool 
         log(n)
     n_values = sum(t.numel() for t in tensors.values())
     if dst is None:
-        log(f'OK: {len(tensors)} tensors, {n_values} values match the spec (nothing written)')
+        log(f'OK: {len(tensors)} tensors, {n_values} values match the {network} spec '
+            '(nothing written)')
         return 0
     try:
-        save_safetensors(tensors, dst, half)
+        save_safetensors(tensors, dst, half, network)
     except OSError as e:
         err(f'error: cannot write {dst}: {e}')
         return 2
-    log(f'wrote {dst}: {len(tensors)} tensors, {n_values} values, '
+    log(f'wrote {dst}: {network}, {len(tensors)} tensors, {n_values} values, '
         f'{"F16" if half else "F32"}, {os.path.getsize(dst)} bytes')
     return 0
 
@@ -314,6 +361,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap.add_argument('output', nargs='?', help='safetensors file to write')
     ap.add_argument('--half', action='store_true', help='write float16 instead of float32')
     ap.add_argument('--check-only', action='store_true', help='validate, write nothing')
+    ap.add_argument('--network', choices=('auto',) + NETWORKS, default='auto',
+                    help='which network to check against (default auto: from the keys)')
     ap.add_argument('--unsafe-load', action='store_true',
                     help='torch.load with weights_only=False (runs pickle code: trusted files only)')
     args = ap.parse_args(argv)
@@ -321,7 +370,8 @@ def main(argv: Optional[List[str]] = None) -> int:
         ap.error('OUTPUT is required unless --check-only is given')
     if args.output is not None and args.check_only:
         ap.error('give either OUTPUT or --check-only')
-    return convert_file(args.input, args.output, args.half, args.unsafe_load)
+    return convert_file(args.input, args.output, args.half, args.unsafe_load,
+                        network=args.network)
 
 
 if __name__ == '__main__':

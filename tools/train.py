@@ -215,7 +215,8 @@ def plot_curve(run: str) -> Optional[str]:
 
 
 def export_model(state_dict: dict, path: str, half: bool) -> None:
-    tensors, notes = convert_checkpoint.validate_and_convert({'state_dict': state_dict}, half)
+    tensors, notes, _ = convert_checkpoint.validate_and_convert({'state_dict': state_dict}, half,
+                                                                'banet-2d')
     for n in notes:
         print(n, file=sys.stderr)
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
