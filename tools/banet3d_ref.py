@@ -38,8 +38,8 @@ import torch.nn as nn
 import torch.nn.functional as F
 
 from banet_ref import (BN_EPS, MAX_DISP, PAD_MULTIPLE, MobileNetV2Backbone, context_upsample,
-                       count_parameters, crop, disparity_regression, is_num_batches_tracked,
-                       pad_to_multiple, run_padded)
+                       conv_macs, count_parameters, crop, disparity_regression,
+                       is_num_batches_tracked, pad_to_multiple, run_padded)
 
 LEAKY_SLOPE = 0.01  # nn.LeakyReLU's default, as the authors' 3-D BasicConv
 NORM_EPS = 1e-5     # added to each feature vector's L2 norm in the correlation
@@ -282,33 +282,12 @@ def checkpoint_spec(include_num_batches_tracked: bool = False,
         if include_num_batches_tracked or not is_num_batches_tracked(k))
 
 
-CONVS = (nn.Conv2d, nn.Conv3d, nn.ConvTranspose2d, nn.ConvTranspose3d)
-TRANSPOSED = (nn.ConvTranspose2d, nn.ConvTranspose3d)
-
-
 def count_macs(model: BANet3D, h: int, w: int, transposed_at: str = 'input') -> Dict[str, int]:
     """MACs per top-level part, a transposed conv counted at its input resolution (as
     banet_ref.py and the bench) or, with transposed_at='output', at its output resolution
     (as the paper); the correlation counts 48 MACs (the channels) per volume element, its
     normalisation not counted."""
-    macs: Dict[str, int] = collections.defaultdict(int)
-    hooks = []
-    for name, mod in model.named_modules():
-        if isinstance(mod, CONVS):
-            def hook(m, inp, out, name=name):
-                k = 1
-                for s in m.kernel_size:
-                    k *= s
-                at_input = isinstance(m, TRANSPOSED) and transposed_at == 'input'
-                sites = (inp[0] if at_input else out)[0, 0].numel()
-                macs[name.split('.')[0]] += m.in_channels // m.groups * m.out_channels * k * sites
-            hooks.append(mod.register_forward_hook(hook))
-    model.eval()
-    with torch.no_grad():
-        x = torch.zeros(1, 3, h, w)
-        _, inter = model(x, x, return_intermediates=True)
-    for hk in hooks:
-        hk.remove()
+    macs, inter = conv_macs(model, h, w, transposed_at)
     macs['corr'] += 48 * inter['corr'].numel()
     return dict(macs)
 

@@ -427,32 +427,43 @@ def count_parameters(model: nn.Module) -> int:
     return sum(p.numel() for p in model.parameters())
 
 
+CONVS = (nn.Conv2d, nn.Conv3d, nn.ConvTranspose2d, nn.ConvTranspose3d)
+TRANSPOSED = (nn.ConvTranspose2d, nn.ConvTranspose3d)
+
+
+def conv_macs(model: nn.Module, h: int, w: int, transposed_at: str = 'input', skip=()):
+    """MACs of every conv (2-D or 3-D) per top-level part, from one forward pass on an
+    H x W zero pair: cin/groups * cout * kernel volume * sites, where the sites are the
+    output's, or a transposed conv's input's (transposed_at='input', as the architecture
+    note and the bench count; 'output' counts them as the paper does). Convs whose names end
+    in one of ``skip`` are left out. Returns (macs, intermediates)."""
+    macs: Dict[str, int] = collections.defaultdict(int)
+    hooks = []
+    for name, mod in model.named_modules():
+        if isinstance(mod, CONVS) and not name.endswith(tuple(skip)):
+            def hook(m, inp, out, name=name):
+                k = 1
+                for s in m.kernel_size:
+                    k *= s
+                at_input = isinstance(m, TRANSPOSED) and transposed_at == 'input'
+                sites = (inp[0] if at_input else out)[:, 0].numel()
+                macs[name.split('.')[0]] += m.in_channels // m.groups * m.out_channels * k * sites
+            hooks.append(mod.register_forward_hook(hook))
+    model.eval()
+    try:
+        with torch.no_grad():
+            x = torch.zeros(1, 3, h, w)
+            _, inter = model(x, x, return_intermediates=True)
+    finally:
+        for hk in hooks:
+            hk.remove()
+    return macs, inter
+
+
 def count_macs(model: BANet2D, h: int, w: int) -> Dict[str, int]:
     """MACs per top-level part, conv-transpose counted at input resolution
     (cin*cout/groups*k^2*H_in*W_in); the correlation counts 32 MACs per output element."""
-    macs: Dict[str, int] = collections.defaultdict(int)
-    hooks = []
-
-    def part_of(name: str) -> str:
-        return name.split('.')[0]
-
-    for name, mod in model.named_modules():
-        if isinstance(mod, (nn.Conv2d, nn.ConvTranspose2d)) and not name.endswith('reduce_mean'):
-            def hook(m, inp, out, name=name):
-                x = inp[0]
-                k = m.kernel_size[0] * m.kernel_size[1]
-                if isinstance(m, nn.ConvTranspose2d):
-                    n = m.in_channels * m.out_channels // m.groups * k * x.shape[-2] * x.shape[-1]
-                else:
-                    n = m.in_channels // m.groups * m.out_channels * k * out.shape[-2] * out.shape[-1]
-                macs[part_of(name)] += n * x.shape[0]
-            hooks.append(mod.register_forward_hook(hook))
-    model.eval()
-    with torch.no_grad():
-        x = torch.zeros(1, 3, h, w)
-        _, inter = model(x, x, return_intermediates=True)
-    for hk in hooks:
-        hk.remove()
+    macs, inter = conv_macs(model, h, w, skip=('reduce_mean',))
     macs['build_cv'] += 32 * inter['corr'].numel()
     return dict(macs)
 
