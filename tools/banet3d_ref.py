@@ -38,8 +38,9 @@ import torch.nn as nn
 import torch.nn.functional as F
 
 from banet_ref import (BN_EPS, MAX_DISP, PAD_MULTIPLE, MobileNetV2Backbone, context_upsample,
-                       conv_macs, count_parameters, crop, disparity_regression,
-                       is_num_batches_tracked, pad_to_multiple, run_padded)
+                       SpatialAttention, conv_macs, count_parameters, crop,
+                       disparity_regression, is_num_batches_tracked, pad_to_multiple,
+                       run_padded)
 
 LEAKY_SLOPE = 0.01  # nn.LeakyReLU's default, as the authors' 3-D BasicConv
 NORM_EPS = 1e-5     # added to each feature vector's L2 norm in the correlation
@@ -134,26 +135,6 @@ def norm_correlation_volume(left: torch.Tensor, right: torch.Tensor,
     return volume
 
 
-class SpatialAttention3D(nn.Module):
-    """As BANet-2D's, 64 channels wide: -> A (1 channel, 1/4 resolution) in (0, 1)."""
-
-    def __init__(self):
-        super().__init__()
-        self.conv0 = BasicConv(96, 64, 3)
-        self.conv1 = BasicConv(64, 64, 3)
-        self.conv2 = BasicConv(192, 64, 3)
-        self.lastconv = nn.Sequential(BasicConv(192, 64, 3), nn.Conv2d(64, 64, 1))
-        self.attn = nn.Conv2d(64, 1, 5, padding=2, bias=False)
-
-    def forward(self, feats):
-        x4 = self.conv0(feats[0])
-        x8 = F.interpolate(self.conv1(feats[1]), x4.shape[2:], mode='bilinear',
-                           align_corners=False)
-        x16 = F.interpolate(self.conv2(feats[2]), x4.shape[2:], mode='bilinear',
-                            align_corners=False)
-        return torch.sigmoid(self.attn(self.lastconv(torch.cat([x4, x8, x16], dim=1))))
-
-
 class GuidedExcitation(nn.Module):
     """cv * sigmoid(G(F)) broadcast over D: ``im_att.0`` BasicConv 1x1 cf -> cf, ``im_att.1``
     Conv2d 1x1 cf -> c with bias."""
@@ -219,7 +200,7 @@ class BANet3D(nn.Module):
         self.conv = BasicConv(96, 48, 3)
         self.desc = nn.Conv2d(48, 48, 1)
         self.corr_stem = conv3d(1, 8)
-        self.spa_att = SpatialAttention3D()
+        self.spa_att = SpatialAttention((96, 64, 192), 64, BasicConv)  # 64 wide, LeakyReLU
         self.cost_agg0 = Hourglass(8)
         self.cost_agg1 = Hourglass(8)
         self.spx = nn.Sequential(nn.ConvTranspose2d(2 * 32, 9, kernel_size=4, stride=2,

@@ -180,15 +180,18 @@ class CostVolume(nn.Module):
 
 
 class SpatialAttention(nn.Module):
-    """Scale-aware spatial attention -> A (1 channel, 1/4 resolution) in (0, 1)."""
+    """Scale-aware spatial attention -> A (1 channel, 1/4 resolution) in (0, 1).
+    ``in_chs`` are the F4, F8, F16 channels, ``width`` the branches' (BANet-2D 32; BANet-3D
+    64 with its LeakyReLU ``conv``)."""
 
-    def __init__(self):
+    def __init__(self, in_chs=(64, 64, 192), width: int = 32, conv=None):
         super().__init__()
-        self.conv0 = BasicConv(64, 32, 3)
-        self.conv1 = BasicConv(64, 32, 3)
-        self.conv2 = BasicConv(192, 32, 3)
-        self.lastconv = nn.Sequential(BasicConv(96, 32, 3), nn.Conv2d(32, 32, 1))
-        self.attn = nn.Conv2d(32, 1, 5, padding=2, bias=False)
+        conv = conv or BasicConv
+        self.conv0 = conv(in_chs[0], width, 3)
+        self.conv1 = conv(in_chs[1], width, 3)
+        self.conv2 = conv(in_chs[2], width, 3)
+        self.lastconv = nn.Sequential(conv(3 * width, width, 3), nn.Conv2d(width, width, 1))
+        self.attn = nn.Conv2d(width, 1, 5, padding=2, bias=False)
 
     def forward(self, feats):
         x4 = self.conv0(feats[0])
