@@ -37,10 +37,9 @@ import torch
 import torch.nn as nn
 import torch.nn.functional as F
 
-from banet_ref import (BN_EPS, MAX_DISP, PAD_MULTIPLE, MobileNetV2Backbone, context_upsample,
-                       SpatialAttention, conv_macs, count_parameters, crop,
-                       disparity_regression, is_num_batches_tracked, pad_to_multiple,
-                       run_padded)
+from banet_ref import (BN_EPS, MAX_DISP, MobileNetV2Backbone, SpatialAttention, conv_macs,
+                       count_parameters, crop, image_features, is_num_batches_tracked,
+                       pad_to_multiple, regress_and_upsample, run_padded)
 
 LEAKY_SLOPE = 0.01  # nn.LeakyReLU's default, as the authors' 3-D BasicConv
 NORM_EPS = 1e-5     # added to each feature vector's L2 norm in the correlation
@@ -212,17 +211,7 @@ class BANet3D(nn.Module):
                 return_intermediates: bool = False):
         """left, right: [B, 3, H, W] RGB floats in [0, 255], H and W multiples of 32.
         Returns disp [B, 1, H, W] (and a dict of intermediates, see INTERMEDIATES)."""
-        h, w = left.shape[-2:]
-        if h % PAD_MULTIPLE or w % PAD_MULTIPLE:
-            raise ValueError(f'input {h}x{w} is not a multiple of {PAD_MULTIPLE}; '
-                             'use pad_to_multiple() or run_padded()')
-        feats_l = self.fnet(left)
-        feats_r = self.fnet(right)
-        s2_l = self.stem_2(left)
-        s4_l = self.stem_4(s2_l)
-        s4_r = self.stem_4(self.stem_2(right))
-        feats_l[0] = torch.cat((feats_l[0], s4_l), 1)
-        feats_r[0] = torch.cat((feats_r[0], s4_r), 1)
+        feats_l, feats_r, s2_l = image_features(self, left, right)
 
         match_l = self.desc(self.conv(feats_l[0]))
         match_r = self.desc(self.conv(feats_r[0]))
@@ -235,12 +224,7 @@ class BANet3D(nn.Module):
         agg1 = self.cost_agg1((1.0 - att3) * cv, feats_l)
         cost = (att3 * agg0 + (1.0 - att3) * agg1).squeeze(1)
 
-        prob = F.softmax(cost, dim=1)
-        d0 = disparity_regression(prob, self.num_disp)
-
-        xspx = self.spx_2(self.spx_4(feats_l[0]), s2_l)
-        up_w = F.softmax(self.spx(xspx), 1)
-        disp = context_upsample(d0, up_w) * 4.0
+        d0, up_w, disp = regress_and_upsample(self, cost, feats_l[0], s2_l)
 
         if not return_intermediates:
             return disp

@@ -286,6 +286,30 @@ def context_upsample(disp_low: torch.Tensor, up_weights: torch.Tensor) -> torch.
     return (unfold * up_weights).sum(1, keepdim=True)
 
 
+def image_features(model: nn.Module, left: torch.Tensor, right: torch.Tensor):
+    """The front both networks share: the feature net on each image, the stems, F4 =
+    cat(the feature net's 1/4 output, stem_4). Returns (feats_left, feats_right, s2_left)."""
+    h, w = left.shape[-2:]
+    if h % PAD_MULTIPLE or w % PAD_MULTIPLE:
+        raise ValueError(f'input {h}x{w} is not a multiple of {PAD_MULTIPLE}; '
+                         'use pad_to_multiple() or run_padded()')
+    feats_l = model.fnet(left)
+    feats_r = model.fnet(right)
+    s2_l = model.stem_2(left)
+    feats_l[0] = torch.cat((feats_l[0], model.stem_4(s2_l)), 1)
+    feats_r[0] = torch.cat((feats_r[0], model.stem_4(model.stem_2(right))), 1)
+    return feats_l, feats_r, s2_l
+
+
+def regress_and_upsample(model: nn.Module, cost: torch.Tensor, f4_left: torch.Tensor,
+                         s2_left: torch.Tensor):
+    """The end both networks share: softmax over D and soft-argmin -> d0, the 9 upsampling
+    weights from spx_4 / spx_2 / spx, the context upsampling x4. Returns (d0, up_w, disp)."""
+    d0 = disparity_regression(F.softmax(cost, dim=1), model.num_disp)
+    up_w = F.softmax(model.spx(model.spx_2(model.spx_4(f4_left), s2_left)), 1)
+    return d0, up_w, context_upsample(d0, up_w) * 4.0
+
+
 class BANet2D(nn.Module):
     def __init__(self, max_disp: int = MAX_DISP, agg_blocks=(4, 6, 8)):
         super().__init__()
@@ -310,18 +334,7 @@ class BANet2D(nn.Module):
                 return_intermediates: bool = False):
         """left, right: [B, 3, H, W] RGB floats in [0, 255], H and W multiples of 32.
         Returns disp [B, 1, H, W] (and a dict of intermediates, see INTERMEDIATES)."""
-        h, w = left.shape[-2:]
-        if h % PAD_MULTIPLE or w % PAD_MULTIPLE:
-            raise ValueError(f'input {h}x{w} is not a multiple of {PAD_MULTIPLE}; '
-                             'use pad_to_multiple() or run_padded()')
-        feats_l = self.fnet(left)
-        feats_r = self.fnet(right)
-        s2_l = self.stem_2(left)
-        s4_l = self.stem_4(s2_l)
-        s2_r = self.stem_2(right)
-        s4_r = self.stem_4(s2_r)
-        feats_l[0] = torch.cat((feats_l[0], s4_l), 1)
-        feats_r[0] = torch.cat((feats_r[0], s4_r), 1)
+        feats_l, feats_r, s2_l = image_features(self, left, right)
 
         corr = self.build_cv(feats_l[0], feats_r[0], self.num_disp)
         cv = self.cost_stem(corr)
@@ -331,13 +344,7 @@ class BANet2D(nn.Module):
         agg1 = self.cost_agg1((1.0 - att) * cv, feats_l)
         cost = att * agg0 + (1.0 - att) * agg1
 
-        prob = F.softmax(cost, dim=1)
-        d0 = disparity_regression(prob, self.num_disp)
-
-        xspx = self.spx_4(feats_l[0])
-        xspx = self.spx_2(xspx, s2_l)
-        up_w = F.softmax(self.spx(xspx), 1)
-        disp = context_upsample(d0, up_w) * 4.0
+        d0, up_w, disp = regress_and_upsample(self, cost, feats_l[0], s2_l)
 
         if not return_intermediates:
             return disp
