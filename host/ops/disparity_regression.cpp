@@ -9,15 +9,17 @@ DisparityRegression::DisparityRegression(runtime::Runtime& rt, const DisparityRe
                                          const KernelConfig& config)
     : rt_(rt), desc_(desc), config_(config) {
   require(desc.disparities > 0, "disparity_regression", "disparity count must be positive");
-  // D is a build option: the kernel keeps a pixel's D costs in registers.
-  kernel_ = rt.kernel("disparity_regression", "disparity_regression", config,
-                      {{"TW", tileWidth(rt.resolve(config), kTileWidth)},
-                       {"DISPARITIES", desc.disparities},
-                       {"HAS_CONFIDENCE", 0}});
-  with_confidence_ = rt.kernel("disparity_regression", "disparity_regression", config,
-                               {{"TW", tileWidth(rt.resolve(config), kTileWidth)},
-                                {"DISPARITIES", desc.disparities},
-                                {"HAS_CONFIDENCE", 1}});
+  // D is a build option: the kernel keeps a pixel's D costs in registers. The variant
+  // with confidence is built on its first use: most runs never ask for it, and each
+  // variant is a program build (seconds on PoCL) at every start-up.
+  kernel_ = buildKernel(false);
+}
+
+runtime::Kernel DisparityRegression::buildKernel(bool with_confidence) const {
+  return rt_.kernel("disparity_regression", "disparity_regression", config_,
+                    {{"TW", tileWidth(rt_.resolve(config_), kTileWidth)},
+                     {"DISPARITIES", desc_.disparities},
+                     {"HAS_CONFIDENCE", with_confidence ? 1 : 0}});
 }
 
 Shape DisparityRegression::outputShape(const Shape& in) const {
@@ -44,6 +46,7 @@ void DisparityRegression::enqueue(const DeviceTensor& agg0, const DeviceTensor& 
   }
   // Without confidence the kernel is built with HAS_CONFIDENCE=0 and never writes it; an
   // image argument cannot be NULL, so the disparity stands in.
+  if (confidence != nullptr && !with_confidence_) with_confidence_ = buildKernel(true);
   const runtime::Kernel& k = confidence != nullptr ? with_confidence_ : kernel_;
   k.setArgs(agg0.arg(), agg1.arg(), attention.arg(), disparity.arg(),
             (confidence != nullptr ? *confidence : disparity).arg());

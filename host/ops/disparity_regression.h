@@ -31,8 +31,10 @@ class DisparityRegression {
   runtime::Runtime& rt_;
   DisparityRegressionDesc desc_;
   KernelConfig config_;
-  runtime::Kernel kernel_;           // disparity only
-  runtime::Kernel with_confidence_;  // disparity and confidence
+  runtime::Kernel buildKernel(bool with_confidence) const;
+
+  runtime::Kernel kernel_;                    // disparity only
+  mutable runtime::Kernel with_confidence_;  // disparity and confidence, built on first use
 };
 
 }  // namespace banet::ops
