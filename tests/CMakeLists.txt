@@ -51,6 +51,9 @@ add_custom_command(TARGET banet_tests POST_BUILD
           -D "TEST_ENV=${BANET_TEST_ENV}" -D "OUTPUT=${_groups_file}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/register_config_groups.cmake
   BYPRODUCTS ${_groups_file} VERBATIM)
+# An edit of the script relinks banet_tests, so POST_BUILD writes the groups again.
+set_property(TARGET banet_tests APPEND PROPERTY LINK_DEPENDS
+             ${CMAKE_CURRENT_SOURCE_DIR}/cmake/register_config_groups.cmake)
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${_groups_file})
 
 add_test(NAME banet_devices.lists_a_device COMMAND banet_devices)

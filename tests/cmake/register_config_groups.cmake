@@ -52,9 +52,19 @@ foreach(group IN LISTS groups)
   if(group MATCHES "^Configs/")
     set(cost 50)
   endif()
+  # GPU-class launch sizes are fitted to each shape (host/runtime/launch_size.cpp), and PoCL
+  # by default compiles a kernel's work-group function again for every local size it meets:
+  # a golden's three sizes took 144 s in f16e_cb4_img_gpu, 58 s with one generic work-group
+  # function per kernel (2-core Xeon, cold cache). The specialisation is PoCL's code
+  # generation, not ours; the CPU-class configurations (one local size per kernel, where it
+  # gains nothing) keep PoCL's default, and so does every other test.
+  set(env "${TEST_ENV}")
+  if(group MATCHES "_gpu$")
+    string(APPEND env ";POCL_WORK_GROUP_SPECIALIZATION=0")
+  endif()
   string(APPEND text "add_test([=[${group}]=] ${EMULATOR} [=[${TEST_EXECUTABLE}]=] "
                      "[=[--gtest_filter=${members_${key}}]=])\n"
                      "set_tests_properties([=[${group}]=] PROPERTIES LABELS unit COST ${cost} "
-                     "ENVIRONMENT [=[${TEST_ENV}]=])\n")
+                     "ENVIRONMENT [=[${env}]=])\n")
 endforeach()
 file(WRITE "${OUTPUT}" "${text}")
