@@ -1,33 +1,58 @@
-// Dense KSIZE×KSIZE convolution (1, 3, 5), stride STRIDE (1 or 2), zero padding KSIZE/2,
-// with a fused epilogue: + bias, + residual (HAS_RESIDUAL), activation (ACT); output at a
-// channel offset of a larger tensor. KSIZE, STRIDE, ACT, HAS_RESIDUAL and TW are build
-// macros, so the tap loops unroll and the epilogue has no branch.
-// Host: host/ops/conv2d.cpp. Test: tests/ops/test_conv2d.cpp.
+// Dense convolution, KSIZE×KSIZE (1, 3, 5) in the plane and KSIZE_D (1, or KSIZE for a
+// volume) in depth, stride STRIDE (1 or 2) in every dimension, zero padding KSIZE/2 and
+// KSIZE_D/2, with a fused epilogue: + bias, + residual (HAS_RESIDUAL), activation (ACT);
+// output at a channel offset of a larger tensor. KSIZE, KSIZE_D, STRIDE, ACT, HAS_RESIDUAL
+// and TW are build macros, so the tap loops unroll and the epilogue has no branch.
+// Host: host/ops/conv2d.cpp (KSIZE_D 1), host/ops/conv3d.cpp (BANet-3D's 3-D convs).
+// Tests: tests/ops/test_conv2d.cpp, tests/ops/test_conv3d.cpp.
 //
+// A volume (host/tensor/volume.h) is a tensor of D·H rows: slice d of one whose slices are
+// H rows is rows d·H .. d·H + H − 1; `in_d` / `out_d` are the depths (1 for a plane).
+// SLICES 1 maps rows to (slice, row) for the taps in depth and strides; 0 (planes, and a
+// volume's 1×1×1 stride-1 conv) takes every row as a row of its own.
 // Work-item: one output channel block (CB channels) × TW consecutive output pixels of a
-// row, kept as TW register accumulators of CB lanes (the reduction loop runs inside the
-// work-item, every weight block load feeds TW multiply-adds).
-// NDRange: (ceil(out_w / TW), out_h, ceil(cout / CB)).
+// row of one slice, kept as TW register accumulators of CB lanes (the reduction loop runs
+// inside the work-item, every weight block load feeds TW multiply-adds).
+// NDRange: (ceil(out_w / TW), out_h (all slices' rows), ceil(cout / CB)).
 #ifndef TW
 #define TW 4
 #endif
 #if !defined(KSIZE) || !defined(STRIDE)
 #error "KSIZE and STRIDE must be defined"
 #endif
+#ifndef KSIZE_D
+#define KSIZE_D 1
+#endif
+#ifndef SLICES
+#define SLICES 0
+#endif
+#if !SLICES && KSIZE_D != 1
+#error "taps in depth need SLICES"
+#endif
 #ifndef HAS_RESIDUAL
 #define HAS_RESIDUAL 0
 #endif
 #define PAD (KSIZE / 2)
+#define PAD_D (KSIZE_D / 2)
 
-// weight: [cout/CB][k][k][cin_pad][CB] (cin_pad = cin rounded up to CB, zeros beyond cin):
-//         rows (ob, ky, kx) of cin_pad blocks.
-// bias:   [cout_pad]; residual: tensor of cout×out_h×out_w (read only with HAS_RESIDUAL).
-__kernel void conv2d(TENSOR_IN(in), int in_c, WEIGHTS(weight), __global const FLT* bias,
-                     TENSOR_IN(residual), TENSOR_OUT(out), int out_c_offset, int cout) {
+// weight: [cout/CB][kd][ky][kx][cin_pad][CB] (cin_pad = cin rounded up to CB, zeros beyond
+//         cin): rows (ob, kd, ky, kx) of cin_pad blocks.
+// bias:   [cout_pad]; residual: tensor of the output's shape (read only with HAS_RESIDUAL).
+__kernel void conv2d(TENSOR_IN(in), int in_c, int in_d, WEIGHTS(weight), __global const FLT* bias,
+                     TENSOR_IN(residual), TENSOR_OUT(out), int out_c_offset, int cout, int out_d) {
   const int x0 = (int)get_global_id(0) * TW;
-  const int oy = (int)get_global_id(1);
+  const int row = (int)get_global_id(1);
   const int ob = (int)get_global_id(2);
-  if (x0 >= out_w || oy >= out_h || ob * CB >= cout) return;
+  if (x0 >= out_w || row >= out_h || ob * CB >= cout) return;
+#if !SLICES
+  const int in_sh = in_h;
+  const int od = 0, oy = row;
+#else
+  const int in_sh = in_h / in_d;     // rows of one input slice
+  const int out_sh = out_h / out_d;  // rows of one output slice
+  const int od = row / out_sh;
+  const int oy = row - od * out_sh;
+#endif
 
   const int in_blocks = (in_c + CB - 1) / CB;
   const int cin_pad = in_blocks * CB;
@@ -38,32 +63,38 @@ __kernel void conv2d(TENSOR_IN(in), int in_c, WEIGHTS(weight), __global const FL
   for (int p = 0; p < TW; ++p) acc[p] = (ACCV)(0);
 
 #pragma unroll
-  for (int ky = 0; ky < KSIZE; ++ky) {
-    const int iy = oy * STRIDE - PAD + ky;
-    if (iy < 0 || iy >= in_h) continue;
+  for (int kd = 0; kd < KSIZE_D; ++kd) {
+    const int id = od * STRIDE - PAD_D + kd;
+    if (id < 0 || id >= in_d) continue;
 #pragma unroll
-    for (int kx = 0; kx < KSIZE; ++kx) {
-      // Per pixel: a clamped source column and a 0/1 factor for the zero padding, so the
-      // reduction below has no branch.
-      int ix[TW];
-      ACC inside[TW];
+    for (int ky = 0; ky < KSIZE; ++ky) {
+      const int iy = oy * STRIDE - PAD + ky;
+      if (iy < 0 || iy >= in_sh) continue;
+      const int in_row = id * in_sh + iy;
 #pragma unroll
-      for (int p = 0; p < TW; ++p) {
-        const int x = (x0 + p) * STRIDE - PAD + kx;
-        inside[p] = (x >= 0 && x < in_w) ? 1 : 0;
-        ix[p] = clamp(x, 0, in_w - 1);
-      }
-      const int row = (ob * KSIZE + ky) * KSIZE + kx;
-      for (int ib = 0; ib < in_blocks; ++ib) {
-        BLOCK_REF v[TW];
+      for (int kx = 0; kx < KSIZE; ++kx) {
+        // Per pixel: a clamped source column and a 0/1 factor for the zero padding, so the
+        // reduction below has no branch.
+        int ix[TW];
+        ACC inside[TW];
 #pragma unroll
-        for (int p = 0; p < TW; ++p) v[p] = FETCH_BLOCK(in, ib, iy, ix[p]);
+        for (int p = 0; p < TW; ++p) {
+          const int x = (x0 + p) * STRIDE - PAD + kx;
+          inside[p] = (x >= 0 && x < in_w) ? 1 : 0;
+          ix[p] = clamp(x, 0, in_w - 1);
+        }
+        const int wrow = ((ob * KSIZE_D + kd) * KSIZE + ky) * KSIZE + kx;
+        for (int ib = 0; ib < in_blocks; ++ib) {
+          BLOCK_REF v[TW];
 #pragma unroll
-        for (int l = 0; l < CB; ++l) {  // all lanes: padding lanes of input and weight are zero
-          const ACCV wv = LOAD_WEIGHT(weight, cin_pad, row, ib * CB + l);
+          for (int p = 0; p < TW; ++p) v[p] = FETCH_BLOCK(in, ib, in_row, ix[p]);
 #pragma unroll
-          for (int p = 0; p < TW; ++p)
-            acc[p] = MADV((ACCV)(FETCHED_LANE(v[p], l) * inside[p]), wv, acc[p]);
+          for (int l = 0; l < CB; ++l) {  // all lanes: padding lanes of input and weight are 0
+            const ACCV wv = LOAD_WEIGHT(weight, cin_pad, wrow, ib * CB + l);
+#pragma unroll
+            for (int p = 0; p < TW; ++p)
+              acc[p] = MADV((ACCV)(FETCHED_LANE(v[p], l) * inside[p]), wv, acc[p]);
+          }
         }
       }
     }
@@ -76,8 +107,8 @@ __kernel void conv2d(TENSOR_IN(in), int in_c, WEIGHTS(weight), __global const FL
     if (ox >= out_w) break;
     ACCV v = RNDV(acc[p] + b);
 #if HAS_RESIDUAL
-    v = RNDV(v + READ_BLOCK(residual, ob, oy, ox));
+    v = RNDV(v + READ_BLOCK(residual, ob, row, ox));
 #endif
-    storeBlock(activate(v), TENSOR(out), ob, cout, out_c_offset, oy, ox);
+    storeBlock(activate(v), TENSOR(out), ob, cout, out_c_offset, row, ox);
   }
 }

@@ -1,8 +1,12 @@
-// Transposed convolution (PyTorch ConvTranspose2d, groups 1), stride 2, padding 1, kernel
-// KSIZE 3 (output_padding 1) or 4: the output is exactly twice the input. Fused epilogue:
-// + bias, + residual (HAS_RESIDUAL), activation (ACT); output at a channel offset of a
-// larger tensor.
-// Host: host/ops/conv_transpose2d.cpp. Test: tests/ops/test_conv_transpose2d.cpp.
+// Transposed convolution (PyTorch ConvTranspose2d / ConvTranspose3d, groups 1), stride 2,
+// padding 1, kernel KSIZE 3 (output_padding 1) or 4: the output is exactly twice the input.
+// Fused epilogue: + bias, + residual (HAS_RESIDUAL), activation (ACT); output at a channel
+// offset of a larger tensor.
+// Host: host/ops/conv_transpose2d.cpp, host/ops/conv_transpose3d.cpp (SLICES 1).
+// Tests: tests/ops/test_conv_transpose2d.cpp, tests/ops/test_conv_transpose3d.cpp.
+//
+// SLICES 1: the tensors are volumes (host/tensor/volume.h: in_d / out_d slices of D·H rows)
+// and the taps run in depth as in height (KSIZE in all three); 0: planes, depths 1.
 //
 // Written as a gather, so no atomics: out(oy, ox) = Σ in(iy, ix)·w[ky][kx] over the taps with
 // oy = 2·iy − 1 + ky and ox = 2·ix − 1 + kx. Only taps with ky ≡ oy + 1 (mod 2) contribute,
@@ -21,20 +25,38 @@
 #ifndef HAS_RESIDUAL
 #define HAS_RESIDUAL 0
 #endif
+#ifndef SLICES
+#define SLICES 0
+#endif
+#if SLICES
+#define TAPS_D KSIZE  // taps in depth
+#else
+#define TAPS_D 1
+#endif
 
 #define STRIDE 2
 #define PAD 1
 
-// weight: [cout/CB][k][k][cin_pad][CB] (cin_pad = cin rounded up to CB, zeros beyond cin):
-//         rows (ob, ky, kx) of cin_pad blocks.
-// bias:   [cout_pad]; residual: tensor of cout×out_h×out_w (read only with HAS_RESIDUAL).
-__kernel void conv_transpose2d(TENSOR_IN(in), int in_c, WEIGHTS(weight), __global const FLT* bias,
-                               TENSOR_IN(residual), TENSOR_OUT(out), int out_c_offset, int cout) {
+// weight: [cout/CB][(kd)][ky][kx][cin_pad][CB] (cin_pad = cin rounded up to CB, zeros beyond
+//         cin): rows (ob, (kd,) ky, kx) of cin_pad blocks.
+// bias:   [cout_pad]; residual: tensor of the output's shape (read only with HAS_RESIDUAL).
+__kernel void conv_transpose2d(TENSOR_IN(in), int in_c, int in_d, WEIGHTS(weight),
+                               __global const FLT* bias, TENSOR_IN(residual), TENSOR_OUT(out),
+                               int out_c_offset, int cout, int out_d) {
   const int px = (int)(get_global_id(0) % STRIDE);
   const int mx0 = (int)(get_global_id(0) / STRIDE) * TW;
-  const int oy = (int)get_global_id(1);
+  const int row = (int)get_global_id(1);
   const int ob = (int)get_global_id(2);
-  if (mx0 >= in_w || oy >= out_h || ob * CB >= cout) return;
+  if (mx0 >= in_w || row >= out_h || ob * CB >= cout) return;
+#if SLICES
+  const int in_sh = in_h / in_d;     // rows of one input slice
+  const int out_sh = out_h / out_d;  // rows of one output slice
+  const int od = row / out_sh;
+  const int oy = row - od * out_sh;
+#else
+  const int in_sh = in_h;
+  const int oy = row;
+#endif
 
   const int in_blocks = (in_c + CB - 1) / CB;
   const int cin_pad = in_blocks * CB;
@@ -42,33 +64,48 @@ __kernel void conv_transpose2d(TENSOR_IN(in), int in_c, WEIGHTS(weight), __globa
 #pragma unroll
   for (int p = 0; p < TW; ++p) acc[p] = (ACCV)(0);
 
-  // (oy + PAD - ky) is even for these ky, so the division is exact (also when negative).
-  for (int ky = (oy + PAD) % STRIDE; ky < KSIZE; ky += STRIDE) {
-    const int iy = (oy + PAD - ky) / STRIDE;
-    if (iy < 0 || iy >= in_h) continue;
-    for (int kx = (px + PAD) % STRIDE; kx < KSIZE; kx += STRIDE) {
-      const int dx = (px + PAD - kx) / STRIDE;  // input column of pixel p: mx0 + p + dx
-      const int row = (ob * KSIZE + ky) * KSIZE + kx;
-      // Per pixel: a clamped source column and a 0/1 factor for the columns past the row
-      // ends, so the reduction below has no branch.
-      int ix[TW];
-      ACC inside[TW];
+#if SLICES
+  const int kd_first = (od + PAD) % STRIDE;
+#else
+  const int kd_first = 0;
+#endif
+  // (oy + PAD - ky) is even for these ky, so the division is exact (also when negative);
+  // the same in depth for kd (a plane: one pass, kd = 0, slice 0).
+  for (int kd = kd_first; kd < TAPS_D; kd += STRIDE) {
+#if SLICES
+    const int id = (od + PAD - kd) / STRIDE;
+    if (id < 0 || id >= in_d) continue;
+#else
+    const int id = 0;
+#endif
+    for (int ky = (oy + PAD) % STRIDE; ky < KSIZE; ky += STRIDE) {
+      const int iy = (oy + PAD - ky) / STRIDE;
+      if (iy < 0 || iy >= in_sh) continue;
+      const int in_row = id * in_sh + iy;
+      for (int kx = (px + PAD) % STRIDE; kx < KSIZE; kx += STRIDE) {
+        const int dx = (px + PAD - kx) / STRIDE;  // input column of pixel p: mx0 + p + dx
+        const int wrow = ((ob * TAPS_D + kd) * KSIZE + ky) * KSIZE + kx;
+        // Per pixel: a clamped source column and a 0/1 factor for the columns past the row
+        // ends, so the reduction below has no branch.
+        int ix[TW];
+        ACC inside[TW];
 #pragma unroll
-      for (int p = 0; p < TW; ++p) {
-        const int x = mx0 + p + dx;
-        inside[p] = (x >= 0 && x < in_w) ? 1 : 0;
-        ix[p] = clamp(x, 0, in_w - 1);
-      }
-      for (int ib = 0; ib < in_blocks; ++ib) {
-        BLOCK_REF v[TW];
+        for (int p = 0; p < TW; ++p) {
+          const int x = mx0 + p + dx;
+          inside[p] = (x >= 0 && x < in_w) ? 1 : 0;
+          ix[p] = clamp(x, 0, in_w - 1);
+        }
+        for (int ib = 0; ib < in_blocks; ++ib) {
+          BLOCK_REF v[TW];
 #pragma unroll
-        for (int p = 0; p < TW; ++p) v[p] = FETCH_BLOCK(in, ib, iy, ix[p]);
+          for (int p = 0; p < TW; ++p) v[p] = FETCH_BLOCK(in, ib, in_row, ix[p]);
 #pragma unroll
-        for (int l = 0; l < CB; ++l) {  // all lanes: padding lanes of input and weight are zero
-          const ACCV wv = LOAD_WEIGHT(weight, cin_pad, row, ib * CB + l);
+          for (int l = 0; l < CB; ++l) {  // all lanes: padding lanes of input and weight are zero
+            const ACCV wv = LOAD_WEIGHT(weight, cin_pad, wrow, ib * CB + l);
 #pragma unroll
-          for (int p = 0; p < TW; ++p)
-            acc[p] = MADV((ACCV)(FETCHED_LANE(v[p], l) * inside[p]), wv, acc[p]);
+            for (int p = 0; p < TW; ++p)
+              acc[p] = MADV((ACCV)(FETCHED_LANE(v[p], l) * inside[p]), wv, acc[p]);
+          }
         }
       }
     }
@@ -82,8 +119,8 @@ __kernel void conv_transpose2d(TENSOR_IN(in), int in_c, WEIGHTS(weight), __globa
     const int ox = mx * STRIDE + px;
     ACCV v = RNDV(acc[p] + b);
 #if HAS_RESIDUAL
-    v = RNDV(v + READ_BLOCK(residual, ob, oy, ox));
+    v = RNDV(v + READ_BLOCK(residual, ob, row, ox));
 #endif
-    storeBlock(activate(v), TENSOR(out), ob, cout, out_c_offset, oy, ox);
+    storeBlock(activate(v), TENSOR(out), ob, cout, out_c_offset, row, ox);
   }
 }

@@ -3,7 +3,8 @@
 
 namespace banet::ops {
 
-enum class Activation : int { kNone = 0, kRelu = 1, kRelu6 = 2, kSigmoid = 3 };
+// kLeakyRelu: slope 0.01 below zero (PyTorch's default, BANet-3D's every BasicConv).
+enum class Activation : int { kNone = 0, kRelu = 1, kRelu6 = 2, kSigmoid = 3, kLeakyRelu = 4 };
 
 const char* activationName(Activation act);
 

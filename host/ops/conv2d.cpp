@@ -1,24 +1,39 @@
 #include "host/ops/conv2d.h"
 
+#include "host/ops/conv_transpose2d.h"
+
 namespace banet::ops {
 namespace {
 constexpr int kCpuTileWidth = 4;  // TW in cl_kernels/conv2d.cl for CPU-class tiles
 }
 
-std::vector<float> packConvWeight(const std::vector<float>& w, int cout, int cin, int k, int cb) {
+std::vector<float> packTapWeights(const std::vector<float>& w, int cout, int cin, int taps,
+                                  int cb) {
   const int cin_pad = ceilDiv(cin, cb) * cb;
   const int oblocks = ceilDiv(cout, cb);
-  std::vector<float> out(static_cast<std::size_t>(oblocks) * k * k * cin_pad * cb, 0.0f);
+  std::vector<float> out(static_cast<std::size_t>(oblocks) * taps * cin_pad * cb, 0.0f);
   for (int oc = 0; oc < cout; ++oc)
     for (int ic = 0; ic < cin; ++ic)
-      for (int ky = 0; ky < k; ++ky)
-        for (int kx = 0; kx < k; ++kx) {
-          const std::size_t dst =
-              ((((static_cast<std::size_t>(oc / cb) * k + ky) * k + kx) * cin_pad + ic) * cb) +
-              oc % cb;
-          out[dst] = w[((static_cast<std::size_t>(oc) * cin + ic) * k + ky) * k + kx];
-        }
+      for (int t = 0; t < taps; ++t) {
+        const std::size_t dst =
+            ((static_cast<std::size_t>(oc / cb) * taps + t) * cin_pad + ic) * cb + oc % cb;
+        out[dst] = w[(static_cast<std::size_t>(oc) * cin + ic) * taps + t];
+      }
   return out;
+}
+
+runtime::Buffer uploadTapWeights(runtime::Runtime& rt, const std::vector<float>& w, int cout,
+                                 int cin, int taps, bool transposed, const KernelConfig& config) {
+  const int cb = config.cb;
+  const std::size_t cin_pad = static_cast<std::size_t>(ceilDiv(cin, cb)) * cb;
+  return uploadWeights(rt,
+                       transposed ? packTransposedTapWeights(w, cin, cout, taps, cb)
+                                  : packTapWeights(w, cout, cin, taps, cb),
+                       cin_pad, config);
+}
+
+std::vector<float> packConvWeight(const std::vector<float>& w, int cout, int cin, int k, int cb) {
+  return packTapWeights(w, cout, cin, k * k, cb);
 }
 
 Conv2d::Conv2d(runtime::Runtime& rt, const Conv2dDesc& desc, const std::vector<float>& weight,
@@ -37,9 +52,8 @@ Conv2d::Conv2d(runtime::Runtime& rt, const Conv2dDesc& desc, const std::vector<f
       static_cast<std::size_t>(desc.cout) * desc.cin * desc.ksize * desc.ksize;
   requireWeightCount(op, weight.size(), expected, "cout x cin x k x k");
   requireBiasCount(op, bias.size(), desc.cout);
-  const std::size_t cin_pad = static_cast<std::size_t>(ceilDiv(desc.cin, config.cb)) * config.cb;
-  weight_ = uploadWeights(  // rows (output block, ky, kx) of cin_pad blocks
-      rt, packConvWeight(weight, desc.cout, desc.cin, desc.ksize, config.cb), cin_pad, config);
+  weight_ =
+      uploadTapWeights(rt, weight, desc.cout, desc.cin, desc.ksize * desc.ksize, false, config);
   bias_ = uploadValues(rt, biasOrZeros(bias, desc.cout, config.cb), config);
   (void)kernel(false);  // build errors surface at construction
 }
@@ -61,8 +75,8 @@ void Conv2d::enqueue(const DeviceTensor& in, DeviceTensor& out, const Epilogue& 
   const Shape own = outputShape(in.shape());
   requireEpilogueArgs(op, in, desc_.cin, own, out, epi, config_);
   const runtime::Kernel& k = kernel(epi.residual != nullptr);
-  k.setArgs(in.arg(), in.shape().c, weight_, bias_, residualArg(epi, in), out.arg(),
-            epi.channel_offset, desc_.cout);
+  k.setArgs(in.arg(), in.shape().c, 1, weight_, bias_, residualArg(epi, in), out.arg(),
+            epi.channel_offset, desc_.cout, 1);  // depths 1: a plane
   const std::size_t tiles = static_cast<std::size_t>(ceilDiv(own.w, tile_width_));
   rt_.launch(k,
              runtime::Range(tiles, static_cast<std::size_t>(own.h),

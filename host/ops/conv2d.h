@@ -41,6 +41,14 @@ class Conv2d {
   runtime::Buffer bias_;
 };
 
+// [cout][cin][taps] -> [cout/cb][taps][cin_pad][cb], zero padded: rows (output block, tap)
+// of cin_pad blocks, the taps in PyTorch's order (ky, kx; or kd, ky, kx for conv3d).
+std::vector<float> packTapWeights(const std::vector<float>& w, int cout, int cin, int taps, int cb);
+// A dense conv's weight as its kernel reads it, packed (packTapWeights) and uploaded as rows
+// (output block, tap) of cin_pad blocks; `w` is [cout][cin][taps], or [cin][cout][taps] for
+// a transposed conv (PyTorch's orders).
+runtime::Buffer uploadTapWeights(runtime::Runtime& rt, const std::vector<float>& w, int cout,
+                                 int cin, int taps, bool transposed, const KernelConfig& config);
 // [cout][cin][k][k] -> [cout/cb][k][k][cin_pad][cb], zero padded (exposed for tests).
 std::vector<float> packConvWeight(const std::vector<float>& w, int cout, int cin, int k, int cb);
 

@@ -10,16 +10,20 @@ constexpr int kStride = 2;     // STRIDE there
 
 std::vector<float> packConvTransposeWeight(const std::vector<float>& w, int cin, int cout, int k,
                                            int cb) {
+  return packTransposedTapWeights(w, cin, cout, k * k, cb);
+}
+
+std::vector<float> packTransposedTapWeights(const std::vector<float>& w, int cin, int cout,
+                                            int taps, int cb) {
   // The kernel reads the same blocked layout as conv2d's; only PyTorch's source order
-  // differs ([cin][cout][k][k]), so swap the first two axes and pack as a conv weight.
+  // differs ([cin][cout][taps]), so swap the first two axes and pack as a conv weight.
   std::vector<float> swapped(w.size());
-  const std::size_t taps = static_cast<std::size_t>(k) * k;
   for (int ic = 0; ic < cin; ++ic)
     for (int oc = 0; oc < cout; ++oc)
-      for (std::size_t t = 0; t < taps; ++t)
+      for (int t = 0; t < taps; ++t)
         swapped[(static_cast<std::size_t>(oc) * cin + ic) * taps + t] =
             w[(static_cast<std::size_t>(ic) * cout + oc) * taps + t];
-  return packConvWeight(swapped, cout, cin, k, cb);
+  return packTapWeights(swapped, cout, cin, taps, cb);
 }
 
 ConvTranspose2d::ConvTranspose2d(runtime::Runtime& rt, const ConvTranspose2dDesc& desc,
@@ -37,10 +41,8 @@ ConvTranspose2d::ConvTranspose2d(runtime::Runtime& rt, const ConvTranspose2dDesc
       static_cast<std::size_t>(desc.cin) * desc.cout * desc.ksize * desc.ksize;
   requireWeightCount(op, weight.size(), expected, "cin x cout x k x k");
   requireBiasCount(op, bias.size(), desc.cout);
-  const std::size_t cin_pad = static_cast<std::size_t>(ceilDiv(desc.cin, config.cb)) * config.cb;
-  weight_ = uploadWeights(  // rows (output block, ky, kx) of cin_pad blocks
-      rt, packConvTransposeWeight(weight, desc.cin, desc.cout, desc.ksize, config.cb), cin_pad,
-      config);
+  weight_ =
+      uploadTapWeights(rt, weight, desc.cout, desc.cin, desc.ksize * desc.ksize, true, config);
   bias_ = uploadValues(rt, biasOrZeros(bias, desc.cout, config.cb), config);
   (void)kernel(false);  // build errors surface at construction
 }
@@ -61,8 +63,8 @@ void ConvTranspose2d::enqueue(const DeviceTensor& in, DeviceTensor& out, const E
   const Shape own = outputShape(in.shape());
   requireEpilogueArgs(op, in, desc_.cin, own, out, epi, config_);
   const runtime::Kernel& k = kernel(epi.residual != nullptr);
-  k.setArgs(in.arg(), in.shape().c, weight_, bias_, residualArg(epi, in), out.arg(),
-            epi.channel_offset, desc_.cout);
+  k.setArgs(in.arg(), in.shape().c, 1, weight_, bias_, residualArg(epi, in), out.arg(),
+            epi.channel_offset, desc_.cout, 1);  // depths 1: a plane
   // Per parity class an output row has in_w pixels, tiled by TW.
   const std::size_t items_x =
       static_cast<std::size_t>(kStride) * ceilDiv(in.shape().w, tile_width_);

@@ -48,5 +48,8 @@ class ConvTranspose2d {
 // [cin][cout][k][k] -> [cout/cb][k][k][cin_pad][cb], zero padded (exposed for tests).
 std::vector<float> packConvTransposeWeight(const std::vector<float>& w, int cin, int cout, int k,
                                            int cb);
+// [cin][cout][taps] -> [cout/cb][taps][cin_pad][cb] (ConvTranspose3d: taps k³).
+std::vector<float> packTransposedTapWeights(const std::vector<float>& w, int cin, int cout,
+                                            int taps, int cb);
 
 }  // namespace banet::ops

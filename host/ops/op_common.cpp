@@ -17,6 +17,8 @@ const char* activationName(Activation act) {
       return "relu6";
     case Activation::kSigmoid:
       return "sigmoid";
+    case Activation::kLeakyRelu:
+      return "leaky_relu";
   }
   return "unknown";
 }
@@ -32,6 +34,14 @@ void requireTensor(const DeviceTensor& t, const std::string& op, const std::stri
           role + " has shape " + t.shape().str() + ", expected " + expected.str());
   require(t.config().sameFormat(config), op,
           role + " is in layout " + t.config().name() + ", the op was built for " + config.name());
+}
+
+void requireVolume(const DeviceTensor& t, const std::string& op, const std::string& role,
+                   const VolumeShape& shape, int channels, const KernelConfig& config) {
+  require(shape.c == channels && shape.d > 0 && shape.h > 0 && shape.w > 0, op,
+          role + " volume " + shape.str() + " must have " + std::to_string(channels) +
+              " channels and a positive depth, height and width");
+  requireTensor(t, op, role, shape.planes(), config);
 }
 
 void requireOutput(const DeviceTensor& out, const Epilogue& epi, const Shape& own,

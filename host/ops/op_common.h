@@ -7,6 +7,7 @@
 #include "host/ops/activation.h"
 #include "host/runtime/runtime.h"
 #include "host/tensor/tensor.h"
+#include "host/tensor/volume.h"
 
 namespace banet::ops {
 
@@ -29,6 +30,11 @@ void requireTensor(const DeviceTensor& t, const std::string& op, const std::stri
 void requireOutput(const DeviceTensor& out, const Epilogue& epi, const Shape& own,
                    const std::string& op, const KernelConfig& config,
                    std::initializer_list<const DeviceTensor*> inputs);
+
+// Checks `shape` has `channels` channels and positive dimensions and that `t` holds a volume
+// of it (a tensor of shape.planes(), host/tensor/volume.h) in the op's layout.
+void requireVolume(const DeviceTensor& t, const std::string& op, const std::string& role,
+                   const VolumeShape& shape, int channels, const KernelConfig& config);
 
 // The checks of every op with an Epilogue: `in` is allocated, in the op's layout, with
 // `cin` channels (any H×W), and `out`/`epi` can take the op's output of shape `own`.

@@ -16,6 +16,8 @@ inline double activate(double v, ops::Activation act) {
       return std::clamp(v, 0.0, 6.0);
     case ops::Activation::kSigmoid:
       return 1.0 / (1.0 + std::exp(-v));
+    case ops::Activation::kLeakyRelu:
+      return v < 0.0 ? 0.01 * v : v;
     case ops::Activation::kNone:
       break;
   }
