@@ -8,9 +8,14 @@
 // needs only whole-block reads (L·m once, R at x − d for each l) and one multiply-add per
 // (disparity, block). A pairwise transpose-and-add turns the tile into the
 // output block (lane l = Σ lanes of acc[l]). Lanes with x − d < 0 are skipped (they stay 0).
+// VOLUME_OUT 1 (BANet-3D): out is a 1×D×h×w volume (host/tensor/volume.h), disparity d of
+// pixel (y, x) at channel 0 of row d·h + y: each lane of the result goes to its own row.
 // NDRange: (ceil(w / TW), h, ceil(disparities / CB)).
 #ifndef TW
 #define TW 4
+#endif
+#ifndef VOLUME_OUT
+#define VOLUME_OUT 0
 #endif
 
 #if CB == 4
@@ -49,7 +54,8 @@ inline ACCV sumEachVector(const ACCV v[CB]) {
   return sum;  // after the last vector (all bits set) the whole tree is combined
 }
 
-// left, right: channels×h×w; mean_weight: [channels padded to CB, zeros]; out: disparities×h×w.
+// left, right: channels×h×w; mean_weight: [channels padded to CB, zeros]; out: disparities×h×w
+// (VOLUME_OUT: 1×(disparities·h)×w).
 __kernel void correlation_volume(TENSOR_IN(left), TENSOR_IN(right), int channels,
                                  __global const FLT* mean_weight, TENSOR_OUT(out),
                                  int disparities) {
@@ -57,7 +63,7 @@ __kernel void correlation_volume(TENSOR_IN(left), TENSOR_IN(right), int channels
   const int y = (int)get_global_id(1);
   const int ob = (int)get_global_id(2);
   const int w = out_w;
-  if (x0 >= w || y >= out_h || ob * CB >= disparities) return;
+  if (x0 >= w || y >= left_h || ob * CB >= disparities) return;
 
   const int blocks = (channels + CB - 1) / CB;
   for (int p = 0; p < TW && x0 + p < w; ++p) {
@@ -75,6 +81,16 @@ __kernel void correlation_volume(TENSOR_IN(left), TENSOR_IN(right), int channels
         if (first_column - l >= 0)
           acc[l] = MADV(weighted_left, READ_BLOCK(right, b, y, first_column - l), acc[l]);
     }
+#if VOLUME_OUT
+    const ACCV sums = sumEachVector(acc);
+#pragma unroll
+    for (int l = 0; l < CB; ++l) {
+      const int d = ob * CB + l;  // a whole block: channel 0, the padding lanes zero
+      if (d < disparities)
+        WRITE_BLOCK(out, 0, d * left_h + y, x, keepLanes((ACCV)(laneOf(sums, l)), 1));
+    }
+#else
     storeBlock(sumEachVector(acc), TENSOR(out), ob, disparities, 0, y, x);
+#endif
   }
 }

@@ -16,11 +16,24 @@ BilateralSplit::BilateralSplit(runtime::Runtime& rt, const BilateralSplitDesc& d
 void BilateralSplit::enqueue(const DeviceTensor& cv, const DeviceTensor& attention,
                              DeviceTensor& detail, DeviceTensor& smooth,
                              const std::string& label) const {
-  const std::string op = "bilateral_split";
-  require(static_cast<bool>(cv), op, "cost volume tensor is not allocated");
+  require(static_cast<bool>(cv), "bilateral_split", "cost volume tensor is not allocated");
   const Shape own{desc_.channels, cv.shape().h, cv.shape().w};
+  launch(cv, own, own.h, attention, detail, smooth, label);
+}
+
+void BilateralSplit::enqueue(const DeviceTensor& cv, const VolumeShape& shape,
+                             const DeviceTensor& attention, DeviceTensor& detail,
+                             DeviceTensor& smooth, const std::string& label) const {
+  requireVolume(cv, "bilateral_split", "cost volume", shape, desc_.channels, config_);
+  launch(cv, shape.planes(), shape.h, attention, detail, smooth, label);
+}
+
+void BilateralSplit::launch(const DeviceTensor& cv, const Shape& own, int slice_rows,
+                            const DeviceTensor& attention, DeviceTensor& detail,
+                            DeviceTensor& smooth, const std::string& label) const {
+  const std::string op = "bilateral_split";
   requireTensor(cv, op, "cost volume", own, config_);
-  requireTensor(attention, op, "attention", {1, own.h, own.w}, config_);
+  requireTensor(attention, op, "attention", {1, slice_rows, own.w}, config_);
   for (DeviceTensor* out : {&detail, &smooth}) {
     requireOutput(*out, {}, own, op, config_, {&cv, &attention});
     require(out->shape() == own, op,

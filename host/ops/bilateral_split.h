@@ -5,6 +5,7 @@
 #include <string>
 
 #include "host/ops/op_common.h"
+#include "host/tensor/volume.h"
 
 namespace banet::ops {
 
@@ -21,8 +22,17 @@ class BilateralSplit {
   // attention is 1×H×W; the outputs must be distinct from each other and the inputs.
   void enqueue(const DeviceTensor& cv, const DeviceTensor& attention, DeviceTensor& detail,
                DeviceTensor& smooth, const std::string& label = "bilateral_split") const;
+  // The same for a volume (BANet-3D): cv, detail and smooth hold volumes of `shape`
+  // (C×D×H×W), attention is 1×H×W and scales every depth slice alike.
+  void enqueue(const DeviceTensor& cv, const VolumeShape& shape, const DeviceTensor& attention,
+               DeviceTensor& detail, DeviceTensor& smooth,
+               const std::string& label = "bilateral_split") const;
 
  private:
+  void launch(const DeviceTensor& cv, const Shape& own, int slice_rows,
+              const DeviceTensor& attention, DeviceTensor& detail, DeviceTensor& smooth,
+              const std::string& label) const;
+
   runtime::Runtime& rt_;
   BilateralSplitDesc desc_;
   KernelConfig config_;

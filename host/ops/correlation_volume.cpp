@@ -1,5 +1,7 @@
 #include "host/ops/correlation_volume.h"
 
+#include "host/tensor/volume.h"
+
 namespace banet::ops {
 namespace {
 constexpr int kTileWidth = 4;  // TW in cl_kernels/correlation_volume.cl
@@ -16,12 +18,14 @@ CorrelationVolume::CorrelationVolume(runtime::Runtime& rt, const CorrelationVolu
           "mean weight has " + std::to_string(mean_weight.size()) + " values, expected " +
               std::to_string(desc.channels) + " (1 x C x 1 x 1)");
   kernel_ = rt.kernel("correlation_volume", "correlation_volume", config,
-                      KernelDefines{{"TW", tileWidth(rt.resolve(config), kTileWidth)}});
+                      KernelDefines{{"TW", tileWidth(rt.resolve(config), kTileWidth)},
+                                    {"VOLUME_OUT", desc.volume_output ? 1 : 0}});
   // Padded to whole blocks: the kernel loads the weights a block at a time.
   mean_weight_ = uploadValues(rt, padChannels(mean_weight, desc.channels, config.cb), config);
 }
 
 Shape CorrelationVolume::outputShape(const Shape& in) const {
+  if (desc_.volume_output) return VolumeShape{1, desc_.disparities, in.h, in.w}.planes();
   return {desc_.disparities, in.h, in.w};
 }
 
@@ -42,7 +46,7 @@ void CorrelationVolume::enqueue(const DeviceTensor& left, const DeviceTensor& ri
       static_cast<std::size_t>(ceilDiv(in.w, tileWidth(kernel_.config(), kTileWidth)));
   rt_.launch(kernel_,
              runtime::Range(tiles, static_cast<std::size_t>(in.h),
-                            static_cast<std::size_t>(ceilDiv(own.c, config_.cb))),
+                            static_cast<std::size_t>(ceilDiv(desc_.disparities, config_.cb))),
              localSize3d(tiles, static_cast<std::size_t>(in.h)), label);
 }
 

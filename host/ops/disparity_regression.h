@@ -11,6 +11,9 @@ namespace banet::ops {
 
 struct DisparityRegressionDesc {
   int disparities = 0;  // D, the channels of both aggregation outputs
+  // BANet-3D: the aggregation outputs are 1×D×H×W volumes (host/tensor/volume.h), tensors
+  // of 1×(D·H)×W, instead of D×H×W.
+  bool cost_slices = false;
 };
 
 class DisparityRegression {
@@ -22,7 +25,8 @@ class DisparityRegression {
   Shape outputShape(const Shape& in) const;
   // Enqueues, per pixel, C = A⊙agg0 + (1−A)⊙agg1, P = softmax_d(C), disparity = Σ d·P[d]
   // and, when `confidence` is non-null, confidence = Σ P[d] over |d − disparity| ≤ 1; does
-  // not wait. agg0 and agg1 are D×H×W; attention, disparity and confidence are 1×H×W.
+  // not wait. agg0 and agg1 are D×H×W (cost_slices: 1×(D·H)×W); attention, disparity and
+  // confidence are 1×H×W.
   void enqueue(const DeviceTensor& agg0, const DeviceTensor& agg1, const DeviceTensor& attention,
                DeviceTensor& disparity, DeviceTensor* confidence = nullptr,
                const std::string& label = "disparity_regression") const;
@@ -33,7 +37,7 @@ class DisparityRegression {
   KernelConfig config_;
   runtime::Kernel buildKernel(bool with_confidence) const;
 
-  runtime::Kernel kernel_;                    // disparity only
+  runtime::Kernel kernel_;                   // disparity only
   mutable runtime::Kernel with_confidence_;  // disparity and confidence, built on first use
 };
 

@@ -49,6 +49,28 @@ void Elementwise::enqueue(const DeviceTensor& a, const DeviceTensor& b, DeviceTe
   if (config_.storage == Storage::kImage)
     require(out.mem() != a.mem() && out.mem() != b.mem(), op,
             "with image storage the output must not alias an input");
+  launch(a, b, out, label);
+}
+
+void Elementwise::enqueueBroadcast(const DeviceTensor& volume, const VolumeShape& shape,
+                                   const DeviceTensor& plane, DeviceTensor& out,
+                                   const std::string& label) const {
+  const std::string op = std::string("elementwise ") + elementwiseKindName(desc_.kind);
+  require(shape.c > 0 && shape.d > 0 && shape.h > 0 && shape.w > 0, op,
+          "volume " + shape.str() + " must have positive dimensions");
+  requireTensor(volume, op, "volume", shape.planes(), config_);
+  requireTensor(plane, op, "plane", {shape.c, shape.h, shape.w}, config_);
+  requireTensor(out, op, "output", shape.planes(), config_);
+  // A plane row is read for every slice, so out must not be it; out == volume is in place
+  // element for element (buffers only, as enqueue).
+  require(out.mem() != plane.mem(), op, "the output must not alias the plane");
+  if (config_.storage == Storage::kImage)
+    require(out.mem() != volume.mem(), op, "with image storage the output must not alias an input");
+  launch(volume, plane, out, label);
+}
+
+void Elementwise::launch(const DeviceTensor& a, const DeviceTensor& b, DeviceTensor& out,
+                         const std::string& label) const {
   kernel_.setArgs(a.arg(), b.arg(), out.arg(), a.blocks());
   const int tb = tileWidth(kernel_.config(), kTileBlocks);
   const auto tiles = static_cast<std::size_t>(ceilDiv(a.shape().w, tb));

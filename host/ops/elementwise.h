@@ -7,6 +7,7 @@
 
 #include "host/ops/activation.h"
 #include "host/ops/op_common.h"
+#include "host/tensor/volume.h"
 
 namespace banet::ops {
 
@@ -30,8 +31,17 @@ class Elementwise {
   // is written by the same work-item, so out may be a or b (in place); does not wait.
   void enqueue(const DeviceTensor& a, const DeviceTensor& b, DeviceTensor& out,
                const std::string& label = "elementwise") const;
+  // out = act(volume op plane) with the C×H×W `plane` applied to every depth slice of the
+  // C×D×H×W `volume` (BANet-3D's guided excitation); out holds a volume of the same shape
+  // and may be `volume` itself with buffers, never `plane`.
+  void enqueueBroadcast(const DeviceTensor& volume, const VolumeShape& shape,
+                        const DeviceTensor& plane, DeviceTensor& out,
+                        const std::string& label = "elementwise") const;
 
  private:
+  void launch(const DeviceTensor& a, const DeviceTensor& b, DeviceTensor& out,
+              const std::string& label) const;
+
   runtime::Runtime& rt_;
   ElementwiseDesc desc_;
   KernelConfig config_;

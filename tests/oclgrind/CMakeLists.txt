@@ -61,11 +61,14 @@ set(_oclgrind_checks --build-options -cl-opt-disable --data-races --check-api)
 #    Uninitialized::instructionExecuted; `(float8)(a.lo, a.hi)` alone reproduces it).
 set(BANET_OCLGRIND_FAMILIES
     "Conv2d|Ops/Conv2d*:Conv2d*||uninit"
+    "Conv3d|Ops/Conv3d*:Conv3d*||uninit"
     "PointwiseConv|Ops/PointwiseConv*:PointwiseConv*||uninit"
     "DepthwiseConv|Ops/DepthwiseConv*:DepthwiseConv*||uninit"
     "ExpandDepthwise|Ops/ExpandDepthwise*:ExpandDepthwise*||uninit"
     "ConvTranspose2d|Ops/ConvTranspose2d*:ConvTranspose2d*||uninit"
+    "ConvTranspose3d|Ops/ConvTranspose3d*:ConvTranspose3d*||uninit"
     "CorrelationVolume|Ops/CorrelationVolume*:CorrelationVolume*||no-uninit"
+    "L2Normalize|Ops/L2Normalize*:L2Normalize*||uninit"
     "DisparityRegression|Ops/DisparityRegression*:DisparityRegression*|DisparityRegressionStability.*|uninit"
     "ContextUpsample|Ops/ContextUpsample*:ContextUpsample*||uninit"
     "BilateralSplit|Ops/BilateralSplit*:BilateralSplit*||uninit"

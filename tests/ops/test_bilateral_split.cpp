@@ -15,14 +15,14 @@ namespace {
 struct SplitCase {
   const char* name;
   int channels, h, w;
+  int depth;  // 1: a plane (BANet-2D's cost volume); more: a volume's slices (BANet-3D)
 };
 
 // Channel counts on and off the block, odd sizes, a single pixel.
 const SplitCase kCases[] = {
-    {"c32", 32, 5, 7},
-    {"c5_odd", 5, 3, 11},
-    {"c17", 17, 4, 9},
-    {"one_pixel", 3, 1, 1},
+    {"c32", 32, 5, 7, 1},          {"c5_odd", 5, 3, 11, 1},   {"c17", 17, 4, 9, 1},
+    {"one_pixel", 3, 1, 1, 1},     {"volume_c8", 8, 3, 5, 4},  // the map scales every slice alike
+    {"volume_c5_odd", 5, 2, 3, 3},
 };
 
 void PrintTo(const SplitCase& c, std::ostream* os) {
@@ -34,7 +34,8 @@ class BilateralSplitTest : public ::testing::TestWithParam<std::tuple<KernelConf
 TEST_P(BilateralSplitTest, MatchesNaiveReference) {
   const auto& [config, c] = GetParam();
   auto& rt = testRuntime();
-  const Shape shape{c.channels, c.h, c.w};
+  const VolumeShape volume{c.channels, c.depth, c.h, c.w};
+  const Shape shape = volume.planes();
   const Shape map{1, c.h, c.w};
   const auto cv = roundToStorage(randomValues(shape.elements(), 1), config.precision);
   // A is a sigmoid output in [0, 1].
@@ -49,9 +50,16 @@ TEST_P(BilateralSplitTest, MatchesNaiveReference) {
       rt, shape, config, roundToStorage(randomValues(shape.elements(), 3), config.precision));
   DeviceTensor smooth = makeTensor(
       rt, shape, config, roundToStorage(randomValues(shape.elements(), 4), config.precision));
-  split.enqueue(dcv, da, detail, smooth);
+  if (c.depth == 1)
+    split.enqueue(dcv, da, detail, smooth);
+  else
+    split.enqueue(dcv, volume, da, detail, smooth);
 
-  const auto expected = ref::bilateralSplit(cv, shape, attention);
+  // A volume's reference: the plane's, with the map repeated in every slice.
+  std::vector<float> map_per_row;
+  for (int d = 0; d < c.depth; ++d)
+    map_per_row.insert(map_per_row.end(), attention.begin(), attention.end());
+  const auto expected = ref::bilateralSplit(cv, shape, map_per_row);
   // One product (and 1 − A) in fp32: at most ~2 ulps of values below 1, so 1e-6 absolute;
   // mixing up A and 1 − A or a pixel's A errs by ~0.1.
   const Tolerance tol = storageTolerance(config, {1e-6, 1e-6});
@@ -101,6 +109,14 @@ TEST(BilateralSplitErrors, RejectsBadDescriptionsAndArguments) {
   DeviceTensor other_layout(rt, {6, 4, 5}, other);
   EXPECT_THROW(split.enqueue(cv, a, detail, other_layout), InvalidArgument);
   split.enqueue(cv, a, detail, smooth);  // and the valid call still works
+  // Volumes: the shape must be the tensor's, the map one slice.
+  const VolumeShape v{6, 2, 2, 5};
+  EXPECT_THROW(split.enqueue(cv, {6, 2, 4, 5}, a, detail, smooth), InvalidArgument);
+  EXPECT_THROW(split.enqueue(cv, {7, 2, 2, 5}, a, detail, smooth), InvalidArgument);
+  EXPECT_THROW(split.enqueue(cv, {6, 0, 2, 5}, a, detail, smooth), InvalidArgument);
+  EXPECT_THROW(split.enqueue(cv, v, a, detail, smooth), InvalidArgument);  // map of 4 rows
+  DeviceTensor a_slice(rt, {1, 2, 5}, config);
+  split.enqueue(cv, v, a_slice, detail, smooth);
   rt.finish();
 }
 

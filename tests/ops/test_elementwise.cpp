@@ -85,6 +85,95 @@ INSTANTIATE_TEST_SUITE_P(Ops, ElementwiseTest,
                                             ::testing::ValuesIn(kCases)),
                          caseName);
 
+// A C×H×W plane applied to every depth slice of a C×D×H×W volume (BANet-3D's guided
+// excitation): the same kernels as above (mul and add without activation), so no build of
+// their own. Odd sizes and channels off the block, a depth of 1, in place over the volume.
+struct BroadcastCase {
+  const char* name;
+  ElementwiseKind kind;
+  VolumeShape shape;
+  bool in_place;
+};
+
+const BroadcastCase kBroadcastCases[] = {
+    {"mul_excitation", ElementwiseKind::kMultiply, {5, 3, 4, 7}, false},
+    {"mul_in_place", ElementwiseKind::kMultiply, {16, 2, 3, 5}, true},
+    {"add_depth_one", ElementwiseKind::kAdd, {3, 1, 1, 1}, false},
+};
+
+void PrintTo(const BroadcastCase& c, std::ostream* os) {
+  *os << c.name;
+}
+
+class ElementwiseBroadcastTest
+    : public ::testing::TestWithParam<std::tuple<KernelConfig, BroadcastCase>> {};
+
+TEST_P(ElementwiseBroadcastTest, MatchesThePlaneRepeatedOverDepth) {
+  const auto& [config, c] = GetParam();
+  auto& rt = testRuntime();
+  const VolumeShape& v = c.shape;
+  const Shape plane_shape{v.c, v.h, v.w};
+  const auto a = roundToStorage(randomValues(v.elements(), 13, -4, 4), config.precision);
+  const auto b = roundToStorage(randomValues(plane_shape.elements(), 14, -4, 4), config.precision);
+  // The reference: the plane copied into every slice, then the same-shape op.
+  std::vector<float> b_repeated;
+  const std::size_t slice = static_cast<std::size_t>(v.h) * v.w;
+  for (int ch = 0; ch < v.c; ++ch)
+    for (int d = 0; d < v.d; ++d)
+      b_repeated.insert(b_repeated.end(), b.begin() + ch * slice, b.begin() + (ch + 1) * slice);
+  ops::Elementwise op(rt, {c.kind, Activation::kNone}, config);
+  DeviceTensor da = makeTensor(rt, v.planes(), config, a);
+  DeviceTensor db = makeTensor(rt, plane_shape, config, b);
+  DeviceTensor dout(rt, v.planes(), config);
+  fillRawBytes(rt, dout);
+  DeviceTensor& target = c.in_place ? da : dout;
+  if (config.storage == Storage::kImage && c.in_place) {
+    EXPECT_THROW(op.enqueueBroadcast(da, v, db, target), InvalidArgument);
+    return;
+  }
+  op.enqueueBroadcast(da, v, db, target);
+  EXPECT_TRUE(paddingLanesZero(downloadRaw(rt, target), target));
+  // One fp32 operation per value, as MatchesNaiveReference.
+  EXPECT_TRUE(allClose(download(rt, target),
+                       ref::elementwise(a, b_repeated, c.kind, Activation::kNone), v.planes(),
+                       storageTolerance(config, {0.0, 2.4e-7})));
+}
+
+std::string broadcastName(
+    const ::testing::TestParamInfo<ElementwiseBroadcastTest::ParamType>& info) {
+  return std::string(std::get<1>(info.param).name) + "_" + std::get<0>(info.param).name();
+}
+
+INSTANTIATE_TEST_SUITE_P(Ops, ElementwiseBroadcastTest,
+                         ::testing::Combine(::testing::ValuesIn(allConfigs()),
+                                            ::testing::ValuesIn(kBroadcastCases)),
+                         broadcastName);
+
+TEST(ElementwiseErrors, RejectsBadBroadcasts) {
+  auto& rt = testRuntime();
+  const KernelConfig config = rt.defaultConfig();
+  ops::Elementwise mul(rt, {ElementwiseKind::kMultiply, Activation::kNone}, config);
+  const VolumeShape v{4, 3, 5, 6};
+  DeviceTensor volume(rt, v.planes(), config);
+  DeviceTensor plane(rt, {4, 5, 6}, config);
+  DeviceTensor out(rt, v.planes(), config);
+  DeviceTensor slice_rows_wrong(rt, {4, 3, 6}, config);
+  DeviceTensor channels_wrong(rt, {5, 5, 6}, config);
+  DeviceTensor unallocated;
+  EXPECT_THROW(mul.enqueueBroadcast(volume, {4, 0, 5, 6}, plane, out), InvalidArgument);
+  EXPECT_THROW(mul.enqueueBroadcast(volume, {4, 5, 3, 6}, plane, out), InvalidArgument);
+  EXPECT_THROW(mul.enqueueBroadcast(volume, v, slice_rows_wrong, out), InvalidArgument);
+  EXPECT_THROW(mul.enqueueBroadcast(volume, v, channels_wrong, out), InvalidArgument);
+  EXPECT_THROW(mul.enqueueBroadcast(volume, v, plane, plane), InvalidArgument);
+  EXPECT_THROW(mul.enqueueBroadcast(unallocated, v, plane, out), InvalidArgument);
+  EXPECT_THROW(mul.enqueueBroadcast(volume, v, unallocated, out), InvalidArgument);
+  EXPECT_THROW(mul.enqueueBroadcast(volume, v, plane, unallocated), InvalidArgument);
+  DeviceTensor other_layout(rt, {4, 5, 6}, otherLayout(config));
+  EXPECT_THROW(mul.enqueueBroadcast(volume, v, other_layout, out), InvalidArgument);
+  mul.enqueueBroadcast(volume, v, plane, out);  // and the valid call still works
+  rt.finish();
+}
+
 TEST(ElementwiseErrors, RejectsBadDescriptionsAndArguments) {
   auto& rt = testRuntime();
   const KernelConfig config = rt.defaultConfig();

@@ -28,7 +28,8 @@ set(_rusticl_env "${BANET_TEST_ENV}" "RUSTICL_ENABLE=llvmpipe"
 # forwards; what they leave out is device-independent or covered by a group here.
 # The operator groups run every case. On 2 cores with a cold shader cache the label takes
 # about 3 minutes (ctest -j2; 349 s of test time, 2026-12-18).
-set(_ops Conv2d PointwiseConv DepthwiseConv ExpandDepthwise ConvTranspose2d CorrelationVolume
+set(_ops Conv2d Conv3d PointwiseConv DepthwiseConv ExpandDepthwise ConvTranspose2d
+         ConvTranspose3d CorrelationVolume L2Normalize
          DisparityRegression ContextUpsample BilateralSplit Elementwise ResizeBilinear
          CropOutput ImageInput)
 # The operators in six of their ten kernel configurations: the four with GPU launch sizes
