@@ -56,9 +56,8 @@ void Elementwise::enqueueBroadcast(const DeviceTensor& volume, const VolumeShape
                                    const DeviceTensor& plane, DeviceTensor& out,
                                    const std::string& label) const {
   const std::string op = std::string("elementwise ") + elementwiseKindName(desc_.kind);
-  require(shape.c > 0 && shape.d > 0 && shape.h > 0 && shape.w > 0, op,
-          "volume " + shape.str() + " must have positive dimensions");
-  requireTensor(volume, op, "volume", shape.planes(), config_);
+  // Any channel count: the volume's own (a tensor cannot have none).
+  requireVolume(volume, op, "volume", shape, shape.c, config_);
   requireTensor(plane, op, "plane", {shape.c, shape.h, shape.w}, config_);
   requireTensor(out, op, "output", shape.planes(), config_);
   // A plane row is read for every slice, so out must not be it; out == volume is in place
