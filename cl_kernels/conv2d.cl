@@ -57,16 +57,19 @@ __kernel void conv2d(TENSOR_IN(in), int in_c, int in_d, WEIGHTS(weight), __globa
   const int in_blocks = (in_c + CB - 1) / CB;
   const int cin_pad = in_blocks * CB;
   // Unrolled loops over private arrays keep them in registers (PoCL leaves a rolled loop's
-  // array on the stack).
+  // array on the stack). The arrays are indexed by pixel and lane only, so the tap rows in
+  // depth and height stay rolled: unrolled, a 3×3×3 kernel is 27 copies of the CB·TW block
+  // below, and PoCL took 7× as long to compile conv2d.cl (Ops/Conv3dTest/f32_cb16_cpu,
+  // 4 programs: 94 s against 12 s, 2-core Xeon) for no measured gain in run time.
   ACCV acc[TW];
 #pragma unroll
   for (int p = 0; p < TW; ++p) acc[p] = (ACCV)(0);
 
-#pragma unroll
+#pragma unroll 1
   for (int kd = 0; kd < KSIZE_D; ++kd) {
     const int id = od * STRIDE - PAD_D + kd;
     if (id < 0 || id >= in_d) continue;
-#pragma unroll
+#pragma unroll 1
     for (int ky = 0; ky < KSIZE; ++ky) {
       const int iy = oy * STRIDE - PAD + ky;
       if (iy < 0 || iy >= in_sh) continue;

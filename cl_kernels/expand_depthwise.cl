@@ -53,8 +53,10 @@ __kernel void expand_depthwise(TENSOR_IN(in), int in_c, WEIGHTS(expand_weight),
 #pragma unroll
   for (int p = 0; p < TW; ++p) acc[p] = (ACCV)(0);
 
-#pragma unroll
+#pragma unroll 1
   for (int ky = 0; ky < 3; ++ky) {
+    // Rolled: each row's body is CB·SPAN multiply-adds already, and w[], e[], cx[] are
+    // indexed by the unrolled kx, j, p only (compile time: see cl_kernels/conv2d.cl).
     const int iy = oy * STRIDE - 1 + ky;
     if (iy < 0 || iy >= in_h) continue;
     ACCV w[3];
