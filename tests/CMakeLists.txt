@@ -37,17 +37,42 @@ endif()
 # PoCL's kernel cache lives in the build tree, so tests never write to $HOME.
 set(BANET_POCL_CACHE_DIR ${CMAKE_BINARY_DIR}/pocl-cache CACHE PATH
     "PoCL kernel cache the tests use (inside the build tree by default)")
-set(BANET_TEST_ENV "POCL_CACHE_DIR=${BANET_POCL_CACHE_DIR}")
+# PoCL compiles a kernel's work-group function for every local size it meets, and a
+# generic one again when a program's binary is asked for (BANet-CL's kernel cache): with
+# POCL_WORK_GROUP_SPECIALIZATION=0 each kernel gets the generic one only, which every
+# launch shape, configuration and cache test then shares. A golden's three sizes in
+# f16e_cb4_img_gpu took 144 s with PoCL's default, 58 s without; banet_stereo's first run
+# with --cache-dir 81 s against 54 s (2-core Xeon, cold caches). It is PoCL's code
+# generation, not ours; the tools and the bench, run by hand, keep PoCL's default.
+set(BANET_TEST_ENV "POCL_CACHE_DIR=${BANET_POCL_CACHE_DIR}" "POCL_WORK_GROUP_SPECIALIZATION=0")
+set(BANET_TEST_ENV "${BANET_TEST_ENV}" PARENT_SCOPE)  # bench/ registers tests/bench later
 
 set(_grouped "Ops/*:Configs/*")
 gtest_discover_tests(banet_tests TEST_FILTER "-${_grouped}"
   PROPERTIES ENVIRONMENT "${BANET_TEST_ENV}" LABELS unit
   DISCOVERY_TIMEOUT 60)
+# The operator tests run every case in each of the ten kernel configurations once. Where
+# rusticl is installed (tests/rusticl/, label rusticl), three of them run there only, on the
+# GPU-like driver: f32_cb4_gpu, f16e_cb4_img_gpu and f16s_cb8_cpu (its own choice, with
+# f32_cb4_img_gpu, which both drivers run); without rusticl, PoCL runs all ten here.
+set(BANET_RUSTICL_ONLY_CONFIGS f32_cb4_gpu f16e_cb4_img_gpu f16s_cb8_cpu)
+set(_default_device_groups "${_grouped}")
+if(NOT BANET_SANITIZE AND NOT CMAKE_CROSSCOMPILING)  # where tests/rusticl registers
+  find_file(BANET_RUSTICL_ICD rusticl.icd PATHS $ENV{OCL_ICD_VENDORS} /etc/OpenCL/vendors
+            NO_DEFAULT_PATH)
+  if(BANET_RUSTICL_ICD)
+    set(_sep ":-")
+    foreach(config IN LISTS BANET_RUSTICL_ONLY_CONFIGS)
+      string(APPEND _default_device_groups "${_sep}Ops/*${config}*")
+      set(_sep ":")
+    endforeach()
+  endif()
+endif()
 set(_groups_file ${CMAKE_CURRENT_BINARY_DIR}/banet_tests_config_groups.cmake)
 string(REPLACE ";" "|" _emulator "${CMAKE_CROSSCOMPILING_EMULATOR}")  # a list, as one argument
 add_custom_command(TARGET banet_tests POST_BUILD
   COMMAND ${CMAKE_COMMAND} -D "TEST_EXECUTABLE=$<TARGET_FILE:banet_tests>"
-          -D "EMULATOR=${_emulator}" -D "FILTER=${_grouped}"
+          -D "EMULATOR=${_emulator}" -D "FILTER=${_default_device_groups}"
           -D "TEST_ENV=${BANET_TEST_ENV}" -D "OUTPUT=${_groups_file}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/register_config_groups.cmake
   BYPRODUCTS ${_groups_file} VERBATIM)

@@ -16,26 +16,29 @@ if(OpenCV_FOUND)
 endif()
 
 add_test(NAME BenchSmoke.runs_at_64x64 COMMAND banet_bench ${_bench_args})
-set_tests_properties(BenchSmoke.runs_at_64x64 PROPERTIES
+# The suite's PoCL setting (tests/CMakeLists.txt); the bench's start-up probes keep it.
+set_tests_properties(BenchSmoke.runs_at_64x64 PROPERTIES ENVIRONMENT "${BANET_TEST_ENV}"
   LABELS bench TIMEOUT 600 FIXTURES_SETUP bench_json PASS_REGULAR_EXPRESSION "slowest of"
   COST 100)  # 100-130 s (four cold starts): started first, a cold parallel run ends sooner
 add_test(NAME BenchSmoke.json_has_every_field COMMAND bench_json_check ${_check_args})
 set_tests_properties(BenchSmoke.json_has_every_field PROPERTIES
   LABELS bench FIXTURES_REQUIRED bench_json)
-# --config reaches the runtime: a buffer CB 8 configuration with mad() and GPU tiles on any
-# device, reported in the JSON (config, and each launch's precision, storage, local size).
-# --no-startup: the cold start-up is runs_at_64x64's to check; this run keeps the suite's
-# PoCL cache (a second cold set of builds and probes cost ~60 s).
+# --config reaches the runtime: a buffer CB 8 configuration with mad() on any device (the
+# CPU default is cb 16 with fma), reported in the JSON (config, and each launch's
+# precision, storage, local size). It is one the golden tests run
+# (Configs/Banet2dGoldenLayouts/f32_cb8_mad_cpu), so its programs are in the suite's PoCL
+# cache: a configuration of its own cost a third set of the network's builds (~60 s).
+# --no-startup: the cold start-up is runs_at_64x64's to check.
 set(_bench_config_json ${CMAKE_CURRENT_BINARY_DIR}/bench_config.json)
 add_test(NAME BenchSmoke.runs_a_config_spec
   COMMAND banet_bench --model ${CMAKE_SOURCE_DIR}/tests/data/banet2d_fixture_weights.safetensors
-          --size 64x64 --warmup 0 --runs 1 --config cb=8,storage=buffer,muladd=mad,tiles=gpu
+          --size 64x64 --warmup 0 --runs 1 --config cb=8,storage=buffer,muladd=mad,tiles=cpu
           --no-startup --json ${_bench_config_json})
-set_tests_properties(BenchSmoke.runs_a_config_spec PROPERTIES
+set_tests_properties(BenchSmoke.runs_a_config_spec PROPERTIES ENVIRONMENT "${BANET_TEST_ENV}"
   LABELS bench TIMEOUT 600 FIXTURES_SETUP bench_config_json COST 100
-  PASS_REGULAR_EXPRESSION "config f32_cb8_mad_gpu from --config cb=8,storage=buffer,muladd=mad,tiles=gpu.*kernel times: (device timestamps|host clock)")
+  PASS_REGULAR_EXPRESSION "config f32_cb8_mad_cpu from --config cb=8,storage=buffer,muladd=mad,tiles=cpu.*kernel times: (device timestamps|host clock)")
 add_test(NAME BenchSmoke.config_json_has_every_field
-  COMMAND bench_json_check ${_bench_config_json} --config-prefix f32_cb8_mad_gpu --no-startup)
+  COMMAND bench_json_check ${_bench_config_json} --config-prefix f32_cb8_mad_cpu --no-startup)
 set_tests_properties(BenchSmoke.config_json_has_every_field PROPERTIES
   LABELS bench FIXTURES_REQUIRED bench_config_json)
 add_test(NAME BenchSmoke.rejects_a_bad_config COMMAND banet_bench --size 64x64 --config cb=5)

@@ -152,10 +152,13 @@ banet_cli_test(CliCache.UnusableDirWarnsAndRuns RC 0 NEEDS cli_inputs
   OUTPUT "banet_stereo: warning: kernel cache: cache directory f64_left.png/kcache cannot be created")
 
 # --- the kernel configuration: flags, --config, the line that reports it, refusals
+# Images with GPU tiles and fma, as the golden group Configs/Banet2dGoldenLayouts/
+# f32_cb4_img_gpu runs them: the programs are in the suite's PoCL cache (a configuration of
+# its own cost ~45 s of builds). mad is SpecOverridesFlags'.
 banet_cli_test(CliConfig.FlagsChooseIt RC 0 NEEDS cli_inputs GIVES cli_config
   COMMAND ${_tool} --model ${_weights} --left f64_left.png --right f64_right.png
-          --output config/image.pfm --storage image --cb auto --muladd mad --tiles gpu
-  OUTPUT "banet_stereo: config: fp32, image storage, cb 4, mad, gpu tiles\n")
+          --output config/image.pfm --storage image --cb auto --muladd fma --tiles gpu
+  OUTPUT "banet_stereo: config: fp32, image storage, cb 4, fma, gpu tiles\n")
 banet_cli_test(CliConfig.ImageStorageMatchesFixture RC 0 NEEDS cli_config
   COMMAND ${_check} golden ${_fixture64} config/image.pfm 1e-3)
 banet_cli_test(CliConfig.SpecOverridesFlags RC 0 NEEDS cli_inputs

@@ -7,7 +7,8 @@
 # a case failed; `banet_tests --gtest_filter=...` runs one alone.
 #
 # In: TEST_EXECUTABLE, EMULATOR (its words separated by |; may be empty), FILTER (gtest
-#     filter of the tests to group), TEST_ENV (one NAME=VALUE), OUTPUT (the file written).
+#     filter of the tests to group), TEST_ENV (the tests' NAME=VALUE list), OUTPUT (the file
+#     written).
 string(REPLACE "|" ";" EMULATOR "${EMULATOR}")
 execute_process(COMMAND ${EMULATOR} "${TEST_EXECUTABLE}" --gtest_list_tests
                         "--gtest_filter=${FILTER}"
@@ -52,16 +53,7 @@ foreach(group IN LISTS groups)
   if(group MATCHES "^Configs/")
     set(cost 50)
   endif()
-  # GPU-class launch sizes are fitted to each shape (host/runtime/launch_size.cpp), and PoCL
-  # by default compiles a kernel's work-group function again for every local size it meets:
-  # a golden's three sizes took 144 s in f16e_cb4_img_gpu, 58 s with one generic work-group
-  # function per kernel (2-core Xeon, cold cache). The specialisation is PoCL's code
-  # generation, not ours; the CPU-class configurations (one local size per kernel, where it
-  # gains nothing) keep PoCL's default, and so does every other test.
   set(env "${TEST_ENV}")
-  if(group MATCHES "_gpu$")
-    string(APPEND env ";POCL_WORK_GROUP_SPECIALIZATION=0")
-  endif()
   string(APPEND text "add_test([=[${group}]=] ${EMULATOR} [=[${TEST_EXECUTABLE}]=] "
                      "[=[--gtest_filter=${members_${key}}]=])\n"
                      "set_tests_properties([=[${group}]=] PROPERTIES LABELS unit COST ${cost} "

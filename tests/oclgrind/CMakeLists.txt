@@ -77,12 +77,17 @@ set(BANET_OCLGRIND_FAMILIES
     "CropOutput|Ops/CropOutput*:CropOutput*|CropOutputPlane.*|uninit"
     "ImageInput|Ops/ImageInput*:ImageInput*||uninit")
 
-# Two configurations of the ten are left out, as they address memory exactly as another
-# does: mad() instead of fma() (f32_cb8_mad_cpu is f32_cb8_cpu) and fp16 arithmetic emulated
-# in float (f16e_* is f16s_*): USE_FMA and FP16_EMULATED change arithmetic only
-# (cl_kernels/common.clh), no index, barrier or store. Oclgrind simulates every work-item,
-# so these two took a third of the label's time (567 s of 2 cores' time, 2026-12-20).
-set(_same_accesses "*_mad_cpu:*f16e_*")
+# Four configurations of the ten run here, one for each way a kernel addresses memory:
+# f32_cb4_gpu (cb 4 blocks, GPU launch sizes, partial work-groups), f32_cb16_cpu (cb 16,
+# CPU tiles), f16s_cb8_cpu (half buffers: vload_half/vstore_half, cb 8) and, in the _images
+# test, f16s_cb4_img_gpu (half images with GPU launch sizes). The six left out address
+# memory exactly as one of these does: f32_cb8_cpu and f32_cb4_cpu index as f16s_cb8_cpu and
+# f32_cb4_gpu do, in float instead of half elements; f32_cb4_img_gpu reads and writes the
+# texels f16s_cb4_img_gpu does (the image's channel type differs, not a coordinate);
+# f32_cb8_mad_cpu and f16e_* change arithmetic only (USE_FMA, FP16_EMULATED:
+# cl_kernels/common.clh), no index, barrier or store. Oclgrind simulates every work-item:
+# the seven configurations run before took 555 s of 2 cores' time (2026-12-21, cold).
+set(_same_accesses "*_mad_cpu*:*f16e_*:*f32_cb8_cpu*:*f32_cb4_cpu*:*f32_cb4_img_gpu*")
 
 # Oclgrind is the only platform under its launcher: 0:0, named so a BANET_DEVICE of the
 # caller's cannot pick another index.

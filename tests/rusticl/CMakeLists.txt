@@ -32,12 +32,15 @@ set(_ops Conv2d Conv3d PointwiseConv DepthwiseConv ExpandDepthwise ConvTranspose
          ConvTranspose3d CorrelationVolume L2Normalize
          DisparityRegression ContextUpsample BilateralSplit Elementwise ResizeBilinear
          CropOutput ImageInput)
-# The operators in six of their ten kernel configurations: the four with GPU launch sizes
-# (the GPU-like driver's own) and the half buffers, so each storage and precision runs here.
-# The other four are float buffers with CPU launch sizes (cb 4, 8, 16, mad): PoCL's, which
-# runs all ten (label unit).
-set(_configs f32_cb4_gpu f32_cb4_img_gpu f16s_cb4_img_gpu f16e_cb4_img_gpu f16s_cb8_cpu
-             f16e_cb8_cpu)
+# The operators in four of their ten kernel configurations: GPU launch sizes on float buffers
+# and on float images (the GPU-like driver's own), half buffers with CPU tiles (its half
+# loads and stores) and emulated fp16 arithmetic on half images (the closest this machine
+# comes to an Adreno's fp16 images). All but f32_cb4_img_gpu run here only
+# (BANET_RUSTICL_ONLY_CONFIGS, tests/CMakeLists.txt); PoCL (label unit) runs the other six:
+# the float buffers with CPU tiles (cb 4, 8, 16, mad), f16s_cb4_img_gpu (f16e_cb4_img_gpu's
+# images without the rounding of the arithmetic), f16e_cb8_cpu (f16s_cb8_cpu's loads and
+# stores with that rounding), and f32_cb4_img_gpu too.
+set(_configs f32_cb4_img_gpu ${BANET_RUSTICL_ONLY_CONFIGS})
 set(_groups)
 foreach(family IN LISTS _ops)
   set(filter "${family}*")
@@ -51,17 +54,17 @@ list(APPEND _groups
   # panics on a binary it did not write ("unknown version", core/program.rs) instead of
   # returning CL_INVALID_BINARY, and the panic aborts the process.
   "runtime|banet_tests|BinaryCache*:RuntimeBinaryCache.*:Device.*:ClErrorNames.*:KernelSource.*:ProgramCache.*:Buffers.*:Launch.*:BlockedLayout.*:Half.*:DeviceTensorErrors.*:Layouts/*:-RuntimeBinaryCache.ABinaryTheDriverRefusesIsRebuilt"
-  # The golden pairs 64x96 (every check) and 70x100 (disparity: 64x96 needs no padding,
-  # 70x100 pads and crops); 75x209 takes 40-60 s per test, and Banet2dGoldenRepeat (ten
-  # forwards at 96x224, 12 min) is left out.
+  # The golden pair 64x96, every check, in fp32 and in emulated fp16 on buffers and images.
+  # Left to PoCL: 70x100 (padding and cropping: host code and the crop kernel, whose
+  # operator group runs here), 75x209 (40-60 s a test), fp16 storage on the device's
+  # default layout (f16s_cb8_cpu's operator kernels run here), the shipped model (the
+  # golden's kernels with other weights) and Banet2dGoldenRepeat (ten forwards at 96x224,
+  # 12 min).
   "model.golden_f32|banet_tests|Fixtures/Banet2dGolden.DisparityMatchesPyTorch/pair_64x96:Fixtures/Banet2dGolden.IntermediatesMatchPyTorch/pair_64x96"
-  "model.golden_f32_padded|banet_tests|Fixtures/Banet2dGolden.DisparityMatchesPyTorch/pair_70x100"
-  "model.golden_f16|banet_tests|Fixtures/Banet2dGolden.F16StorageDisparityIsClose/pair_64x96"
   # Emulated fp16 arithmetic in each fp16 configuration (buffers cb 8, images cb 4).
   "model.golden_f16e|banet_tests|Configs/Banet2dGoldenF16.*_pair_64x96"
   # The network in the layouts with GPU launch sizes (the CPU-tile ones are PoCL's, as above).
   "model.layouts|banet_tests|Configs/Banet2dGoldenLayouts.*/f32_cb4_gpu:Configs/Banet2dGoldenLayouts.*/f32_cb4_img_gpu"
-  "model.shipped|banet_tests|ShippedModel.DisparityMatchesPyTorch"
   # The loader's checks; RunsAnyInputSize (three sizes, 80 s) and ModulePrefixedKeys (two
   # loads and runs, 40 s) test loading, not the device.
   "model.loader|banet_tests|Banet2dGoldenWeights.*:Banet2dGraph.*:SafeTensors.*:WeightStore.*:-Banet2dGoldenWeights.RunsAnyInputSize:Banet2dGoldenWeights.ModulePrefixedKeysLoadAndGiveTheSameBits"
