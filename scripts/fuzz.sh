@@ -1,29 +1,43 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets of tests/fuzz/ with clang into build-fuzz/ and runs each for
-# a fixed time from its seed corpus (tests/fuzz/corpus/<target>/), as many side by side as
-# there are cores. Inputs that found new
-# coverage go to build-fuzz/fuzz/<target>/corpus/, findings to .../crashes/, the full log
+# Builds the libFuzzer targets of tests/fuzz/ with clang into build-fuzz/ (or the tree
+# --build-dir names) and runs each for a fixed time from its seed corpus
+# (tests/fuzz/corpus/<target>/), as many side by side as there are cores. Inputs that found
+# new coverage go to <tree>/fuzz/<target>/corpus/, findings to .../crashes/, the full log
 # to .../log.txt. Prints the executions per target; exits 1 on any finding.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 usage() {
   cat <<'EOF'
-Usage: scripts/fuzz.sh [--seconds N] [TARGET...]
+Usage: scripts/fuzz.sh [--seconds N] [--build-dir DIR] [TARGET...]
   --seconds N  run each target N seconds (default 60)
+  --build-dir DIR
+               build and run the targets of DIR, a tree configured with -DBANET_FUZZ=ON
+               (CI: build-sanitize, scripts/test-sanitize.sh) instead of making build-fuzz
   TARGET       safetensors, binary_cache, pfm, image (default: every target built)
 Needs clang with libFuzzer (Debian: clang libclang-rt-14-dev; scripts/setup-debian.sh).
 Reproduce a finding: build-fuzz/bin/fuzz_<target> build-fuzz/fuzz/<target>/crashes/<file>
+(with --build-dir: DIR/bin/..., DIR/fuzz/...)
 EOF
 }
 
 seconds=60
+build=""
 targets=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --seconds)
       if [ $# -lt 2 ] || ! [[ "$2" =~ ^[1-9][0-9]*$ ]]; then usage >&2; exit 2; fi
       seconds=$2
+      shift 2
+      ;;
+    --build-dir)
+      if [ $# -lt 2 ] || ! [ -f "$2/CMakeCache.txt" ] ||
+         ! grep -q '^BANET_FUZZ:BOOL=ON' "$2/CMakeCache.txt"; then
+        echo "fuzz: --build-dir needs a build tree configured with -DBANET_FUZZ=ON" >&2
+        exit 2
+      fi
+      build=$2
       shift 2
       ;;
     -h | --help) usage; exit 0 ;;
@@ -42,15 +56,18 @@ declare -A extra=([image]="-malloc_limit_mb=3300")
 
 jobs=$(nproc 2>/dev/null || echo 2)
 start=$(date +%s)
-# The fuzz build keeps assertions on (no NDEBUG): a failed assert is a finding too.
-CC=clang CXX=clang++ cmake -S . -B build-fuzz -DBANET_FUZZ=ON -DBANET_BUILD_TESTS=OFF \
-  -DBANET_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g" >/dev/null
-cmake --build build-fuzz -j"$jobs" --target banet_fuzz_targets
+if [ -z "$build" ]; then
+  build=build-fuzz
+  # The fuzz build keeps assertions on (no NDEBUG): a failed assert is a finding too.
+  CC=clang CXX=clang++ cmake -S . -B build-fuzz -DBANET_FUZZ=ON -DBANET_BUILD_TESTS=OFF \
+    -DBANET_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g" >/dev/null
+fi
+cmake --build "$build" -j"$jobs" --target banet_fuzz_targets
 
 if [ ${#targets[@]} -eq 0 ]; then
   for t in safetensors binary_cache pfm image; do
-    if [ -x "build-fuzz/bin/fuzz_$t" ]; then targets+=("$t"); fi
+    if [ -x "$build/bin/fuzz_$t" ]; then targets+=("$t"); fi
   done
 fi
 
@@ -63,7 +80,7 @@ declare -A pids=()
 trap 'for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done; exit 130' INT TERM
 
 launch() {
-  local t=$1 bin="build-fuzz/bin/fuzz_$1" work="build-fuzz/fuzz/$1" dict=()
+  local t=$1 bin="$build/bin/fuzz_$1" work="$build/fuzz/$1" dict=()
   if [ ! -x "$bin" ] || [ -z "${max_len[$t]:-}" ]; then echo "fuzz: no target '$t'" >&2; exit 2; fi
   mkdir -p "$work/corpus" "$work/crashes"
   [ -f "tests/fuzz/$t.dict" ] && dict=("-dict=tests/fuzz/$t.dict")
@@ -76,7 +93,7 @@ launch() {
 }
 
 finish() {
-  local t=$1 work="build-fuzz/fuzz/$1" rc=0 pid=${pids[$1]}
+  local t=$1 work="$build/fuzz/$1" rc=0 pid=${pids[$1]}
   wait "$pid" || rc=$?
   unset "pids[$t]"
   # A finding aborts the target before it removes its scratch files (tests/fuzz/

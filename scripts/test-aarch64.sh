@@ -15,19 +15,21 @@
 #    natively: build-aarch64/host-bin/aarch64-unknown-linux-gnu-ld, found first on PATH,
 #    runs the host's cross linker on the sysroot's libraries.
 #
-# Usage: scripts/test-aarch64.sh [--all] [--jobs N]
+# Usage: scripts/test-aarch64.sh [--ops] [--all] [--jobs N]
+#   --ops     also every operator against its reference in one configuration (~15 min more)
 #   --all     every test of banet_tests (about an hour on 2 cores) instead of the set below
 #   --jobs N  test processes side by side (gtest shards; default: the number of cores)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# What CI runs: every operator against its naive CPU reference in one configuration
-# (fp32, CPU tiles: the bits the golden fixtures pin down), every operator's bad-input
-# test, and the whole network against PyTorch (disparity and every intermediate) on the
-# smallest fixture pair in the device's own configuration. Under emulation a kernel build
-# takes seconds (the network's about three minutes), so the other configurations, which
-# test.sh runs on the host, are left to --all.
-operators='Ops/*f32_cb8_cpu:*Errors.*:ImagePadding.*:ImageInputStaging.*:CropOutputPlane.*'
+# What CI runs: the whole network against PyTorch (disparity and every intermediate) on
+# the smallest fixture pair in the device's own configuration, which runs every 2-D
+# operator's kernels as the device would, and every operator's bad-input test. Under
+# emulation a kernel build takes seconds (the network's about three minutes), so each
+# operator against its naive CPU reference (one configuration: fp32, CPU tiles) is left
+# to --ops, and the other configurations, which test.sh runs on the host, to --all.
+operators='*Errors.*:ImagePadding.*:ImageInputStaging.*:CropOutputPlane.*'
+ops_set='Ops/*f32_cb8_cpu'
 golden='Fixtures/Banet2dGolden.DisparityMatchesPyTorch/pair_64x96'
 golden+=':Fixtures/Banet2dGolden.IntermediatesMatchPyTorch/pair_64x96'
 
@@ -36,6 +38,7 @@ jobs=$(nproc 2>/dev/null || echo 2)
 while [ $# -gt 0 ]; do
   case $1 in
     --all) all=1 ;;
+    --ops) operators+=":$ops_set" ;;
     --jobs) jobs=$2; shift ;;
     -h | --help) sed -n '2,/^set -euo/p' "$0" | sed '$d' | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "test-aarch64: unknown argument '$1' (see --help)" >&2; exit 2 ;;

@@ -8,6 +8,9 @@
 # shared libbanet): CI runs the whole suite once linked against libOpenCL (scripts/test.sh)
 # and once with libOpenCL opened by the library, under the sanitizers, without a third build
 # (the tests of label loader check that libbanet then has no libOpenCL dependency).
+# The libFuzzer targets (tests/fuzz, BANET_FUZZ) are built in this tree too, so that CI
+# runs them (scripts/fuzz.sh --build-dir build-sanitize) without a build of their own:
+# libbanet then carries libFuzzer's coverage counters, which cost the tests here little.
 # Usage: scripts/test-sanitize.sh [extra ctest arguments, e.g. -R FaultSweep]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -27,16 +30,18 @@ cache="$PWD/build-sanitize/pocl-cache"
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBANET_SANITIZE=ON \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-  -DBANET_OPENCL_DLOPEN=ON -DBUILD_SHARED_LIBS=ON -DBANET_BUILD_BENCH=OFF -DBANET_POCL_CACHE_DIR="$cache"
+  -DBANET_OPENCL_DLOPEN=ON -DBUILD_SHARED_LIBS=ON -DBANET_BUILD_BENCH=OFF -DBANET_POCL_CACHE_DIR="$cache" \
+  -DBANET_FUZZ=ON
 cmake --build build-sanitize -j"$jobs"
 export POCL_CACHE_DIR="$cache"
 export MESA_SHADER_CACHE_DIR="$PWD/build-sanitize/mesa-shader-cache"  # never in ~/.cache
 # The sanitizers check host code. The parameterised operator and golden tests (Ops/*,
-# Configs/*) run here in four of their ten kernel configurations, which between them take
-# every host path of the others: f32_cb8_cpu (float buffers), f32_cb4_img_gpu (float
-# images, cb 4 packing, GPU launch sizes), f16s_cb4_img_gpu (half images), f16e_cb8_cpu
-# (half buffers, the fp16 precisions). Left out: mad (a kernel macro against fma),
-# f32_cb4_cpu, f32_cb4_gpu, f32_cb16_cpu (cb 16 is the CPU default, which every API and
-# model test here runs), f16s_cb8_cpu and f16e_cb4_img_gpu. scripts/test.sh runs all ten.
-redundant='^(Ops|Configs)/.*(_mad_cpu|f32_cb4_cpu|f32_cb4_gpu|f32_cb16_cpu|f16s_cb8_cpu|f16e_cb4_img_gpu)'
+# Configs/*) run here in three of their ten kernel configurations, which between them take
+# every host path of the others: f32_cb4_img_gpu (float images, cb 4 packing, GPU launch
+# sizes), f16s_cb4_img_gpu (half images), f16e_cb8_cpu (half buffers, the fp16 precisions,
+# CPU tiles). Float buffers are the default configuration, which every API, model and
+# tool test here runs (cb 16). Left out: mad (a kernel macro against fma), f32_cb8_cpu,
+# f32_cb4_cpu, f32_cb4_gpu, f32_cb16_cpu, f16s_cb8_cpu and f16e_cb4_img_gpu.
+# scripts/test.sh runs all ten.
+redundant='^(Ops|Configs)/.*(_mad_cpu|f32_cb8_cpu|f32_cb4_cpu|f32_cb4_gpu|f32_cb16_cpu|f16s_cb8_cpu|f16e_cb4_img_gpu)'
 ctest --test-dir build-sanitize --output-on-failure -j"$jobs" -E "$redundant" "$@"

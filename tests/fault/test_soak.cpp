@@ -26,6 +26,18 @@
 namespace banet_api_test {
 namespace {
 
+#if defined(__SANITIZE_ADDRESS__)  // g++
+constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)  // clang
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
 long envLong(const char* name, long fallback) {
   const char* v = std::getenv(name);
   return v != nullptr && *v != '\0' ? std::atol(v) : fallback;
@@ -159,8 +171,13 @@ TEST(Soak, ThousandFramesOfChangingSizesStayFlatAndRepeatBitForBit) {
   // Device memory: the same plan at the same point of the cycle, to the byte.
   EXPECT_EQ(peak_device, warm_device);
   // 4 MiB between windows 3/5 of the run apart: a leak of 7 kB per frame over 1000 frames
-  // (one 64x96 disparity plane is 24 kB).
-  EXPECT_LE(late, early + 4.0) << "RSS grew";
+  // (one 64x96 disparity plane is 24 kB). Under AddressSanitizer RSS is its allocator's:
+  // freed blocks wait in its quarantine (256 MiB) before reuse, so RSS climbs for the whole
+  // run (535 -> 557 MiB here, clang 14); there LeakSanitizer's exit check finds what is
+  // lost, and the plain build, which CI runs too, this trend.
+  if (!kAddressSanitizer) {
+    EXPECT_LE(late, early + 4.0) << "RSS grew";
+  }
 }
 
 // Four threads, each with a context of its own, 100 frames each, at once: the same bits as
