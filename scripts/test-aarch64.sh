@@ -16,19 +16,21 @@
 #    runs the host's cross linker on the sysroot's libraries.
 #
 # Usage: scripts/test-aarch64.sh [--ops] [--all] [--jobs N]
-#   --ops     also every operator against its reference in one configuration (~15 min more)
+#   --ops     every operator against its reference in one configuration (~15 min more)
 #   --all     every test of banet_tests (about an hour on 2 cores) instead of the set below
 #   --jobs N  test processes side by side (gtest shards; default: the number of cores)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 # What CI runs: the whole network against PyTorch (disparity and every intermediate) on
-# the smallest fixture pair in the device's own configuration, which runs every 2-D
-# operator's kernels as the device would, and every operator's bad-input test. Under
-# emulation a kernel build takes seconds (the network's about three minutes), so each
-# operator against its naive CPU reference (one configuration: fp32, CPU tiles) is left
-# to --ops, and the other configurations, which test.sh runs on the host, to --all.
+# the smallest fixture pair in the device's own configuration, which runs every BANet-2D
+# operator's kernels and checks each one's output; the operators the network does not use
+# (BANet-3D's) against their naive CPU references in one configuration (fp32, CPU tiles);
+# and every operator's bad-input test. Under emulation a kernel build takes seconds (the
+# network's about three minutes), so every operator against its reference is left to
+# --ops, and the other configurations, which test.sh runs on the host, to --all.
 operators='*Errors.*:ImagePadding.*:ImageInputStaging.*:CropOutputPlane.*'
+operators+=':Ops/Conv3d*f32_cb8_cpu:Ops/ConvTranspose3d*f32_cb8_cpu:Ops/L2Normalize*f32_cb8_cpu'
 ops_set='Ops/*f32_cb8_cpu'
 golden='Fixtures/Banet2dGolden.DisparityMatchesPyTorch/pair_64x96'
 golden+=':Fixtures/Banet2dGolden.IntermediatesMatchPyTorch/pair_64x96'
