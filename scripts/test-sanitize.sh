@@ -42,6 +42,6 @@ export MESA_SHADER_CACHE_DIR="$PWD/build-sanitize/mesa-shader-cache"  # never in
 # CPU tiles). Float buffers are the default configuration, which every API, model and
 # tool test here runs (cb 16). Left out: mad (a kernel macro against fma), f32_cb8_cpu,
 # f32_cb4_cpu, f32_cb4_gpu, f32_cb16_cpu, f16s_cb8_cpu and f16e_cb4_img_gpu.
-# scripts/test.sh runs all ten.
+# scripts/test.sh runs the others (tests/CMakeLists.txt says where).
 redundant='^(Ops|Configs)/.*(_mad_cpu|f32_cb8_cpu|f32_cb4_cpu|f32_cb4_gpu|f32_cb16_cpu|f16s_cb8_cpu|f16e_cb4_img_gpu)'
 ctest --test-dir build-sanitize --output-on-failure -j"$jobs" -E "$redundant" "$@"

@@ -51,20 +51,21 @@ set(_grouped "Ops/*:Configs/*")
 gtest_discover_tests(banet_tests TEST_FILTER "-${_grouped}"
   PROPERTIES ENVIRONMENT "${BANET_TEST_ENV}" LABELS unit
   DISCOVERY_TIMEOUT 60)
-# The operator tests run every case in each of the ten kernel configurations once. Where
-# rusticl is installed (tests/rusticl/, label rusticl), three of them run there only, on the
-# GPU-like driver: f32_cb4_gpu, f16e_cb4_img_gpu and f16s_cb8_cpu (its own choice, with
-# f32_cb4_img_gpu, which both drivers run); without rusticl, PoCL runs all ten here.
+# The operator tests run every case in nine of the ten kernel configurations (mad: below).
+# Where rusticl is installed (tests/rusticl/, label rusticl), three of them run there only,
+# on the GPU-like driver: f32_cb4_gpu, f16e_cb4_img_gpu and f16s_cb8_cpu (its own choice,
+# with f32_cb4_img_gpu, which both drivers run); without rusticl, PoCL runs all nine here.
 set(BANET_RUSTICL_ONLY_CONFIGS f32_cb4_gpu f16e_cb4_img_gpu f16s_cb8_cpu)
-set(_default_device_groups "${_grouped}")
+# mad() for fma() (f32_cb8_mad_cpu) is one macro, MAD_RAW in cl_kernels/common.clh, that no
+# index or store depends on: the golden group Configs/Banet2dGoldenLayouts/f32_cb8_mad_cpu
+# runs every BANet-2D kernel with it, and the operator groups leave it out (76 test-s).
+set(_default_device_groups "${_grouped}:-Ops/*_mad_cpu*")
 if(NOT BANET_SANITIZE AND NOT CMAKE_CROSSCOMPILING)  # where tests/rusticl registers
   find_file(BANET_RUSTICL_ICD rusticl.icd PATHS $ENV{OCL_ICD_VENDORS} /etc/OpenCL/vendors
             NO_DEFAULT_PATH)
   if(BANET_RUSTICL_ICD)
-    set(_sep ":-")
     foreach(config IN LISTS BANET_RUSTICL_ONLY_CONFIGS)
-      string(APPEND _default_device_groups "${_sep}Ops/*${config}*")
-      set(_sep ":")
+      string(APPEND _default_device_groups ":Ops/*${config}*")
     endforeach()
   endif()
 endif()

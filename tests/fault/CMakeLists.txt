@@ -26,7 +26,16 @@ if(BANET_SANITIZE)
                  ${CMAKE_CURRENT_SOURCE_DIR}/../sanitizer/sanitizer_defaults.cpp
                  ${CMAKE_CURRENT_SOURCE_DIR}/../api/asan_thread_defaults.cpp)  # contexts on threads
 endif()
-gtest_discover_tests(banet_fault_tests
+# Two of the three fault sweeps run in the sanitizer build only (scripts/test-sanitize.sh,
+# which CI runs): what they check (a clean status, no object left alive, the right bits
+# after) holds there too, and ASan and LSan check each error path's memory besides. The
+# plain build keeps the buffer scenario; the images-with-cache and frames-in-flight ones
+# took 171 s of the suite's cold run (2-core Xeon).
+set(_fault_filter "*")
+if(NOT BANET_SANITIZE)
+  set(_fault_filter "-FaultSweep.ImagesWithTheKernelCacheAndProfiling:FaultSweep.FramesInFlight")
+endif()
+gtest_discover_tests(banet_fault_tests TEST_FILTER "${_fault_filter}"
   PROPERTIES ENVIRONMENT "${BANET_TEST_ENV}" LABELS fault TIMEOUT 1800
              COST 60  # 10-120 s each: started first, a cold parallel run ends sooner
   DISCOVERY_TIMEOUT 60)

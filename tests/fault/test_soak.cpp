@@ -99,7 +99,10 @@ banet_status compute(banet_context* context, const Frame& f, std::vector<float>&
 }
 
 TEST(Soak, ThousandFramesOfChangingSizesStayFlatAndRepeatBitForBit) {
-  const long frames = envLong("BANET_SOAK_FRAMES", 1000);
+  // Under AddressSanitizer 200 frames (25 cycles): what is checked there (the bits of every
+  // cycle, device memory to the byte, LeakSanitizer at exit) needs no more, and the RSS
+  // trend, which does, is the plain build's (below); 1000 took 109 s of CI's time there.
+  const long frames = envLong("BANET_SOAK_FRAMES", kAddressSanitizer ? 200 : 1000);
   int gw = 40, gh = 56;
   if (const char* s = std::getenv("BANET_SOAK_SIZE")) {
     ASSERT_EQ(std::sscanf(s, "%dx%d", &gw, &gh), 2) << "BANET_SOAK_SIZE=" << s;

@@ -26,8 +26,8 @@ set(_rusticl_env "${BANET_TEST_ENV}" "RUSTICL_ENABLE=llvmpipe"
 # llvmpipe runs a BANet-2D forward at 64x96 in about 20 s (PoCL: 70 ms at 96x224), so the
 # model and API groups keep the small pairs and leave out the tests that run many
 # forwards; what they leave out is device-independent or covered by a group here.
-# The operator groups run every case. On 2 cores with a cold shader cache the label takes
-# about 3 minutes (ctest -j2; 349 s of test time, 2026-12-18).
+# The operator groups run every case. With cold caches the label took 362 s of test time
+# (2-core Xeon, 2026-12-21, in scripts/test.sh's ctest -j2: about 3 minutes of the run).
 set(_ops Conv2d Conv3d PointwiseConv DepthwiseConv ExpandDepthwise ConvTranspose2d
          ConvTranspose3d CorrelationVolume L2Normalize
          DisparityRegression ContextUpsample BilateralSplit Elementwise ResizeBilinear
@@ -36,8 +36,8 @@ set(_ops Conv2d Conv3d PointwiseConv DepthwiseConv ExpandDepthwise ConvTranspose
 # and on float images (the GPU-like driver's own), half buffers with CPU tiles (its half
 # loads and stores) and emulated fp16 arithmetic on half images (the closest this machine
 # comes to an Adreno's fp16 images). All but f32_cb4_img_gpu run here only
-# (BANET_RUSTICL_ONLY_CONFIGS, tests/CMakeLists.txt); PoCL (label unit) runs the other six:
-# the float buffers with CPU tiles (cb 4, 8, 16, mad), f16s_cb4_img_gpu (f16e_cb4_img_gpu's
+# (BANET_RUSTICL_ONLY_CONFIGS, tests/CMakeLists.txt); PoCL (label unit) runs the others:
+# the float buffers with CPU tiles (cb 4, 8, 16), f16s_cb4_img_gpu (f16e_cb4_img_gpu's
 # images without the rounding of the arithmetic), f16e_cb8_cpu (f16s_cb8_cpu's loads and
 # stores with that rounding), and f32_cb4_img_gpu too.
 set(_configs f32_cb4_img_gpu ${BANET_RUSTICL_ONLY_CONFIGS})
