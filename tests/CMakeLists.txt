@@ -60,7 +60,7 @@ set(BANET_RUSTICL_ONLY_CONFIGS f32_cb4_gpu f16e_cb4_img_gpu f16s_cb8_cpu)
 # index or store depends on: the golden group Configs/Banet2dGoldenLayouts/f32_cb8_mad_cpu
 # runs every BANet-2D kernel with it, and the operator groups leave it out (76 test-s).
 set(_default_device_groups "${_grouped}:-Ops/*_mad_cpu*")
-if(NOT BANET_SANITIZE AND NOT CMAKE_CROSSCOMPILING)  # where tests/rusticl registers
+if(NOT BANET_SANITIZE AND NOT CMAKE_CROSSCOMPILING)  # where tests/rusticl registers its label
   find_file(BANET_RUSTICL_ICD rusticl.icd PATHS $ENV{OCL_ICD_VENDORS} /etc/OpenCL/vendors
             NO_DEFAULT_PATH)
   if(BANET_RUSTICL_ICD)

@@ -7,8 +7,7 @@ if(BANET_SANITIZE)
   message(STATUS "BANET_SANITIZE: the rusticl tests (label rusticl) are not registered")
   return()
 endif()
-find_file(BANET_RUSTICL_ICD rusticl.icd PATHS $ENV{OCL_ICD_VENDORS} /etc/OpenCL/vendors
-          NO_DEFAULT_PATH)
+# BANET_RUSTICL_ICD: found by tests/CMakeLists.txt, which also moves configurations here.
 if(NOT BANET_RUSTICL_ICD)
   message(STATUS "rusticl not found (no rusticl.icd): the rusticl tests (label rusticl) are "
                  "not registered (Debian: apt-get install mesa-opencl-icd)")
