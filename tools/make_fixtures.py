@@ -24,7 +24,9 @@ little-endian C-contiguous tensor bytes):
           disp_f64               [1,1,H,W]   the same network run in float64, stored as F32
         header metadata: height, width, padded_height, padded_width, pad_top, pad_bottom,
         pad_left, pad_right, max_disp, weights, seed, generator.
-  SHA256SUMS                            checksums of the three files (`sha256sum -c SHA256SUMS`)
+  SHA256SUMS                            checksums of these files and make_fixtures_3d.py's
+                                        (`sha256sum -c SHA256SUMS`); each generator rewrites
+                                        its own lines
 
 The weights are random but shaped so that the golden test means something: BatchNorm
 running mean/var are data-derived (calibrated on the fixture inputs, then perturbed), gamma and
@@ -141,23 +143,28 @@ def _bn_followed_by_activation(name: str, model: nn.Module) -> bool:
     return True
 
 
-def init_weights(model: banet_ref.BANet2D, g: torch.Generator) -> None:
-    """Random conv weights (He-normal), random BN affine params, random biases."""
+CONVS = (nn.Conv2d, nn.ConvTranspose2d, nn.Conv3d, nn.ConvTranspose3d)
+BATCH_NORMS = (nn.BatchNorm2d, nn.BatchNorm3d)
+
+
+def init_weights(model: nn.Module, g: torch.Generator) -> None:
+    """Random conv weights (He-normal), random BN affine params, random biases (2-D and 3-D
+    layers alike: make_fixtures_3d.py uses it too)."""
     for name, m in model.named_modules():
-        if isinstance(m, (nn.Conv2d, nn.ConvTranspose2d)):
+        if isinstance(m, CONVS):
             if name.endswith('reduce_mean'):
                 continue
             w = m.weight
-            k = w.shape[2] * w.shape[3]
-            if isinstance(m, nn.ConvTranspose2d):
-                fan_in = w.shape[0] * k / (m.stride[0] * m.stride[1])
+            k = math.prod(w.shape[2:])
+            if isinstance(m, (nn.ConvTranspose2d, nn.ConvTranspose3d)):
+                fan_in = w.shape[0] * k / math.prod(m.stride)
             else:
                 fan_in = w.shape[1] * k
             with torch.no_grad():
                 w.copy_(torch.randn(w.shape, generator=g) * math.sqrt(2.0 / fan_in))
                 if m.bias is not None:
                     m.bias.copy_(torch.randn(m.bias.shape, generator=g) * 0.1)
-        elif isinstance(m, nn.BatchNorm2d):
+        elif isinstance(m, BATCH_NORMS):
             n = m.num_features
             with torch.no_grad():
                 if _bn_followed_by_activation(name, model):
@@ -172,9 +179,9 @@ def _calibration_inputs(pairs):
     return [(banet_ref.pad_to_multiple(l)[0], banet_ref.pad_to_multiple(r)[0]) for l, r in pairs]
 
 
-def calibrate_bn(model: banet_ref.BANet2D, inputs) -> None:
+def calibrate_bn(model: nn.Module, inputs) -> None:
     """Running mean/var := statistics of the actual BN inputs (cumulative over all inputs)."""
-    bns = [m for m in model.modules() if isinstance(m, nn.BatchNorm2d)]
+    bns = [m for m in model.modules() if isinstance(m, BATCH_NORMS)]
     saved = [m.momentum for m in bns]
     for m in bns:
         m.reset_running_stats()
@@ -191,7 +198,7 @@ def calibrate_bn(model: banet_ref.BANet2D, inputs) -> None:
 def perturb_bn_stats(model: nn.Module, g: torch.Generator) -> None:
     with torch.no_grad():
         for m in model.modules():
-            if isinstance(m, nn.BatchNorm2d):
+            if isinstance(m, BATCH_NORMS):
                 n = m.num_features
                 std = (m.running_var + m.eps).sqrt()
                 m.running_mean.add_(0.1 * std * torch.randn(n, generator=g))
@@ -292,15 +299,15 @@ def build_fixture_model(pairs) -> banet_ref.BANet2D:
 # Sanity checks on the activations
 # ----------------------------------------------------------------------------------------
 
-def activation_report(model, lp, rp) -> List[str]:
-    """Check every ReLU6 output (BasicConv, timm BatchNormAct2d, MV2 parts): not dead, not
-    saturated. Returns problem strings."""
+def activation_report(model, lp, rp, basic_conv=banet_ref.BasicConv) -> List[str]:
+    """Check every activation output (the network's BasicConv, timm BatchNormAct2d, MV2
+    parts): not dead, not saturated at ReLU6's 6. Returns problem strings."""
     problems = []
     stats = []
     hooks = []
     for name, m in model.named_modules():
         # BasicConv outputs, and every ReLU6 (MV2 blocks; timm's BatchNormAct2d holds one)
-        if isinstance(m, (banet_ref.BasicConv, nn.ReLU6)):
+        if isinstance(m, (basic_conv, nn.ReLU6)):
             hooks.append(m.register_forward_hook(
                 lambda mod, i, o, name=name: stats.append((name, o.detach()))))
     with torch.no_grad():
@@ -413,9 +420,22 @@ def generate(out_dir: str) -> Dict[str, str]:
     return summary
 
 
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split('\n\n')[0],
-                                 epilog=__doc__.split('\n\n', 2)[2],
+def _read_sums(path: str) -> "collections.OrderedDict[str, str]":
+    sums = collections.OrderedDict()
+    if os.path.exists(path):
+        with open(path) as f:
+            for line in f:
+                digest, fname = line.split()
+                sums[fname] = digest
+    return sums
+
+
+def run_cli(generate_fn, doc: str, argv=None) -> int:
+    """The command line of a fixture generator (this one and make_fixtures_3d.py): writes the
+    files ``generate_fn(folder)`` makes and their lines of SHA256SUMS (keeping the other
+    generator's lines), or with --check regenerates them elsewhere and compares."""
+    ap = argparse.ArgumentParser(description=doc.split('\n\n')[0],
+                                 epilog=doc.split('\n\n', 2)[2],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     here = os.path.dirname(os.path.abspath(__file__))
     ap.add_argument('--out', default=os.path.join(here, '..', 'tests', 'data'),
@@ -424,15 +444,11 @@ def main(argv=None) -> int:
                     help='regenerate into a temporary folder and compare with OUT/SHA256SUMS')
     args = ap.parse_args(argv)
     out = os.path.normpath(args.out)
+    sums_path = os.path.join(out, 'SHA256SUMS')
     if args.check:
         with tempfile.TemporaryDirectory() as tmp:
-            summary = generate(tmp)
-            sums_path = os.path.join(out, 'SHA256SUMS')
-            want = {}
-            with open(sums_path) as f:
-                for line in f:
-                    digest, fname = line.split()
-                    want[fname] = digest
+            summary = generate_fn(tmp)
+            want = _read_sums(sums_path)
             bad = [f for f in summary if want.get(f) != _sha256(os.path.join(tmp, f))]
             for f, line in summary.items():
                 print(f'{f}: {line}')
@@ -441,14 +457,21 @@ def main(argv=None) -> int:
                 return 1
             print('all files identical to ' + sums_path)
             return 0
-    summary = generate(out)
-    with open(os.path.join(out, 'SHA256SUMS'), 'w') as f:
-        for fname in summary:
-            f.write(f'{_sha256(os.path.join(out, fname))}  {fname}\n')
+    summary = generate_fn(out)
+    sums = _read_sums(sums_path)
+    for fname in summary:
+        sums[fname] = _sha256(os.path.join(out, fname))
+    with open(sums_path, 'w') as f:
+        for fname, digest in sums.items():
+            f.write(f'{digest}  {fname}\n')
     for fname, line in summary.items():
         size = os.path.getsize(os.path.join(out, fname))
         print(f'{fname} ({size} bytes): {line}')
     return 0
+
+
+def main(argv=None) -> int:
+    return run_cli(generate, __doc__, argv)
 
 
 if __name__ == '__main__':

@@ -181,3 +181,39 @@ def test_macs_match_the_papers_count():
     total = sum(macs.values()) / 1e9
     print({k: round(v / 1e9, 2) for k, v in macs.items()}, total)
     assert total == pytest.approx(85, rel=0.05)  # the paper's figure is rounded, at 540 rows
+
+
+DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'tests', 'data')
+
+
+def test_fixtures_reproduce_with_reference():
+    """tests/data/banet3d_fixture_*: the weights load into the reference with every key, and
+    running the pairs gives the stored disparity (1e-3 px: float32 across torch builds) and,
+    at 64x96, every stored intermediate."""
+    from safetensors import safe_open
+    from safetensors.torch import load_file
+    wpath = os.path.join(DATA, 'banet3d_fixture_weights.safetensors')
+    if not os.path.exists(wpath):
+        pytest.skip('no tests/data/banet3d_fixture_weights.safetensors')
+    with safe_open(wpath, 'pt') as f:
+        assert f.metadata()['model'] == 'banet-3d'
+    w = load_file(wpath)
+    assert all(v.dtype == torch.float16 for v in w.values())
+    m = banet3d_ref.BANet3D().eval()
+    res = m.load_state_dict({k: v.float() for k, v in w.items()}, strict=False)
+    assert not res.unexpected_keys
+    assert all(k.endswith('num_batches_tracked') for k in res.missing_keys)
+    for name in ('64x96', '70x100', '75x209'):
+        fx = load_file(os.path.join(DATA, f'banet3d_fixture_{name}.safetensors'))
+        with torch.no_grad():
+            disp, inter, _ = banet_ref.run_padded(m, fx['left'], fx['right'], True)
+        assert torch.equal(banet_ref.pad_to_multiple(fx['left'])[0], fx['left_padded'])
+        assert (disp - fx['disp']).abs().max().item() < 1e-3
+        assert (fx['disp'] - fx['disp_f64']).abs().max().item() < 1e-3
+        assert fx['disp'].std().item() > 1.0
+        if name == '64x96':
+            for k in banet3d_ref.INTERMEDIATES:
+                ref = fx['disp_padded' if k == 'disp' else k]
+                assert torch.allclose(inter[k], ref, rtol=1e-3, atol=1e-3), (name, k)
+        else:
+            assert 'cv' not in fx
