@@ -44,18 +44,37 @@ set(BANET_POCL_CACHE_DIR ${CMAKE_BINARY_DIR}/pocl-cache CACHE PATH
 # f16e_cb4_img_gpu took 144 s with PoCL's default, 58 s without; banet_stereo's first run
 # with --cache-dir 81 s against 54 s (2-core Xeon, cold caches). It is PoCL's code
 # generation, not ours; the tools and the bench, run by hand, keep PoCL's default.
-set(BANET_TEST_ENV "POCL_CACHE_DIR=${BANET_POCL_CACHE_DIR}" "POCL_WORK_GROUP_SPECIALIZATION=0")
+set(_pocl_cache "POCL_CACHE_DIR=${BANET_POCL_CACHE_DIR}")
+set(_pocl_generic_work_groups "POCL_WORK_GROUP_SPECIALIZATION=0")
+set(BANET_TEST_ENV "${_pocl_cache}" "${_pocl_generic_work_groups}")
 set(BANET_TEST_ENV "${BANET_TEST_ENV}" PARENT_SCOPE)  # bench/ registers tests/bench later
+# The same for gtest_discover_tests, whose PROPERTIES reach the tests through a script that
+# splits every list: given BANET_TEST_ENV, its tests got the first entry only. One value per
+# property survives.
+string(REPLACE "=" "=set:" _pocl_generic_work_groups_set "${_pocl_generic_work_groups}")
+# The network's programs in the default configuration (a C API context with default options
+# on the default device) are built by one test first, DefaultPrograms.GoldenPair
+# (tests/api/), and the tests that build contexts wait for it (FIXTURES_REQUIRED; ctest -R
+# adds it by itself). Started side by side on a cold PoCL cache, they each built the same
+# programs: 37 such tests took 688 s of test time in a cold ctest -j2 run and 491 s one at a
+# time (2-core Xeon, 2026-12-21). The fixture's name:
+set(BANET_DEFAULT_PROGRAMS banet_default_programs)
+set(BANET_DEFAULT_PROGRAMS "${BANET_DEFAULT_PROGRAMS}" PARENT_SCOPE)
+set(BANET_DISCOVERED_TEST_PROPERTIES ENVIRONMENT "${_pocl_cache}"
+    ENVIRONMENT_MODIFICATION "${_pocl_generic_work_groups_set}"
+    FIXTURES_REQUIRED ${BANET_DEFAULT_PROGRAMS})
+set(BANET_DISCOVERED_TEST_PROPERTIES "${BANET_DISCOVERED_TEST_PROPERTIES}" PARENT_SCOPE)
 
 set(_grouped "Ops/*:Configs/*")
 gtest_discover_tests(banet_tests TEST_FILTER "-${_grouped}"
-  PROPERTIES ENVIRONMENT "${BANET_TEST_ENV}" LABELS unit
+  PROPERTIES ${BANET_DISCOVERED_TEST_PROPERTIES} LABELS unit
   DISCOVERY_TIMEOUT 60)
-# The operator tests run every case in nine of the ten kernel configurations (mad: below).
-# Where rusticl is installed (tests/rusticl/, label rusticl), three of them run there only,
-# on the GPU-like driver: f32_cb4_gpu, f16e_cb4_img_gpu and f16s_cb8_cpu (its own choice,
-# with f32_cb4_img_gpu, which both drivers run); without rusticl, PoCL runs all nine here.
-set(BANET_RUSTICL_ONLY_CONFIGS f32_cb4_gpu f16e_cb4_img_gpu f16s_cb8_cpu)
+# The operator tests run every case in nine of the ten kernel configurations (mad: below),
+# each configuration on one driver. Where rusticl is installed (tests/rusticl/, label
+# rusticl), four of them run there, on the GPU-like driver: f32_cb4_gpu, f32_cb4_img_gpu,
+# f16e_cb4_img_gpu and f16s_cb8_cpu; PoCL runs the other five here (without rusticl, all
+# nine). The golden groups run the whole network in f32_cb4_img_gpu on PoCL as well.
+set(BANET_RUSTICL_ONLY_CONFIGS f32_cb4_gpu f32_cb4_img_gpu f16e_cb4_img_gpu f16s_cb8_cpu)
 # mad() for fma() (f32_cb8_mad_cpu) is one macro, MAD_RAW in cl_kernels/common.clh, that no
 # index or store depends on: the golden group Configs/Banet2dGoldenLayouts/f32_cb8_mad_cpu
 # runs every BANet-2D kernel with it, and the operator groups leave it out (76 test-s).

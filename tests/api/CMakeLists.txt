@@ -36,11 +36,18 @@ if(BANET_SANITIZE)
 endif()
 
 gtest_discover_tests(banet_api_tests
-  PROPERTIES ENVIRONMENT "${BANET_TEST_ENV}" LABELS api
+  PROPERTIES ${BANET_DISCOVERED_TEST_PROPERTIES} LABELS api
   DISCOVERY_TIMEOUT 60)
+# BANET_DEFAULT_PROGRAMS (tests/CMakeLists.txt): the golden pair through a default context,
+# which builds every program of the network in the default configuration.
+add_test(NAME DefaultPrograms.GoldenPair COMMAND banet_api_tests
+         --gtest_filter=ApiCompute.DisparityMatchesTheGoldenFixture)
+set_tests_properties(DefaultPrograms.GoldenPair PROPERTIES ENVIRONMENT "${BANET_TEST_ENV}"
+  LABELS api FIXTURES_SETUP ${BANET_DEFAULT_PROGRAMS} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 add_test(NAME ApiC99.RunsAPairAndGetsEveryBadInputStatus COMMAND banet_api_c_check)
 set_tests_properties(ApiC99.RunsAPairAndGetsEveryBadInputStatus PROPERTIES
-  ENVIRONMENT "${BANET_TEST_ENV}" LABELS api PASS_REGULAR_EXPRESSION "all checks passed")
+  ENVIRONMENT "${BANET_TEST_ENV}" LABELS api PASS_REGULAR_EXPRESSION "all checks passed"
+  FIXTURES_REQUIRED ${BANET_DEFAULT_PROGRAMS})
 
 # The application's own OpenCL objects (include/banet/banet_cl.h): this program calls OpenCL
 # itself, so it links the ICD loader, also in the BANET_OPENCL_DLOPEN build (whose libbanet
@@ -59,7 +66,7 @@ if(TARGET OpenCL::OpenCL)
                    ${CMAKE_CURRENT_SOURCE_DIR}/../sanitizer/sanitizer_defaults.cpp)
   endif()
   gtest_discover_tests(banet_api_cl_tests
-    PROPERTIES ENVIRONMENT "${BANET_TEST_ENV}" LABELS api DISCOVERY_TIMEOUT 60)
+    PROPERTIES ${BANET_DISCOVERED_TEST_PROPERTIES} LABELS api DISCOVERY_TIMEOUT 60)
 else()
   message(STATUS "tests/api: banet_api_cl_tests skipped (no OpenCL ICD loader to link)")
 endif()

@@ -19,6 +19,7 @@ add_test(NAME BenchSmoke.runs_at_64x64 COMMAND banet_bench ${_bench_args})
 # The suite's PoCL setting (tests/CMakeLists.txt); the bench's start-up probes keep it.
 set_tests_properties(BenchSmoke.runs_at_64x64 PROPERTIES ENVIRONMENT "${BANET_TEST_ENV}"
   LABELS bench TIMEOUT 600 FIXTURES_SETUP bench_json PASS_REGULAR_EXPRESSION "slowest of"
+  FIXTURES_REQUIRED ${BANET_DEFAULT_PROGRAMS}  # tests/CMakeLists.txt
   COST 100)  # 100-130 s (four cold starts): started first, a cold parallel run ends sooner
 add_test(NAME BenchSmoke.json_has_every_field COMMAND bench_json_check ${_check_args})
 set_tests_properties(BenchSmoke.json_has_every_field PROPERTIES

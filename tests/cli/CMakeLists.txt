@@ -256,5 +256,6 @@ if(NOT BANET_SANITIZE)
             -DLIBDIR=${CMAKE_INSTALL_LIBDIR} -DSHIPPED=${_shipped}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
   set_tests_properties(InstallTree.ConsumersBuildAndRun PROPERTIES
-    LABELS install ENVIRONMENT "${BANET_TEST_ENV}" FIXTURES_REQUIRED cli_inputs TIMEOUT 300)
+    LABELS install ENVIRONMENT "${BANET_TEST_ENV}" TIMEOUT 300
+    FIXTURES_REQUIRED "cli_inputs;${BANET_DEFAULT_PROGRAMS}")  # tests/CMakeLists.txt
 endif()

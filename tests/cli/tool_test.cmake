@@ -15,10 +15,8 @@ function(banet_tool_test name)
   endif()
   add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} ${_args} -P
                                 ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/run_cli.cmake)
-  set_tests_properties(${name} PROPERTIES LABELS ${T_LABEL} ENVIRONMENT "${BANET_TEST_ENV}")
-  if(T_NEEDS)
-    set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED "${T_NEEDS}")
-  endif()
+  set_tests_properties(${name} PROPERTIES LABELS ${T_LABEL} ENVIRONMENT "${BANET_TEST_ENV}"
+    FIXTURES_REQUIRED "${T_NEEDS};${BANET_DEFAULT_PROGRAMS}")  # tests/CMakeLists.txt
   if(T_GIVES)
     set_tests_properties(${name} PROPERTIES FIXTURES_SETUP "${T_GIVES}")
   endif()

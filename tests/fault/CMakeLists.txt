@@ -36,6 +36,6 @@ if(NOT BANET_SANITIZE)
   set(_fault_filter "-FaultSweep.ImagesWithTheKernelCacheAndProfiling:FaultSweep.FramesInFlight")
 endif()
 gtest_discover_tests(banet_fault_tests TEST_FILTER "${_fault_filter}"
-  PROPERTIES ENVIRONMENT "${BANET_TEST_ENV}" LABELS fault TIMEOUT 1800
+  PROPERTIES ${BANET_DISCOVERED_TEST_PROPERTIES} LABELS fault TIMEOUT 1800
              COST 60  # 10-120 s each: started first, a cold parallel run ends sooner
   DISCOVERY_TIMEOUT 60)

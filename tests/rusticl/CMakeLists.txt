@@ -34,12 +34,11 @@ set(_ops Conv2d Conv3d PointwiseConv DepthwiseConv ExpandDepthwise ConvTranspose
 # The operators in four of their ten kernel configurations: GPU launch sizes on float buffers
 # and on float images (the GPU-like driver's own), half buffers with CPU tiles (its half
 # loads and stores) and emulated fp16 arithmetic on half images (the closest this machine
-# comes to an Adreno's fp16 images). All but f32_cb4_img_gpu run here only
-# (BANET_RUSTICL_ONLY_CONFIGS, tests/CMakeLists.txt); PoCL (label unit) runs the others:
-# the float buffers with CPU tiles (cb 4, 8, 16), f16s_cb4_img_gpu (f16e_cb4_img_gpu's
-# images without the rounding of the arithmetic), f16e_cb8_cpu (f16s_cb8_cpu's loads and
-# stores with that rounding), and f32_cb4_img_gpu too.
-set(_configs f32_cb4_img_gpu ${BANET_RUSTICL_ONLY_CONFIGS})
+# comes to an Adreno's fp16 images). They run here only (BANET_RUSTICL_ONLY_CONFIGS,
+# tests/CMakeLists.txt); PoCL (label unit) runs the others: the float buffers with CPU tiles
+# (cb 4, 8, 16), f16s_cb4_img_gpu (f16e_cb4_img_gpu's images without the rounding of the
+# arithmetic) and f16e_cb8_cpu (f16s_cb8_cpu's loads and stores with that rounding).
+set(_configs ${BANET_RUSTICL_ONLY_CONFIGS})
 set(_groups)
 foreach(family IN LISTS _ops)
   set(filter "${family}*")
