@@ -110,7 +110,7 @@ int runBench(const BenchOptions& options) {
     st.weights_read_ms = timeMs([&] {
       weights = std::make_unique<model::SafeTensors>(model::SafeTensors::fromFile(options.model));
     });
-    st.reload_ms = timeMs([&] { model::Banet2d::load(*s.rt, options.model, s.net->config()); });
+    st.reload_ms = timeMs([&] { model::Network::load(*s.rt, options.model, s.net->config()); });
   }
   result.device = s.rt->device().name;
   result.config = s.net->config().name();

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "host/model/banet2d.h"
+#include "host/model/network.h"
 
 namespace {
 
@@ -60,8 +60,8 @@ int main(int argc, char** argv) {
                                                {Precision::kF32, 16},
                                                {Precision::kF16Storage, 8}};
     const auto weights = model::SafeTensors::fromFile(model_path);
-    std::vector<model::Banet2d> nets;
-    for (const auto& c : configs) nets.push_back(model::Banet2d::load(rt, weights, c));
+    std::vector<model::Network> nets;
+    for (const auto& c : configs) nets.push_back(model::Network::load(rt, weights, c));
 
     std::mt19937 gen(1);
     std::vector<std::uint8_t> left(static_cast<std::size_t>(width) * height * 3),

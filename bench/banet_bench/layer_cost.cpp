@@ -8,18 +8,14 @@ double blocked(int channels, int cb) {
   return static_cast<double>((channels + cb - 1) / cb * cb);
 }
 
-bool startsWith(const std::string& s, const char* prefix) {
-  return s.rfind(prefix, 0) == 0;
-}
-
 }  // namespace
 
 LayerCost layerCost(const model::Graph& graph, const model::LayerSpec& layer, int padded_width,
                     int padded_height, const KernelConfig& config) {
   using model::LayerKind;
-  const auto pixels = [&](const std::string& tensor) {
-    const int s = graph.tensor(tensor).scale;
-    return static_cast<double>(padded_width / s) * (padded_height / s);
+  const auto pixels = [&](const std::string& tensor) {  // of a volume: all its slices
+    const model::TensorSpec& t = graph.tensor(tensor);
+    return static_cast<double>(padded_width / t.scale) * (padded_height / t.scale) * t.depth;
   };
   const double storage = static_cast<double>(config.storageBytes());
   LayerCost cost;
@@ -54,7 +50,15 @@ LayerCost layerCost(const model::Graph& graph, const model::LayerSpec& layer, in
       weights = static_cast<double>(layer.cin) * layer.cout * k2;
       cost.macs = weights * in_pixels;
       break;
-    case LayerKind::kCorrelation:
+    case LayerKind::kConv3d:
+      weights = static_cast<double>(layer.cin) * layer.cout * k2 * layer.ksize;
+      cost.macs = weights * out_pixels;
+      break;
+    case LayerKind::kDeconv3d:
+      weights = static_cast<double>(layer.cin) * layer.cout * k2 * layer.ksize;
+      cost.macs = weights * in_pixels;
+      break;
+    case LayerKind::kCorrelation:  // C per element of D planes (a volume: D slices of 1)
       cost.macs = static_cast<double>(layer.cin) * layer.cout * out_pixels;
       break;
     default:
@@ -69,15 +73,6 @@ const char* stageName(int stage) {
                                              "attention",          "detail aggregation",
                                              "smooth aggregation", "regression + upsampling"};
   return stage >= 0 && stage < kStages ? names[stage] : "?";
-}
-
-int stageOf(const std::string& label) {
-  if (startsWith(label, "fnet.") || startsWith(label, "stem_")) return 0;
-  if (startsWith(label, "build_cv") || startsWith(label, "cost_stem")) return 1;
-  if (startsWith(label, "spa_att") || startsWith(label, "bilateral_split")) return 2;
-  if (startsWith(label, "cost_agg0")) return 3;
-  if (startsWith(label, "cost_agg1")) return 4;
-  return 5;
 }
 
 }  // namespace banet::bench

@@ -81,10 +81,10 @@ Session startSession(const BenchOptions& options, std::pair<int, int> first_size
   const KernelConfig config = s.rt->resolve(s.rt->defaultConfig());
   const std::uint64_t before = s.rt->allocatedBytes();
   t0 = Clock::now();
-  model::Banet2dOptions net_options;
+  model::NetworkOptions net_options;
   net_options.expand_fusion = options.fusion;
-  s.net = std::make_unique<model::Banet2d>(
-      model::Banet2d::load(*s.rt, options.model, config, net_options));
+  s.net = std::make_unique<model::Network>(
+      model::Network::load(*s.rt, options.model, config, net_options));
   s.startup.load_ms = msSince(t0);
   s.weight_bytes = s.rt->allocatedBytes() - before;
 
@@ -187,7 +187,7 @@ SizeResult measureSize(Session& s, int width, int height, int warmup, int runs) 
       k.bytes = c.bytes * share;
       k.layer_kind = model::layerKindName(layer->second->kind);
     }
-    const int stage = stageOf(rec.label);
+    const int stage = static_cast<int>(graph.stageOf(rec.label));  // the network's own
     k.stage = stageName(stage);
     r.stages[stage].ms += k.median_ms;
     r.stages[stage].macs += k.macs;

@@ -7,7 +7,7 @@
 
 #include "bench/banet_bench/options.h"
 #include "bench/banet_bench/results.h"
-#include "host/model/banet2d.h"
+#include "host/model/network.h"
 #include "host/runtime/runtime.h"
 
 namespace banet::bench {
@@ -30,7 +30,7 @@ class StereoPair {
 // The runtime and model a bench run uses, created while the start-up is timed.
 struct Session {
   std::unique_ptr<runtime::Runtime> rt;
-  std::unique_ptr<model::Banet2d> net;
+  std::unique_ptr<model::Network> net;
   StartupPhase startup;
   std::uint64_t weight_bytes = 0;
   // The size the tensors are allocated for, and the allocation that size caused.

@@ -5,7 +5,7 @@
 #include <utility>
 #include <vector>
 
-#include "host/model/banet2d.h"
+#include "host/model/network.h"
 
 namespace banet::bench {
 
@@ -18,7 +18,7 @@ struct BenchOptions {
   std::string plot_path;
   std::string device;  // Runtime device spec; empty = BANET_DEVICE, then auto
   std::string config;  // RuntimeOptions::config; empty = BANET_CONFIG, then auto
-  model::ExpandFusion fusion = model::Banet2dOptions().expand_fusion;
+  model::ExpandFusion fusion = model::NetworkOptions().expand_fusion;
   bool startup_probe = false;     // internal: the second process of the warm start-up
   std::string kernel_cache_dir;   // Runtime cache_dir (BANet-CL's program binary cache)
   bool fresh_pocl_cache = false;  // internal (probe): start on an empty POCL_CACHE_DIR

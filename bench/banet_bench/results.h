@@ -19,7 +19,7 @@ struct PeakResult {
 };
 
 // One process's start-up: Runtime construction (PoCL platform init on the first one),
-// Banet2d::load (reads, checks, folds and uploads the weights, builds the programs its ops
+// Network::load (reads, checks, folds and uploads the weights, builds the programs its ops
 // need) and the first compute() (allocates the tensors, builds what is left, runs once).
 struct StartupPhase {
   double runtime_ms = 0;
@@ -93,7 +93,7 @@ struct SizeResult {
   double macs = 0;
   std::vector<KernelStat> kernels;          // in launch order
   std::vector<StageStat> stages;            // in pass order
-  std::uint64_t tensor_bytes = 0;           // Banet2d::tensorBytes at this size
+  std::uint64_t tensor_bytes = 0;           // Network::tensorBytes at this size
   std::uint64_t unshared_tensor_bytes = 0;  // one buffer per tensor (what the plan replaced)
   std::uint64_t allocated_bytes = 0;  // Runtime::allocatedBytes growth when the size was set up
   std::string name() const { return std::to_string(width) + "x" + std::to_string(height); }

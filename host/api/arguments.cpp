@@ -255,13 +255,13 @@ void requireSameSize(const ops::HostImage& left, const ops::HostImage& right) {
               std::to_string(right.height) + "; they must have one size");
 }
 
-model::Banet2dOutputs outputPlanes(const banet_outputs* outputs, int width) {
+model::NetworkOutputs outputPlanes(const banet_outputs* outputs, int width) {
   require(outputs != nullptr, "outputs is NULL");
   requireStructSize(outputs->struct_size, sizeof(banet_outputs), "outputs");
   require(outputs->disparity.data != nullptr,
           "outputs->disparity.data is NULL (the disparity is required)");
   const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(width) * sizeof(float);
-  model::Banet2dOutputs planes;
+  model::NetworkOutputs planes;
   const struct {
     const banet_plane& in;
     model::OutputPlane& out;

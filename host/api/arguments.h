@@ -7,7 +7,7 @@
 #include <string>
 
 #include "banet/banet.h"
-#include "host/model/banet2d.h"
+#include "host/model/network.h"
 #include "host/ops/image_input.h"
 #include "host/runtime/kernel_config.h"
 #include "host/runtime/runtime.h"
@@ -62,7 +62,7 @@ ops::HostImage hostImage(const banet_image* image, const char* which);
 void requireSameSize(const ops::HostImage& left, const ops::HostImage& right);
 
 // The planes of `outputs` for an input `width` pixels wide (disparity required).
-model::Banet2dOutputs outputPlanes(const banet_outputs* outputs, int width);
+model::NetworkOutputs outputPlanes(const banet_outputs* outputs, int width);
 
 // Throws InvalidArgument unless `struct_size` (of the struct `what`) is at least `known`.
 void requireStructSize(std::size_t struct_size, std::size_t known, const char* what);

@@ -1,4 +1,4 @@
-// The C functions of include/banet/banet.h over banet::model::Banet2d. Each one catches
+// The C functions of include/banet/banet.h over banet::model::Network. Each one catches
 // every exception (host/api/error_status.h) and try-locks the context it uses
 // (host/api/context.h), so a second thread gets BANET_BUSY at once.
 #include <algorithm>
@@ -27,7 +27,7 @@ banet_context::banet_context(std::unique_ptr<banet::runtime::Runtime> rt, bool p
                              const banet::KernelConfig& config,
                              const banet::model::SafeTensors& weights)
     : runtime(std::move(rt)),
-      model(banet::model::Banet2d::load(*runtime, weights, config)),
+      model(banet::model::Network::load(*runtime, weights, config)),
       profiling(profiled) {
   timings.struct_size = sizeof(timings);
   timings.source = BANET_TIMING_NONE;
@@ -108,7 +108,7 @@ void recordTimings(banet_context& c, double total_ms) {
   if (c.profiling) {
     bool device = false, host = false;
     for (const runtime::LaunchRecord& r : c.runtime->takeLaunchRecords()) {
-      double& stage = t.stage_ms[static_cast<int>(model::stageOfLabel(r.label))];
+      double& stage = t.stage_ms[static_cast<int>(c.model.graph().stageOf(r.label))];
       if (r.source == runtime::TimingSource::kNone || std::isnan(r.milliseconds))
         stage = NAN;
       else
@@ -199,7 +199,7 @@ banet_status banet_compute(banet_context* context, const banet_image* left,
     const banet::ops::HostImage l = banet::api::hostImage(left, "left");
     const banet::ops::HostImage r = banet::api::hostImage(right, "right");
     banet::api::requireSameSize(l, r);
-    const banet::model::Banet2dOutputs planes = banet::api::outputPlanes(outputs, l.width);
+    const banet::model::NetworkOutputs planes = banet::api::outputPlanes(outputs, l.width);
     // Drops the records of an earlier pass that failed half-way.
     if (context->profiling) context->runtime->takeLaunchRecords();
     context->model.compute(l, r, planes);
@@ -227,7 +227,7 @@ banet_status banet_submit(banet_context* context, const banet_image* left, const
     const banet::ops::HostImage l = banet::api::hostImage(left, "left");
     const banet::ops::HostImage r = banet::api::hostImage(right, "right");
     banet::api::requireSameSize(l, r);
-    const banet::model::Banet2dOutputs planes = banet::api::outputPlanes(outputs, l.width);
+    const banet::model::NetworkOutputs planes = banet::api::outputPlanes(outputs, l.width);
     if (context->profiling && context->frames_in_flight.empty())
       context->runtime->takeLaunchRecords();  // drops the records of a pass that failed
     context->model.submit(l, r, planes, frame.pass);
@@ -354,6 +354,26 @@ banet_status banet_get_config_info(const banet_context* context, banet_config_in
     const std::size_t n = std::min(name.size(), sizeof(info->name) - 1);
     std::memcpy(info->name, name.data(), n);
     std::memset(info->name + n, 0, sizeof(info->name) - n);
+    return BANET_OK;
+  });
+}
+
+banet_status banet_get_model_info(const banet_context* context, banet_model_info* info) {
+  return guarded("banet_get_model_info", [&] {
+    banet::api::requireContext(context);
+    if (info == nullptr) throw banet::InvalidArgument("info is NULL");
+    banet::api::requireStructSize(info->struct_size, sizeof(banet_model_info), "info");
+    const ContextLock lock(*context);
+    if (!lock.owned())
+      return fail(BANET_BUSY, std::string("banet_get_model_info: ") + banet::api::kBusy);
+    const std::string& name = context->model.graph().network;
+    info->network = name == "banet-3d" ? BANET_NETWORK_3D : BANET_NETWORK_2D;
+    const std::size_t n = std::min(name.size(), sizeof(info->name) - 1);
+    std::memcpy(info->name, name.data(), n);
+    std::memset(info->name + n, 0, sizeof(info->name) - n);
+    info->max_disparity = banet::model::Network::kMaxDisparity;
+    info->disparity_planes = banet::model::Network::kDisparities;
+    info->weight_values = context->model.weightValues();
     return BANET_OK;
   });
 }

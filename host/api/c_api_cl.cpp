@@ -73,7 +73,7 @@ banet_status banet_compute_cl(banet_context* context, const banet_cl_image* left
                                    std::to_string(l.height) + ", right image is " +
                                    std::to_string(r.width) + "x" + std::to_string(r.height) +
                                    "; they must have one size");
-    const banet::model::Banet2d::DeviceOutputs planes =
+    const banet::model::Network::DeviceOutputs planes =
         banet::api::devicePlanes(outputs, l.width, l.height, cl);
     if (context->profiling) context->runtime->takeLaunchRecords();
     // Allocation may wait on the queue: before the wait list, which may hold it back until

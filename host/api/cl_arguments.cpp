@@ -139,13 +139,13 @@ ops::DeviceImage deviceImage(const banet_cl_image* image, const char* which, cl_
   return out;
 }
 
-model::Banet2d::DeviceOutputs devicePlanes(const banet_cl_outputs* outputs, int width, int height,
+model::Network::DeviceOutputs devicePlanes(const banet_cl_outputs* outputs, int width, int height,
                                            cl_context context) {
   require(outputs != nullptr, "outputs is NULL");
   requireStructSize(outputs->struct_size, sizeof(banet_cl_outputs), "outputs");
   require(outputs->disparity.memory != nullptr,
           "outputs->disparity.memory is NULL (the disparity is required)");
-  model::Banet2d::DeviceOutputs planes;
+  model::Network::DeviceOutputs planes;
   planes.disparity = devicePlane(outputs->disparity, width, height, context, "outputs->disparity");
   if (outputs->confidence.memory != nullptr)
     planes.confidence =

@@ -4,7 +4,7 @@
 #pragma once
 
 #include "banet/banet_cl.h"
-#include "host/model/banet2d.h"
+#include "host/model/network.h"
 #include "host/ops/crop_output.h"
 #include "host/ops/image_input.h"
 
@@ -13,7 +13,7 @@ namespace banet::api {
 // `which` is "left" or "right"; the object must belong to `context`.
 ops::DeviceImage deviceImage(const banet_cl_image* image, const char* which, cl_context context);
 // The planes of `outputs` for a width × height input (disparity required).
-model::Banet2d::DeviceOutputs devicePlanes(const banet_cl_outputs* outputs, int width, int height,
+model::Network::DeviceOutputs devicePlanes(const banet_cl_outputs* outputs, int width, int height,
                                            cl_context context);
 
 }  // namespace banet::api

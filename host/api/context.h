@@ -14,7 +14,7 @@
 
 #include "banet/banet.h"
 #include "host/api/arguments.h"
-#include "host/model/banet2d.h"
+#include "host/model/network.h"
 #include "host/model/safetensors.h"
 #include "host/runtime/kernel_config.h"
 #include "host/runtime/runtime.h"
@@ -26,20 +26,20 @@ struct banet_context {
   ~banet_context();  // waits for the frames in flight
 
   std::unique_ptr<banet::runtime::Runtime> runtime;  // declared first: outlives the model
-  banet::model::Banet2d model;
+  banet::model::Network model;
   bool profiling = false;
   banet_timings timings{};  // of the last successful banet_compute or banet_wait
 
   // banet_submit .. banet_wait: the frames in flight, oldest first.
   struct FrameInFlight {
     std::uint64_t id = 0;
-    banet::model::Banet2dFrame pass;
+    banet::model::NetworkFrame pass;
     std::chrono::steady_clock::time_point submitted;
   };
   std::deque<FrameInFlight> frames_in_flight;
   // Passes of waited frames, whose pixel copies keep their capacity for the next submit.
-  std::vector<banet::model::Banet2dFrame> spare_passes;
-  void recycle(banet::model::Banet2dFrame&& pass) {
+  std::vector<banet::model::NetworkFrame> spare_passes;
+  void recycle(banet::model::NetworkFrame&& pass) {
     if (spare_passes.size() < max_frames_in_flight) spare_passes.push_back(std::move(pass));
   }
   std::size_t max_frames_in_flight = 2;  // banet_options.max_frames_in_flight, resolved

@@ -4,7 +4,7 @@
 #include <set>
 #include <string>
 
-#include "host/model/banet2d_graph.h"
+#include "host/model/graph.h"
 
 namespace banet::model {
 

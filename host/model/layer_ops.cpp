@@ -6,12 +6,15 @@
 #include "host/ops/bilateral_split.h"
 #include "host/ops/context_upsample.h"
 #include "host/ops/conv2d.h"
+#include "host/ops/conv3d.h"
 #include "host/ops/conv_transpose2d.h"
+#include "host/ops/conv_transpose3d.h"
 #include "host/ops/correlation_volume.h"
 #include "host/ops/depthwise_conv.h"
 #include "host/ops/disparity_regression.h"
 #include "host/ops/elementwise.h"
 #include "host/ops/expand_depthwise.h"
+#include "host/ops/l2_normalize.h"
 #include "host/ops/pointwise_conv.h"
 #include "host/ops/resize_bilinear.h"
 
@@ -30,6 +33,10 @@ TensorShape weightShape(const LayerSpec& l) {
       return {l.cin, l.cout, l.ksize, l.ksize};
     case LayerKind::kCorrelation:
       return {1, l.cin, 1, 1};
+    case LayerKind::kConv3d:
+      return {l.cout, l.cin, l.ksize, l.ksize, l.ksize};
+    case LayerKind::kDeconv3d:
+      return {l.cin, l.cout, l.ksize, l.ksize, l.ksize};
     default:
       throw std::logic_error(std::string("a ") + layerKindName(l.kind) + " layer has no weight");
   }
@@ -47,7 +54,7 @@ Folded readFolded(const LayerSpec& l, const WeightStore& store) {
   Folded f{store.values(l.weight, shape), {}};
   if (!l.bias.empty()) f.bias = store.values(l.bias, {l.cout});
   if (!l.bn.empty()) {
-    const int axis = l.kind == LayerKind::kDeconv ? 1 : 0;
+    const int axis = l.kind == LayerKind::kDeconv || l.kind == LayerKind::kDeconv3d ? 1 : 0;
     foldBatchNorm(f.weight, shape, axis, f.bias, readBatchNorm(store, l.bn, l.cout), l.bn);
   }
   return f;
@@ -69,6 +76,45 @@ class EpilogueLayer : public LayerOp {
 
  private:
   Op op_;
+};
+
+// The volume (C, D, H, W) a tensor of `depth` slices holds (host/tensor/volume.h).
+VolumeShape volumeOf(const DeviceTensor& t, int depth) {
+  const Shape& s = t.shape();
+  return {s.c, depth, s.h / depth, s.w};
+}
+
+// The 3-D convs take the input's volume shape besides the epilogue.
+template <typename Op>
+class VolumeEpilogueLayer : public LayerOp {
+ public:
+  template <typename... Args>
+  explicit VolumeEpilogueLayer(int depth, Args&&... args)
+      : depth_(depth), op_(std::forward<Args>(args)...) {}
+  void enqueue(const std::vector<const DeviceTensor*>& in, const std::vector<DeviceTensor*>& out,
+               const DeviceTensor* residual, int out_offset, const std::string& label) override {
+    ops::Epilogue epi;
+    epi.residual = residual;
+    epi.channel_offset = out_offset;
+    op_.enqueue(*in[0], volumeOf(*in[0], depth_), *out[0], epi, label);
+  }
+
+ private:
+  int depth_;
+  Op op_;
+};
+
+class NormalizeLayer : public LayerOp {
+ public:
+  NormalizeLayer(runtime::Runtime& rt, int channels, const KernelConfig& config)
+      : op_(rt, {channels}, config) {}
+  void enqueue(const std::vector<const DeviceTensor*>& in, const std::vector<DeviceTensor*>& out,
+               const DeviceTensor*, int, const std::string& label) override {
+    op_.enqueue(*in[0], *out[0], label);
+  }
+
+ private:
+  ops::L2Normalize op_;
 };
 
 // ResizeBilinear is built for one output size: rebuilt when the input size changes.
@@ -104,36 +150,47 @@ class CorrelationLayer : public LayerOp {
   ops::CorrelationVolume op_;
 };
 
+// A volume's split scales every slice by the same A.
 class SplitLayer : public LayerOp {
  public:
-  SplitLayer(runtime::Runtime& rt, int channels, const KernelConfig& config)
-      : op_(rt, {channels}, config) {}
+  SplitLayer(runtime::Runtime& rt, int channels, int depth, const KernelConfig& config)
+      : depth_(depth), op_(rt, {channels}, config) {}
   void enqueue(const std::vector<const DeviceTensor*>& in, const std::vector<DeviceTensor*>& out,
                const DeviceTensor*, int, const std::string& label) override {
-    op_.enqueue(*in[0], *in[1], *out[0], *out[1], label);
+    if (depth_ > 1)
+      op_.enqueue(*in[0], volumeOf(*in[0], depth_), *in[1], *out[0], *out[1], label);
+    else
+      op_.enqueue(*in[0], *in[1], *out[0], *out[1], label);
   }
 
  private:
+  int depth_;
   ops::BilateralSplit op_;
 };
 
+// A volume is multiplied by the same (2-D) guide in every slice.
 class MultiplyLayer : public LayerOp {
  public:
-  MultiplyLayer(runtime::Runtime& rt, const KernelConfig& config)
-      : op_(rt, {ops::ElementwiseKind::kMultiply, ops::Activation::kNone}, config) {}
+  MultiplyLayer(runtime::Runtime& rt, int depth, const KernelConfig& config)
+      : depth_(depth), op_(rt, {ops::ElementwiseKind::kMultiply, ops::Activation::kNone}, config) {}
   void enqueue(const std::vector<const DeviceTensor*>& in, const std::vector<DeviceTensor*>& out,
                const DeviceTensor*, int, const std::string& label) override {
-    op_.enqueue(*in[0], *in[1], *out[0], label);
+    if (depth_ > 1)
+      op_.enqueueBroadcast(*in[0], volumeOf(*in[0], depth_), *in[1], *out[0], label);
+    else
+      op_.enqueue(*in[0], *in[1], *out[0], label);
   }
 
  private:
+  int depth_;
   ops::Elementwise op_;
 };
 
 class RegressionLayer : public LayerOp {
  public:
-  RegressionLayer(runtime::Runtime& rt, int disparities, const KernelConfig& config)
-      : op_(rt, {disparities}, config) {}
+  RegressionLayer(runtime::Runtime& rt, int disparities, bool cost_slices,
+                  const KernelConfig& config)
+      : op_(rt, {disparities, cost_slices}, config) {}
   void enqueue(const std::vector<const DeviceTensor*>& in, const std::vector<DeviceTensor*>& out,
                const DeviceTensor*, int, const std::string& label) override {
     op_.enqueue(*in[0], *in[1], *in[2], *out[0], nullptr, label);
@@ -208,17 +265,36 @@ std::unique_ptr<LayerOp> makeLayerOp(runtime::Runtime& rt, const LayerSpec& l,
       return std::make_unique<EpilogueLayer<ops::ConvTranspose2d>>(
           rt, ops::ConvTranspose2dDesc{l.cin, l.cout, l.ksize, l.act}, f.weight, f.bias, config);
     }
-    case LayerKind::kCorrelation:
-      return std::make_unique<CorrelationLayer>(rt, ops::CorrelationVolumeDesc{l.cin, l.cout},
-                                                store.values(l.weight, weightShape(l)), config);
+    case LayerKind::kCorrelation: {
+      // A volume output (BANet-3D) is the plain mean over the channels, D slices of one.
+      const bool volume = l.out_depth > 1;
+      const std::vector<float> mean =
+          volume ? std::vector<float>(l.cin, 1.0f / l.cin) : store.values(l.weight, weightShape(l));
+      return std::make_unique<CorrelationLayer>(
+          rt, ops::CorrelationVolumeDesc{l.cin, volume ? l.out_depth : l.cout, volume}, mean,
+          config);
+    }
     case LayerKind::kResize:
       return std::make_unique<ResizeLayer>(rt, config);
     case LayerKind::kSplit:
-      return std::make_unique<SplitLayer>(rt, l.cout, config);
+      return std::make_unique<SplitLayer>(rt, l.cout, l.depth, config);
     case LayerKind::kMultiply:
-      return std::make_unique<MultiplyLayer>(rt, config);
+      return std::make_unique<MultiplyLayer>(rt, l.depth, config);
     case LayerKind::kRegression:
-      return std::make_unique<RegressionLayer>(rt, l.cin, config);
+      return std::make_unique<RegressionLayer>(rt, l.cin, l.depth > 1, config);
+    case LayerKind::kNormalize:
+      return std::make_unique<NormalizeLayer>(rt, l.cin, config);
+    case LayerKind::kConv3d: {
+      const Folded f = readFolded(l, store);
+      return std::make_unique<VolumeEpilogueLayer<ops::Conv3d>>(
+          l.depth, rt, ops::Conv3dDesc{l.cin, l.cout, l.ksize, l.stride, l.act}, f.weight, f.bias,
+          config);
+    }
+    case LayerKind::kDeconv3d: {
+      const Folded f = readFolded(l, store);
+      return std::make_unique<VolumeEpilogueLayer<ops::ConvTranspose3d>>(
+          l.depth, rt, ops::ConvTranspose3dDesc{l.cin, l.cout, l.act}, f.weight, f.bias, config);
+    }
     case LayerKind::kUpsample:
       return std::make_unique<UpsampleLayer>(rt, config);
   }

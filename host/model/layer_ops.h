@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "host/model/banet2d_graph.h"
+#include "host/model/graph.h"
 #include "host/model/weight_store.h"
 #include "host/runtime/runtime.h"
 #include "host/tensor/tensor.h"
@@ -25,8 +25,8 @@ class LayerOp {
 };
 
 // Adds the checkpoint keys `layer` reads and the shape each must have: the weight in
-// PyTorch layout (transposed conv [cin][cout][k][k]), its own bias, and the four BatchNorm
-// vectors of the folded BN.
+// PyTorch layout (transposed conv [cin][cout][k][k], 3-D ones a third k), its own bias, and
+// the four BatchNorm vectors of the folded BN.
 void expectedWeights(const LayerSpec& layer, std::map<std::string, TensorShape>& shapes);
 // Every key the graph's layers read (fused or not: the same checkpoint loads either).
 std::map<std::string, TensorShape> expectedWeights(const Graph& graph);

@@ -16,11 +16,13 @@ int paddedChannels(const TensorSpec& tensor, int cb) {
 }  // namespace
 
 double relativeSize(const TensorSpec& tensor, int cb) {
-  return paddedChannels(tensor, cb) / (static_cast<double>(tensor.scale) * tensor.scale);
+  return paddedChannels(tensor, cb) * static_cast<double>(tensor.depth) /
+         (static_cast<double>(tensor.scale) * tensor.scale);
 }
 
 std::uint64_t tensorElements(const TensorSpec& tensor, int cb, int padded_h, int padded_w) {
   return static_cast<std::uint64_t>(paddedChannels(tensor, cb)) *
+         static_cast<std::uint64_t>(tensor.depth) *
          static_cast<std::uint64_t>(padded_h / tensor.scale) *
          static_cast<std::uint64_t>(padded_w / tensor.scale);
 }
@@ -56,7 +58,8 @@ TensorPlan planTensors(const Graph& graph, const std::set<std::string>& keep, bo
   const auto wholeBlocks = [&](int t) { return graph.tensors[t].channels % rules.cb == 0; };
   const auto sameShape = [&](int a, int b) {
     return graph.tensors[a].channels == graph.tensors[b].channels &&
-           graph.tensors[a].scale == graph.tensors[b].scale;
+           graph.tensors[a].scale == graph.tensors[b].scale &&
+           graph.tensors[a].depth == graph.tensors[b].depth;
   };
   // Largest first; among equals, in order of first write (stable and deterministic).
   std::vector<int> order(n);

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "host/model/banet2d_graph.h"
+#include "host/model/graph.h"
 
 namespace banet::model {
 
@@ -38,11 +38,11 @@ struct PlanRules {
 TensorPlan planTensors(const Graph& graph, const std::set<std::string>& keep, bool keep_all,
                        const PlanRules& rules = {});
 
-// A tensor's size relative to the padded input's pixels: blocks × cb / scale².
+// A tensor's size relative to the padded input's pixels: blocks × cb × depth / scale².
 double relativeSize(const TensorSpec& tensor, int cb);
 
 // Elements of a tensor at a padded input size, as DeviceTensor allocates it: ceil(C / cb)
-// blocks of cb lanes at (padded_h / scale) × (padded_w / scale).
+// blocks of cb lanes at depth · (padded_h / scale) × (padded_w / scale).
 std::uint64_t tensorElements(const TensorSpec& tensor, int cb, int padded_h, int padded_w);
 
 }  // namespace banet::model

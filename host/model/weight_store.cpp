@@ -68,7 +68,8 @@ const TensorShape& WeightStore::shape(const std::string& key) const {
   return file_.entry(it->second).shape;
 }
 
-void WeightStore::requireExactly(const std::map<std::string, TensorShape>& expected) const {
+void WeightStore::requireExactly(const std::map<std::string, TensorShape>& expected,
+                                 const std::string& network) const {
   std::vector<std::string> missing, misshaped, unexpected;
   for (const auto& [key, want] : expected) {
     if (!contains(key)) {
@@ -81,7 +82,7 @@ void WeightStore::requireExactly(const std::map<std::string, TensorShape>& expec
   for (const auto& [key, file_key] : file_key_)
     if (expected.count(key) == 0) unexpected.push_back(file_key);
   if (missing.empty() && misshaped.empty() && unexpected.empty()) return;
-  std::string msg = "model file does not match BANet-2D:";
+  std::string msg = "model file does not match " + network + ":";
   if (!missing.empty())
     msg += "\n" + std::to_string(missing.size()) + " missing key(s):" + listOf(missing);
   if (!misshaped.empty())

@@ -26,9 +26,10 @@ class WeightStore {
   // Shape as stored; throws ModelFormatError naming the key when it is missing.
   const TensorShape& shape(const std::string& key) const;
   // Checks the complete set at once: every `expected` key present with its shape, and no
-  // other key in the file. Throws one ModelFormatError listing every missing, mis-shaped
-  // and unexpected key.
-  void requireExactly(const std::map<std::string, TensorShape>& expected) const;
+  // other key in the file. Throws one ModelFormatError ("does not match <network>:")
+  // listing every missing, mis-shaped and unexpected key.
+  void requireExactly(const std::map<std::string, TensorShape>& expected,
+                      const std::string& network) const;
   // fp32 values of `key` after checking its shape and that every value is finite; throws
   // ModelFormatError naming the key, the expected and the actual shape (or the bad value).
   std::vector<float> values(const std::string& key, const TensorShape& expected) const;

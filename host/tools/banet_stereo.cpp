@@ -1,6 +1,6 @@
 // banet_stereo: disparity (and colour, attention, confidence, depth pictures) of rectified
-// stereo pairs with BANet-2D, through the public C API only. Options, exit codes and file
-// formats: docs/cli.md.
+// stereo pairs with BANet-2D or BANet-3D, through the public C API only. Options, exit codes and
+// file formats: docs/cli.md.
 #include <chrono>
 #include <cstdio>
 #include <deque>
@@ -181,6 +181,7 @@ int run(int argc, char** argv) {
     std::fprintf(stderr, "banet_stereo: model %s on %s\n", model.c_str(),
                  net.deviceDescription().c_str());
     std::fprintf(stderr, "banet_stereo: config: %s\n", net.configDescription().c_str());
+    std::fprintf(stderr, "banet_stereo: network: %s\n", net.modelDescription().c_str());
   }
   printCacheReport("banet_stereo", net, o.cache_dir, o.quiet);
   if (!jobs.empty()) return runList(o, net, jobs);

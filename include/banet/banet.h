@@ -231,6 +231,22 @@ typedef struct banet_config_info {
   char name[64];         /* short form, e.g. "f32_cb4_img_mad_gpu" (as banet_bench prints) */
 } banet_config_info;
 
+/* The network a context runs: the model file's metadata names it (tools/convert_checkpoint.py
+   writes model=banet-2d or banet-3d; a file without it is told by its keys). */
+typedef enum banet_network {
+  BANET_NETWORK_2D = 0, /* BANet-2D: 2-D cost aggregation (the mobile network) */
+  BANET_NETWORK_3D = 1  /* BANet-3D: a 4-D cost volume, two 3-D hourglasses */
+} banet_network;
+
+typedef struct banet_model_info {
+  size_t struct_size; /* sizeof(banet_model_info); set by the caller */
+  banet_network network;
+  char name[16];          /* "banet-2d" or "banet-3d" */
+  int max_disparity;      /* full-resolution pixels the regression spans: 192 */
+  int disparity_planes;   /* D, the planes at 1/4 resolution: max_disparity / 4 */
+  uint64_t weight_values; /* numbers in the model file (its tensors' elements) */
+} banet_model_info;
+
 /* What the kernel cache (banet_options.cache_dir) did while banet_create built the
    context's programs. */
 typedef struct banet_cache_info {
@@ -300,6 +316,7 @@ BANET_API banet_status banet_get_device_info(const banet_context* context, banet
 BANET_API banet_status banet_get_timings(const banet_context* context, banet_timings* timings);
 BANET_API banet_status banet_get_cache_info(const banet_context* context, banet_cache_info* info);
 BANET_API banet_status banet_get_config_info(const banet_context* context, banet_config_info* info);
+BANET_API banet_status banet_get_model_info(const banet_context* context, banet_model_info* info);
 
 /* Message of the last failed call on this thread ("" if none); valid until the next call
    on this thread. */

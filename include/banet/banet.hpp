@@ -146,6 +146,14 @@ class Context {
     return info;
   }
 
+  // The network the model file holds (BANet-2D or BANet-3D) and its disparity range.
+  banet_model_info modelInfo() const {
+    banet_model_info info{};
+    info.struct_size = sizeof(info);
+    check(banet_get_model_info(context_, &info));
+    return info;
+  }
+
   banet_cache_info cacheInfo() const {
     banet_cache_info info{};
     info.struct_size = sizeof(info);

@@ -77,8 +77,8 @@ banet_image Pair::image(const std::vector<std::uint8_t>& rgb) const {
   return {width, height, static_cast<std::ptrdiff_t>(width) * 3, BANET_PIXEL_RGB8, rgb.data()};
 }
 
-Fixture::Fixture(const std::string& size)
-    : file(readBytes(dataPath("banet2d_fixture_" + size + ".safetensors"))) {
+Fixture::Fixture(const std::string& size, const std::string& network)
+    : file(readBytes(dataPath(network + "_fixture_" + size + ".safetensors"))) {
   const auto shape = file.shape("left");  // [1, 3, H, W]
   pair.height = static_cast<int>(shape[2]);
   pair.width = static_cast<int>(shape[3]);
@@ -91,10 +91,10 @@ int Fixture::metaInt(const std::string& key) const {
   return std::stoi(metadata.at(key));
 }
 
-const Fixture& fixture(const std::string& size) {
+const Fixture& fixture(const std::string& size, const std::string& network) {
   static std::map<std::string, std::unique_ptr<Fixture>> cache;
-  auto& slot = cache[size];
-  if (!slot) slot = std::make_unique<Fixture>(size);
+  auto& slot = cache[network + "/" + size];
+  if (!slot) slot = std::make_unique<Fixture>(size, network);
   return *slot;
 }
 

@@ -55,15 +55,16 @@ struct Pair {
   banet_image rightImage() const { return image(right); }
 };
 
-// A golden fixture ("64x96", "75x209"): its RGB8 inputs and reference tensors.
+// A golden fixture ("64x96", "75x209") of BANet-2D or, with network "banet3d", BANet-3D:
+// its RGB8 inputs and reference tensors.
 struct Fixture {
-  explicit Fixture(const std::string& size);
+  explicit Fixture(const std::string& size, const std::string& network = "banet2d");
   SafetensorsFile file;
   Pair pair;
   std::map<std::string, std::string> metadata;
   int metaInt(const std::string& key) const;
 };
-const Fixture& fixture(const std::string& size);
+const Fixture& fixture(const std::string& size, const std::string& network = "banet2d");
 
 // A float plane of width × height with `pad` extra floats per row filled with a sentinel,
 // to check that the library writes exactly the rows it should.

@@ -1,5 +1,5 @@
 // Fuzz target: the safetensors reader (SafeTensors::fromMemory) on arbitrary bytes, then
-// the weight checks Banet2d::load makes before it needs a device: the key index
+// the weight checks Network::load makes before it needs a device: the key index
 // (WeightStore), every expected BANet-2D tensor's shape and values, and the exact key set.
 // A ModelFormatError is the documented rejection; anything else is a finding.
 #include <cstddef>
@@ -7,8 +7,9 @@
 #include <map>
 #include <string>
 
-#include "host/model/banet2d.h"
+#include "host/model/banet2d_graph.h"
 #include "host/model/layer_ops.h"
+#include "host/model/network.h"
 #include "host/model/safetensors.h"
 #include "host/model/weight_store.h"
 
@@ -17,11 +18,11 @@ namespace {
 using banet::ModelFormatError;
 using namespace banet::model;
 
-// The keys and shapes a BANet-2D checkpoint must hold, as Banet2d::load builds them.
+// The keys and shapes a BANet-2D checkpoint must hold, as Network::load builds them.
 const std::map<std::string, TensorShape>& expectedBanet2dWeights() {
   static const std::map<std::string, TensorShape> expected = [] {
     std::map<std::string, TensorShape> shapes;
-    for (const LayerSpec& l : buildBanet2dGraph(Banet2d::kDisparities).layers)
+    for (const LayerSpec& l : buildBanet2dGraph(Network::kDisparities).layers)
       expectedWeights(l, shapes);
     return shapes;
   }();
@@ -43,7 +44,7 @@ void checkWeights(const SafeTensors& file) {
     } catch (const ModelFormatError&) {  // wrong shape or a non-finite value
     }
   }
-  store.requireExactly(expectedBanet2dWeights());
+  store.requireExactly(expectedBanet2dWeights(), "BANet-2D");
 }
 
 }  // namespace

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "host/model/banet2d.h"
+#include "host/model/network.h"
 #include "host/model/safetensors.h"
 #include "tests/support/fixture_image.h"
 
@@ -44,7 +44,7 @@ struct Pair {
   }
 };
 
-inline std::vector<float> runDisparity(Banet2d& model, const Pair& p) {
+inline std::vector<float> runDisparity(Network& model, const Pair& p) {
   std::vector<float> disp(static_cast<std::size_t>(p.height) * p.width);
   model.compute(p.image(p.left), p.image(p.right), disp.data(),
                 static_cast<std::ptrdiff_t>(p.width * sizeof(float)));

@@ -1,4 +1,4 @@
-// Golden tests of BANet-2D (host/model/banet2d.cpp) against the PyTorch reference
+// Golden tests of BANet-2D (host/model/network.cpp) against the PyTorch reference
 // (tools/banet_ref.py) on the fixtures of tests/data (tools/make_fixtures.py): the weights
 // are loaded through the real safetensors path, each pair runs from its 8-bit images, and
 // the disparity and the intermediates are compared with the reference's float32 run.
@@ -12,7 +12,7 @@
 #include <memory>
 #include <sstream>
 
-#include "host/model/banet2d.h"
+#include "host/model/network.h"
 #include "tests/model/golden_pair.h"
 #include "tests/support/test_support.h"
 
@@ -54,18 +54,18 @@ const std::vector<std::string> kPairs = {"64x96", "70x100", "75x209"};
 
 // The network, loaded once for all the golden tests (its kernels build once), with the
 // default memory plan; released at the end of the run, before the runtime.
-Banet2d& goldenModel() {
+Network& goldenModel() {
   return test::testLifetime("golden f32_cb8", [] {
-    return Banet2d::load(test::testRuntime(), dataPath(kWeights), {Precision::kF32, 8});
+    return Network::load(test::testRuntime(), dataPath(kWeights), {Precision::kF32, 8});
   });
 }
 
 // The same network keeping the tensors the golden tests compare readable after a run.
-Banet2d& inspectableModel();
+Network& inspectableModel();
 
 class Banet2dGolden : public ::testing::TestWithParam<std::string> {
  protected:
-  Banet2d& model_ = goldenModel();
+  Network& model_ = goldenModel();
 };
 
 // Max abs error <= 1e-3 px over every pixel. The reference itself is float32; its distance
@@ -113,19 +113,19 @@ const Check kChecks[] = {
     {"disp_padded", 1e-4, "4·Σ w·d0 over the padded image; the crop is held to 1e-3 px"},
 };
 
-Banet2d& inspectableModel() {
+Network& inspectableModel() {
   return test::testLifetime("golden f32_cb8 inspectable", [] {
-    Banet2dOptions options;
+    NetworkOptions options;
     for (const Check& c : kChecks) options.keep.insert(c.name);
     options.keep.erase("up_weights");
     options.keep.insert("up_logits");
-    return Banet2d::load(test::testRuntime(), dataPath(kWeights), {Precision::kF32, 8}, options);
+    return Network::load(test::testRuntime(), dataPath(kWeights), {Precision::kF32, 8}, options);
   });
 }
 
 TEST_P(Banet2dGolden, IntermediatesMatchPyTorch) {
   const Pair p(GetParam());
-  Banet2d& model = inspectableModel();
+  Network& model = inspectableModel();
   runDisparity(model, p);
   for (const Check& c : kChecks) {
     SCOPED_TRACE(std::string(c.name) + ": " + c.why);
@@ -163,8 +163,8 @@ constexpr double kF16StorageMaxPx = 1.5;
 constexpr double kF16StorageMeanPx = 0.15;
 
 TEST_P(Banet2dGolden, F16StorageDisparityIsClose) {
-  Banet2d& model = test::testLifetime("golden f16s_cb8", [] {
-    return Banet2d::load(test::testRuntime(), dataPath(kWeights), {Precision::kF16Storage, 8});
+  Network& model = test::testLifetime("golden f16s_cb8", [] {
+    return Network::load(test::testRuntime(), dataPath(kWeights), {Precision::kF16Storage, 8});
   });
   const Pair p(GetParam());
   const std::vector<float> disp = runDisparity(model, p);
@@ -182,7 +182,7 @@ TEST_P(Banet2dGolden, F16StorageDisparityIsClose) {
 class Banet2dGoldenLayouts : public ::testing::TestWithParam<KernelConfig> {};
 
 TEST_P(Banet2dGoldenLayouts, DisparityMatchesPyTorch) {
-  Banet2d model = Banet2d::load(test::testRuntime(), dataPath(kWeights), GetParam());
+  Network model = Network::load(test::testRuntime(), dataPath(kWeights), GetParam());
   const Pair p("64x96");
   const std::vector<float> disp = runDisparity(model, p);
   const std::vector<float> want = p.file.floats("disp");
@@ -220,7 +220,7 @@ class Banet2dGoldenF16 : public ::testing::TestWithParam<std::tuple<KernelConfig
 
 TEST_P(Banet2dGoldenF16, EmulatedFp16DisparityIsClose) {
   const auto& [config, size] = GetParam();
-  Banet2d model = Banet2d::load(test::testRuntime(), dataPath(kWeights), config);
+  Network model = Network::load(test::testRuntime(), dataPath(kWeights), config);
   const Pair p(size);
   const std::vector<float> disp = runDisparity(model, p);
   for (float d : disp) ASSERT_TRUE(std::isfinite(d)) << "fp16 produced a non-finite disparity";
@@ -251,7 +251,7 @@ INSTANTIATE_TEST_SUITE_P(Configs, Banet2dGoldenF16,
 // Two runs of one input give the same bits, also after a run at another size (which
 // reallocates every tensor), and with every tensor in memory of its own.
 TEST(Banet2dGoldenRepeat, RunsAreBitIdentical) {
-  Banet2d& model = goldenModel();
+  Network& model = goldenModel();
   const Pair big("75x209"), small("64x96");
   const std::vector<float> first = runDisparity(model, big);
   const std::vector<float> second = runDisparity(model, big);
@@ -260,10 +260,10 @@ TEST(Banet2dGoldenRepeat, RunsAreBitIdentical) {
   ASSERT_EQ(first.size(), second.size());
   EXPECT_EQ(std::memcmp(first.data(), second.data(), first.size() * sizeof(float)), 0);
   EXPECT_EQ(std::memcmp(first.data(), third.data(), first.size() * sizeof(float)), 0);
-  Banet2dOptions keep_all;
+  NetworkOptions keep_all;
   keep_all.keep_all_tensors = true;
-  Banet2d unshared =
-      Banet2d::load(test::testRuntime(), dataPath(kWeights), {Precision::kF32, 8}, keep_all);
+  Network unshared =
+      Network::load(test::testRuntime(), dataPath(kWeights), {Precision::kF32, 8}, keep_all);
   const std::vector<float> fourth = runDisparity(unshared, big);
   EXPECT_EQ(std::memcmp(first.data(), fourth.data(), first.size() * sizeof(float)), 0);
   std::cout << "[golden] tensor memory at 96x224 f32_cb8: " << model.tensorBytes() / 1e6

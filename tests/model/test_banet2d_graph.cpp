@@ -136,7 +136,7 @@ double plannedBytes(const Graph& g, const TensorPlan& plan, int cb) {
   return planned;
 }
 
-// tensorElements (what Banet2d allocates, checks against the device and reports) against
+// tensorElements (what Network allocates, checks against the device and reports) against
 // the formula above, for every tensor of the graph in each channel block.
 TEST(Banet2dGraph, TensorElementsAreBlocksTimesPixels) {
   const Graph g = buildBanet2dGraph(48);

@@ -1,7 +1,7 @@
-// Tests of loading BANet-2D checkpoints (host/model/banet2d.cpp, weight_store.cpp): the key
+// Tests of loading BANet-2D checkpoints (host/model/network.cpp, weight_store.cpp): the key
 // spellings of the authors' files are accepted, and every broken file is rejected with a
 // ModelFormatError (or ModelFileError) that names the problem. Also the argument checks of
-// Banet2d::compute and inputs of sizes other than the fixtures'.
+// Network::compute and inputs of sizes other than the fixtures'.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,80 +11,31 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
-#include "host/model/banet2d.h"
+#include "host/model/network.h"
 #include "host/tensor/half.h"
+#include "tests/model/editable_safetensors.h"
 #include "tests/support/test_support.h"
 
 namespace banet::model {
 namespace {
 
-using nlohmann::json;
-
 const std::string kWeightsPath =
     std::string(BANET_TEST_DATA_DIR) + "/banet2d_fixture_weights.safetensors";
 const KernelConfig kConfig{Precision::kF32, 8};
 
-std::vector<unsigned char> readBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using test_files::expectRejected;
+using test_files::loadBytes;
+using test_files::readBytes;
 
 const std::vector<unsigned char>& weightBytes() {
   static const std::vector<unsigned char> bytes = readBytes(kWeightsPath);
   return bytes;
 }
 
-// The fixture weights split into the JSON header and the data section, to be edited.
-struct EditableFile {
-  json header;
-  std::vector<unsigned char> data;
-
-  EditableFile() {
-    const auto& b = weightBytes();
-    std::uint64_t n = 0;
-    for (int i = 7; i >= 0; --i) n = (n << 8) | b[static_cast<std::size_t>(i)];
-    header = json::parse(b.begin() + 8, b.begin() + 8 + static_cast<std::ptrdiff_t>(n));
-    data.assign(b.begin() + 8 + static_cast<std::ptrdiff_t>(n), b.end());
-  }
-  std::vector<unsigned char> bytes() const {
-    const std::string text = header.dump();
-    std::vector<unsigned char> out;
-    const std::uint64_t n = text.size();
-    for (int i = 0; i < 8; ++i) out.push_back(static_cast<unsigned char>(n >> (8 * i)));
-    out.insert(out.end(), text.begin(), text.end());
-    out.insert(out.end(), data.begin(), data.end());
-    return out;
-  }
-  // Renames every tensor key with `rename` (metadata untouched).
-  void renameKeys(const std::function<std::string(const std::string&)>& rename) {
-    json renamed;
-    for (const auto& [key, value] : header.items())
-      renamed[key == "__metadata__" ? key : rename(key)] = value;
-    header = renamed;
-  }
-  // Byte offset of element `i` of an F16 tensor in the data section.
-  std::size_t f16Offset(const std::string& key, std::size_t i) const {
-    return header.at(key).at("data_offsets")[0].get<std::size_t>() + 2 * i;
-  }
+// The fixture weights, to be edited.
+struct EditableFile : test_files::EditableFile {
+  EditableFile() : test_files::EditableFile(weightBytes()) {}
 };
-
-Banet2d loadBytes(const std::vector<unsigned char>& bytes) {
-  return Banet2d::load(test::testRuntime(), SafeTensors::fromMemory(bytes.data(), bytes.size()),
-                       kConfig);
-}
-
-// Loads `bytes` expecting a ModelFormatError whose message holds every one of `needles`.
-void expectRejected(const std::vector<unsigned char>& bytes,
-                    const std::vector<std::string>& needles) {
-  try {
-    loadBytes(bytes);
-    FAIL() << "the model loaded; expected a ModelFormatError";
-  } catch (const ModelFormatError& e) {
-    for (const auto& needle : needles)
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos)
-          << "message lacks '" << needle << "': " << e.what();
-  }
-}
 
 // A deterministic stereo-like pair of any size: textured left, right shifted by 5 px.
 struct SyntheticPair {
@@ -105,7 +56,7 @@ struct SyntheticPair {
     return {width, height, static_cast<std::ptrdiff_t>(width) * 3, ops::PixelFormat::kRGB8,
             rgb.data()};
   }
-  std::vector<float> run(Banet2d& model) const {
+  std::vector<float> run(Network& model) const {
     std::vector<float> disp(static_cast<std::size_t>(width) * height);
     model.compute(image(left), image(right), disp.data(),
                   static_cast<std::ptrdiff_t>(width * sizeof(float)));
@@ -113,15 +64,15 @@ struct SyntheticPair {
   }
 };
 
-Banet2d& plainModel() {
+Network& plainModel() {
   return test::testLifetime(
-      "loader plain", [] { return Banet2d::load(test::testRuntime(), kWeightsPath, kConfig); });
+      "loader plain", [] { return Network::load(test::testRuntime(), kWeightsPath, kConfig); });
 }
 
 TEST(Banet2dGoldenWeights, ModulePrefixedKeysLoadAndGiveTheSameBits) {
   EditableFile f;
   f.renameKeys([](const std::string& k) { return "module." + k; });
-  Banet2d prefixed = loadBytes(f.bytes());
+  Network prefixed = loadBytes(f.bytes());
   const SyntheticPair pair(96, 64);
   const std::vector<float> a = pair.run(prefixed), b = pair.run(plainModel());
   EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)), 0);
@@ -150,7 +101,7 @@ TEST(Banet2dGoldenWeights, RejectsTruncatedFile) {
               static_cast<std::streamsize>(bytes.size()));
   }
   try {
-    Banet2d::load(test::testRuntime(), path, kConfig);
+    Network::load(test::testRuntime(), path, kConfig);
     FAIL() << "a truncated file loaded";
   } catch (const ModelFormatError& e) {
     EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
@@ -160,7 +111,7 @@ TEST(Banet2dGoldenWeights, RejectsTruncatedFile) {
 }
 
 TEST(Banet2dGoldenWeights, RejectsMissingFile) {
-  EXPECT_THROW(Banet2d::load(test::testRuntime(), kWeightsPath + ".absent", kConfig),
+  EXPECT_THROW(Network::load(test::testRuntime(), kWeightsPath + ".absent", kConfig),
                ModelFileError);
 }
 
@@ -222,7 +173,7 @@ TEST(Banet2dGoldenWeights, RejectsAnotherDisparityCount) {
 }
 
 TEST(Banet2dGoldenWeights, ComputeRejectsBadArguments) {
-  Banet2d& model = plainModel();
+  Network& model = plainModel();
   const SyntheticPair a(64, 32), b(65, 32);
   std::vector<float> out(64 * 32);
   const auto row = static_cast<std::ptrdiff_t>(64 * sizeof(float));
@@ -237,9 +188,9 @@ TEST(Banet2dGoldenWeights, ComputeRejectsBadArguments) {
 }
 
 TEST(Banet2dGoldenWeights, IntermediatesNeedARunAndAKeptTensor) {
-  Banet2dOptions options;
+  NetworkOptions options;
   options.keep = {"d0"};
-  Banet2d model = Banet2d::load(test::testRuntime(), kWeightsPath, kConfig, options);
+  Network model = Network::load(test::testRuntime(), kWeightsPath, kConfig, options);
   EXPECT_THROW(model.intermediate("d0"), InvalidArgument);
   EXPECT_EQ(model.tensorBytes(), 0u);
   const SyntheticPair pair(64, 32);
@@ -248,13 +199,13 @@ TEST(Banet2dGoldenWeights, IntermediatesNeedARunAndAKeptTensor) {
   EXPECT_EQ(model.intermediate("disp_padded").size(), 32u * 64u);  // always kept
   EXPECT_THROW(model.intermediate("cv"), InvalidArgument);         // shares memory
   options.keep = {"no_such_tensor"};
-  EXPECT_THROW(Banet2d::load(test::testRuntime(), kWeightsPath, kConfig, options), InvalidArgument);
+  EXPECT_THROW(Network::load(test::testRuntime(), kWeightsPath, kConfig, options), InvalidArgument);
 }
 
 // Any size runs: the padding of imagePadding, odd sizes, a width whose 1/4 is below D.
 // The disparity is a convex mix of d0 ∈ [0, D − 1], times 4.
 TEST(Banet2dGoldenWeights, RunsAnyInputSize) {
-  Banet2d& model = plainModel();
+  Network& model = plainModel();
   for (const auto& [w, h] : {std::pair<int, int>{32, 32}, {33, 47}, {250, 41}}) {
     SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h));
     const SyntheticPair pair(w, h);
@@ -262,7 +213,7 @@ TEST(Banet2dGoldenWeights, RunsAnyInputSize) {
     for (float d : disp) {
       ASSERT_TRUE(std::isfinite(d));
       ASSERT_GE(d, 0.0f);
-      ASSERT_LE(d, 4.0f * (Banet2d::kDisparities - 1) + 1e-3f);
+      ASSERT_LE(d, 4.0f * (Network::kDisparities - 1) + 1e-3f);
     }
     // A strided destination: each row lands at its offset, the gap bytes stay untouched.
     const std::size_t stride = static_cast<std::size_t>(w) + 3;

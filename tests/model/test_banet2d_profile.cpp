@@ -11,7 +11,7 @@
 #include <iostream>
 #include <map>
 
-#include "host/model/banet2d.h"
+#include "host/model/network.h"
 
 namespace banet::model {
 namespace {
@@ -22,7 +22,7 @@ TEST(Banet2dProfile, DISABLED_ForwardAt96x224) {
   runtime::Runtime rt(options);
   const char* cb_env = std::getenv("BANET_PROFILE_CB");
   const KernelConfig config{Precision::kF32, cb_env ? std::atoi(cb_env) : 8};
-  Banet2d model = Banet2d::load(
+  Network model = Network::load(
       rt, std::string(BANET_TEST_DATA_DIR) + "/banet2d_fixture_weights.safetensors", config);
   const int w = 209, h = 75;
   std::vector<std::uint8_t> left(3u * w * h), right(3u * w * h);

@@ -11,6 +11,7 @@
 #include <map>
 #include <set>
 
+#include "host/model/banet2d_graph.h"
 #include "host/model/layer_ops.h"
 
 namespace banet::model {

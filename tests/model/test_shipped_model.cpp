@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "host/model/banet2d.h"
+#include "host/model/network.h"
 #include "tests/model/golden_pair.h"
 #include "tests/support/test_support.h"
 
@@ -30,9 +30,9 @@ const Pair& goldenPair() {
   return pair;
 }
 
-Banet2d& shippedModel() {
+Network& shippedModel() {
   return test::testLifetime("shipped f32_cb8", [] {
-    return Banet2d::load(test::testRuntime(), shippedModelPath(), {Precision::kF32, 8});
+    return Network::load(test::testRuntime(), shippedModelPath(), {Precision::kF32, 8});
   });
 }
 
@@ -89,7 +89,7 @@ constexpr double kF16ShippedMeanPx = 0.075;
 TEST(ShippedModel, EmulatedFp16IsFiniteAndCloseAlsoOnFlatRegions) {
   KernelConfig f16 = {Precision::kF16, 8};
   f16.fp16_emulated = true;
-  Banet2d half = Banet2d::load(test::testRuntime(), shippedModelPath(), f16);
+  Network half = Network::load(test::testRuntime(), shippedModelPath(), f16);
   Pair banded = goldenPair(), flat = goldenPair();
   const int band = banded.width * 2 / 5;
   for (int y = 0; y < banded.height; ++y)

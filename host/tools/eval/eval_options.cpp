@@ -20,7 +20,8 @@ std::string checkCombination(const EvalOptions& o) {
 constexpr const char* kDescription =
     "usage: banet_eval --list pairs.txt [options]\n"
     "       banet_eval --left L --right R --gt G [options]\n\n"
-    "Scores BANet-2D (and OpenCV StereoSGBM as a baseline) against ground-truth disparity:\n"
+    "Scores BANet (2-D or 3-D: the model file's network; OpenCV StereoSGBM as a baseline)\n"
+    "against ground-truth disparity:\n"
     "EPE, bad-1, bad-2, bad-3 and KITTI D1, as a table on stdout and optionally JSON.";
 constexpr const char* kFooter =
     "metrics (over the pixels with known ground truth; error = |d - gt|)\n"
@@ -67,8 +68,8 @@ void defineOptions(CLI::App& app, EvalOptions& o) {
 
   app.option_defaults()->group("model and device");
   cli::addPath(app, "--model", &o.model,
-               "BANet-2D safetensors (default: the shipped model,\n"
-               "models/banet2d.safetensors)");
+               "BANet-2D or BANet-3D safetensors (default: the shipped\n"
+               "model, models/banet2d.safetensors)");
   cli::addValue(
       app, "--device", "SPEC",
       [&o](const std::string& v) { return stereo::storeDeviceSpec(v, &o.device); },

@@ -56,7 +56,8 @@ std::string checkCombination(const Options& o) {
 constexpr const char* kDescription =
     "usage: banet_stereo --left L --right R [outputs] [options]\n"
     "       banet_stereo --list pairs.txt [options]\n\n"
-    "Disparity of a rectified stereo pair with BANet-2D on an OpenCL device.";
+    "Disparity of a rectified stereo pair with BANet-2D or BANet-3D (the network the\n"
+    "model file holds) on an OpenCL device.";
 constexpr const char* kExitCodes =
     "exit codes: 0 ok, 2 usage, 3 input/output file, 4 model, 5 device, 1 internal error";
 
@@ -115,8 +116,8 @@ void defineOptions(CLI::App& app, Options& o) {
 
   app.option_defaults()->group("model and device");
   cli::addPath(app, "--model", &o.model,
-               "BANet-2D safetensors (default: the shipped model,\n"
-               "models/banet2d.safetensors)");
+               "BANet-2D or BANet-3D safetensors (default: the shipped\n"
+               "model, models/banet2d.safetensors)");
   cli::addValue(
       app, "--device", "SPEC", [&o](const std::string& v) { return storeDeviceSpec(v, &o.device); },
       "auto (default: BANET_DEVICE, else first GPU, else CPU), cpu,\n"

@@ -117,6 +117,18 @@ std::string StereoNet::configDescription() const {
   return describeConfig(c);
 }
 
+std::string StereoNet::modelDescription() const {
+  banet_model_info m{};
+  m.struct_size = sizeof m;
+  check(banet_get_model_info(context_.get(), &m), "cannot query the model");
+  const double millions = static_cast<double>(m.weight_values) / 1e6;
+  char weights[32];
+  std::snprintf(weights, sizeof weights, "%.1f M weights", millions);
+  return std::string(m.network == BANET_NETWORK_3D ? "BANet-3D" : "BANet-2D") +
+         " (D = " + std::to_string(m.disparity_planes) + ", max disparity " +
+         std::to_string(m.max_disparity) + " px, " + weights + ")";
+}
+
 std::string describeConfig(const banet_config_info& c) {
   std::string precision = banet_precision_name(c.precision);
   if (c.fp16_emulated) precision += " (emulated)";

@@ -39,6 +39,8 @@ class StereoNet {
   std::string deviceDescription() const;
   // The configuration in use: "fp32, image storage, cb 4, mad, gpu tiles".
   std::string configDescription() const;
+  // "BANet-3D (D = 48, 3.7 M weights)": the network the model file holds.
+  std::string modelDescription() const;
   // formatTimings() of the last compute (stages with profiling).
   std::string lastTimings() const;
 

@@ -1,6 +1,8 @@
-// BANet-2D inference on one OpenCL device: loads an authors' checkpoint (converted to
-// safetensors by tools/convert_checkpoint.py), runs the layer list of host/model/
-// banet2d_graph.h, pads and crops as the authors' evaluation. The C API wraps this class.
+// BANet-2D or BANet-3D inference on one OpenCL device: one executor for both networks.
+// Loads an authors' checkpoint (converted to safetensors by tools/convert_checkpoint.py,
+// which names the network in the file's metadata), builds that network's Graph
+// (host/model/banet2d_graph.h, banet3d_graph.h), runs its layer list, pads and crops as the
+// authors' evaluation. The C API wraps this class.
 #pragma once
 
 #include <cstddef>
@@ -10,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "host/model/banet2d_graph.h"
+#include "host/model/graph.h"
 #include "host/model/graph_fusion.h"
 #include "host/model/safetensors.h"
 #include "host/ops/crop_output.h"
@@ -20,7 +22,7 @@
 
 namespace banet::model {
 
-struct Banet2dOptions {
+struct NetworkOptions {
   // Tensors of one shape whose lifetimes do not overlap share device memory (at 544×960,
   // f32 cb8: 427 MB instead of 1.76 GB), so most intermediates are overwritten during a
   // pass. These stay readable through intermediate() after compute(): the tensors named
@@ -40,7 +42,7 @@ struct OutputPlane {
   std::ptrdiff_t stride = 0;
 };
 
-struct Banet2dOutputs {
+struct NetworkOutputs {
   OutputPlane disparity;  // required: disparity of the left image in pixels
   // Optional, computed only when asked for, each at 1/4 resolution, upsampled bilinearly ×4
   // to the padded size and cropped like the disparity: the probability mass within one
@@ -49,30 +51,32 @@ struct Banet2dOutputs {
   OutputPlane attention;
 };
 
-// A pass in flight (Banet2d::submit .. wait): the packed pixels its uploads read and the
+// A pass in flight (Network::submit .. wait): the packed pixels its uploads read and the
 // events of its read-backs. Owned by the caller; movable, so frames can queue up.
-struct Banet2dFrame {
+struct NetworkFrame {
   std::vector<unsigned char> left_pixels, right_pixels;
   std::vector<EventHandle> reads;
   bool inFlight() const { return !reads.empty(); }
 };
 
-class Banet2d {
+class Network {
  public:
-  static constexpr int kMaxDisparity = 192;               // the authors' max_disp
+  static constexpr int kMaxDisparity = 192;               // the authors' max_disp (both)
   static constexpr int kDisparities = kMaxDisparity / 4;  // D planes at 1/4 resolution
 
-  // Reads the weights, checks every key and shape (ModelFormatError lists what is wrong),
-  // folds the BatchNorms and uploads the weights in `config`'s storage precision. The
+  // Reads the weights, takes the network from the file's metadata (`model`: banet-2d or
+  // banet-3d; without it, from the keys only one network has), checks every key and shape
+  // (ModelFormatError lists what is wrong), folds the BatchNorms and uploads the weights in
+  // `config`'s storage precision. The
   // Runtime must outlive the model. ModelFileError when the file cannot be read.
-  static Banet2d load(runtime::Runtime& rt, const std::string& path, const KernelConfig& config,
-                      const Banet2dOptions& options = {});
-  static Banet2d load(runtime::Runtime& rt, const SafeTensors& weights, const KernelConfig& config,
-                      const Banet2dOptions& options = {});
+  static Network load(runtime::Runtime& rt, const std::string& path, const KernelConfig& config,
+                      const NetworkOptions& options = {});
+  static Network load(runtime::Runtime& rt, const SafeTensors& weights, const KernelConfig& config,
+                      const NetworkOptions& options = {});
 
-  Banet2d(Banet2d&&) noexcept;
-  Banet2d& operator=(Banet2d&&) noexcept;
-  ~Banet2d();
+  Network(Network&&) noexcept;
+  Network& operator=(Network&&) noexcept;
+  ~Network();
 
   // Disparity of `left` in pixels: left.height rows of left.width floats written
   // `stride_bytes` apart. Both images must have one size (any size; padded by edge
@@ -84,17 +88,17 @@ class Banet2d {
   // The same with the optional outputs; the disparity is bit-identical with or without them.
   // It is submit() and wait() in one.
   void compute(const ops::HostImage& left, const ops::HostImage& right,
-               const Banet2dOutputs& outputs);
+               const NetworkOutputs& outputs);
   // Enqueues compute()'s whole pass, flushes it to the device and returns without waiting:
   // the pixels are copied into `frame` (the caller may reuse its images), the outputs'
   // memory is written when wait(frame) returns and must stay valid until then. Frames run in
   // submission order on the runtime's in-order queue. If it throws, nothing of the pass is
   // left running (it waits for what it had enqueued), so no output is written afterwards.
   void submit(const ops::HostImage& left, const ops::HostImage& right,
-              const Banet2dOutputs& outputs, Banet2dFrame& frame);
+              const NetworkOutputs& outputs, NetworkFrame& frame);
   // Waits for a submitted frame's read-backs and empties `frame`; throws ClError when a
   // command of its pass failed on the device.
-  void wait(Banet2dFrame& frame);
+  void wait(NetworkFrame& frame);
 
   // The whole pass from an application's device images into its device planes (the
   // disparity required, the optional ones when their memory is set): no host copy, no
@@ -112,7 +116,7 @@ class Banet2d {
 
   const Graph& graph() const;
   const KernelConfig& config() const;
-  // A kept tensor (see Banet2dOptions) of the last compute() in NCHW order (names:
+  // A kept tensor (see NetworkOptions) of the last compute() in NCHW order (names:
   // graph().tensors, e.g. "f4_left", "corr", "d0", "disp_padded"); waits for the device.
   // Throws InvalidArgument for an unknown or unkept name, or before the first compute().
   std::vector<float> intermediate(const std::string& name) const;
@@ -120,13 +124,15 @@ class Banet2d {
   // Device bytes of the tensor memory at the current input size (0 before the first
   // compute()).
   std::uint64_t tensorBytes() const;
+  // Numbers in the model file the network was loaded from (its tensors' elements).
+  std::uint64_t weightValues() const;
   // What one buffer per graph tensor would take at the current input size (what the memory
   // plan saves: host/model/tensor_plan.h); 0 before the first compute().
   std::uint64_t unsharedTensorBytes() const;
 
  private:
   struct Impl;
-  explicit Banet2d(std::unique_ptr<Impl> impl);
+  explicit Network(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
 

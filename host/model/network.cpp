@@ -1,4 +1,4 @@
-#include "host/model/banet2d.h"
+#include "host/model/network.h"
 
 #include <cstdint>
 #include <fstream>
@@ -7,6 +7,8 @@
 #include <optional>
 #include <string>
 
+#include "host/model/banet2d_graph.h"
+#include "host/model/banet3d_graph.h"
 #include "host/model/layer_ops.h"
 #include "host/model/tensor_plan.h"
 #include "host/model/weight_store.h"
@@ -17,11 +19,9 @@
 namespace banet::model {
 namespace {
 
-// D is baked into the weights: cost_stem reads D planes, each conv_final writes D.
-void requireDisparities(const WeightStore& store, const std::map<std::string, std::string>& meta) {
-  const int want = Banet2d::kDisparities;
-  const std::string need = "; this BANet-2D needs D = " + std::to_string(want) + " (max_disp " +
-                           std::to_string(Banet2d::kMaxDisparity) + ")";
+// BANet-2D bakes D into its weights: cost_stem reads D planes, each conv_final writes D.
+void requireDisparities2d(const WeightStore& store) {
+  const int want = Network::kDisparities;
   const struct {
     const char* key;
     std::size_t dim;
@@ -34,19 +34,48 @@ void requireDisparities(const WeightStore& store, const std::map<std::string, st
     if (s.size() == 4 && s[c.dim] != want)
       throw ModelFormatError("checkpoint is for D = " + std::to_string(s[c.dim]) +
                              " disparity planes (max_disp " + std::to_string(4 * s[c.dim]) +
-                             "): " + c.key + " has shape " + shapeString(s) + need);
+                             "): " + c.key + " has shape " + shapeString(s) +
+                             "; this BANet-2D needs D = " + std::to_string(want) + " (max_disp " +
+                             std::to_string(Network::kMaxDisparity) + ")");
   }
-  // tools/convert_checkpoint.py writes both into the header metadata.
-  for (const auto& [key, value] :
-       {std::pair<std::string, int>{"max_disp", Banet2d::kMaxDisparity}, {"num_disp", want}}) {
+}
+
+// tools/convert_checkpoint.py writes max_disp and num_disp into the header metadata.
+void requireDisparityMetadata(const std::map<std::string, std::string>& meta,
+                              const std::string& network) {
+  const std::string need = "; this " + network +
+                           " needs D = " + std::to_string(Network::kDisparities) + " (max_disp " +
+                           std::to_string(Network::kMaxDisparity) + ")";
+  for (const auto& [key, value] : {std::pair<std::string, int>{"max_disp", Network::kMaxDisparity},
+                                   {"num_disp", Network::kDisparities}}) {
     const auto it = meta.find(key);
     if (it != meta.end() && it->second != std::to_string(value))
       throw ModelFormatError("checkpoint metadata says " + key + " = " + it->second + need);
   }
 }
 
+// Which network a file holds: its metadata's `model` (tools/convert_checkpoint.py writes
+// banet-2d or banet-3d), or for a file without one the keys only one network has.
+std::string networkOf(const WeightStore& store, const std::map<std::string, std::string>& meta) {
+  const auto it = meta.find("model");
+  if (it != meta.end()) {
+    if (it->second == "banet-2d" || it->second == "banet-3d") return it->second;
+    throw ModelFormatError("the file's metadata names the model '" + it->second +
+                           "'; BANet-CL runs banet-2d and banet-3d");
+  }
+  const bool is_2d =
+      store.contains("cost_stem.conv.weight") || store.contains("build_cv.desc.weight");
+  const bool is_3d = store.contains("corr_stem.conv.weight") || store.contains("desc.weight");
+  if (is_2d && is_3d)
+    throw ModelFormatError(
+        "the file mixes BANet-2D keys (cost_stem.*, build_cv.*) and BANet-3D "
+        "keys (corr_stem.*, desc.*); it is neither network");
+  if (is_3d) return "banet-3d";
+  return "banet-2d";  // also what the missing-key report then checks a foreign file against
+}
+
 void require(bool ok, const std::string& what) {
-  if (!ok) throw InvalidArgument("Banet2d: " + what);
+  if (!ok) throw InvalidArgument("Network: " + what);
 }
 
 void requirePlane(const OutputPlane& plane, const char* what, int width) {
@@ -82,7 +111,7 @@ std::uint64_t tensorBytesOf(const DeviceTensor& t, const KernelConfig& config) {
 
 }  // namespace
 
-struct Banet2d::Impl {
+struct Network::Impl {
   struct Bound {
     const LayerSpec* spec;
     std::vector<int> inputs, outputs;
@@ -98,7 +127,7 @@ struct Banet2d::Impl {
     OptionalMap(runtime::Runtime& rt, const KernelConfig& cfg) : crop(rt, cfg) {}
   };
 
-  Impl(runtime::Runtime& runtime, const KernelConfig& cfg, Graph g, const Banet2dOptions& options)
+  Impl(runtime::Runtime& runtime, const KernelConfig& cfg, Graph g, const NetworkOptions& options)
       : rt(runtime),
         config(cfg),
         graph(std::move(g)),
@@ -117,6 +146,12 @@ struct Banet2d::Impl {
     for (std::size_t l = 0; l < graph.layers.size(); ++l)
       for (const auto& in : graph.layers[l].inputs)
         if (in == graph.attention) attention_last_reader = l;
+  }
+
+  const LayerSpec& regressionLayer() const {
+    for (const LayerSpec& l : graph.layers)
+      if (l.kind == LayerKind::kRegression) return l;
+    throw std::logic_error("the graph has no regression layer");
   }
 
   int tensorIndex(const std::string& name) const {
@@ -165,11 +200,11 @@ struct Banet2d::Impl {
       if (e.code() != CL_MEM_OBJECT_ALLOCATION_FAILURE && e.code() != CL_OUT_OF_RESOURCES &&
           e.code() != CL_OUT_OF_HOST_MEMORY)
         throw;
-      throw OutOfMemory("Banet2d: the device ran out of memory allocating the tensors for " + size +
+      throw OutOfMemory("Network: the device ran out of memory allocating the tensors for " + size +
                         " (" + mib(total) + " of " + mib(plannedBytes(padded_h, padded_w)) +
                         " allocated): " + e.what());
     } catch (const std::bad_alloc&) {
-      throw OutOfMemory("Banet2d: host memory ran out allocating the tensors for " + size);
+      throw OutOfMemory("Network: host memory ran out allocating the tensors for " + size);
     }
     // Every graph tensor as a view of its slot (the slot's largest tensor has its shape).
     std::vector<DeviceTensor> fresh_views;
@@ -184,7 +219,7 @@ struct Banet2d::Impl {
 
   Shape tensorShape(int tensor, int padded_h, int padded_w) const {
     const TensorSpec& t = graph.tensors[tensor];
-    return {t.channels, padded_h / t.scale, padded_w / t.scale};
+    return {t.channels, t.depth * (padded_h / t.scale), padded_w / t.scale};  // volume.h
   }
 
   // Bytes of a graph tensor at a padded size, as DeviceTensor allocates them.
@@ -214,12 +249,12 @@ struct Banet2d::Impl {
     }
     const std::uint64_t budget = memory / 10 * 9;
     if (planned > budget)
-      throw OutOfMemory("Banet2d: " + size + " needs " + mib(planned) + " of tensors, more than " +
+      throw OutOfMemory("Network: " + size + " needs " + mib(planned) + " of tensors, more than " +
                         mib(budget) + " (90% of the " + mib(memory) + " of " + whose +
                         "); use a smaller input (e.g. downscale it)");
     for (int i : plan.slot_tensor)
       if (tensorBytesAt(i, padded_h, padded_w) > d.max_alloc_bytes)
-        throw OutOfMemory("Banet2d: " + size + " needs a tensor (" + graph.tensors[i].name +
+        throw OutOfMemory("Network: " + size + " needs a tensor (" + graph.tensors[i].name +
                           ") of " + mib(tensorBytesAt(i, padded_h, padded_w)) +
                           ", more than one allocation may hold on " + d.name + " (" +
                           mib(d.max_alloc_bytes) + ", CL_DEVICE_MAX_MEM_ALLOC_SIZE)");
@@ -234,7 +269,10 @@ struct Banet2d::Impl {
     if (!upsample || upsample->desc().out_h != in.h || upsample->desc().out_w != in.w)
       upsample.emplace(rt, ops::ResizeBilinearDesc{in.h, in.w}, config);
     if (want_confidence) {
-      if (!regression) regression.emplace(rt, ops::DisparityRegressionDesc{kDisparities}, config);
+      if (!regression) {
+        const LayerSpec& reg = regressionLayer();
+        regression.emplace(rt, ops::DisparityRegressionDesc{reg.cin, reg.depth > 1}, config);
+      }
       ensureTensor(rt, confidence_quarter, quarter, config);
       ensureTensor(rt, confidence_map.padded, full, config);
     }
@@ -253,7 +291,7 @@ struct Banet2d::Impl {
     const int i = tensorIndex(name);
     require(plan.kept[i], "tensor '" + name +
                               "' shares memory with later tensors; name it in "
-                              "Banet2dOptions::keep to read it after compute()");
+                              "NetworkOptions::keep to read it after compute()");
     require(!slots.empty(), "no intermediates before the first compute()");
     return tensor(i);
   }
@@ -317,7 +355,7 @@ struct Banet2d::Impl {
 
   runtime::Runtime& rt;
   // compute()'s frame: its pixel copies keep their capacity from pass to pass.
-  Banet2dFrame sync_frame;
+  NetworkFrame sync_frame;
   KernelConfig config;
   Graph graph;
   std::map<std::string, int> index;
@@ -327,6 +365,7 @@ struct Banet2d::Impl {
   std::vector<DeviceTensor> views;          // per graph tensor, in its slot's memory
   std::uint64_t bytes = 0;                  // of the slots and the optional outputs' tensors
   std::uint64_t optional_bytes = 0;         // of the optional outputs' tensors
+  std::uint64_t weight_values = 0;          // numbers in the model file
   ops::ImageInput left_input, right_input;  // one staging buffer each
   ops::CropOutput crop;
 
@@ -339,44 +378,52 @@ struct Banet2d::Impl {
   OptionalMap confidence_map, attention_map;
 };
 
-Banet2d::Banet2d(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
-Banet2d::Banet2d(Banet2d&&) noexcept = default;
-Banet2d& Banet2d::operator=(Banet2d&&) noexcept = default;
-Banet2d::~Banet2d() = default;
+Network::Network(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Network::Network(Network&&) noexcept = default;
+Network& Network::operator=(Network&&) noexcept = default;
+Network::~Network() = default;
 
-Banet2d Banet2d::load(runtime::Runtime& rt, const std::string& path, const KernelConfig& config,
-                      const Banet2dOptions& options) {
+Network Network::load(runtime::Runtime& rt, const std::string& path, const KernelConfig& config,
+                      const NetworkOptions& options) {
   return load(rt, SafeTensors::fromFile(path), config, options);
 }
 
-Banet2d Banet2d::load(runtime::Runtime& rt, const SafeTensors& weights, const KernelConfig& config,
-                      const Banet2dOptions& options) {
+Network Network::load(runtime::Runtime& rt, const SafeTensors& weights, const KernelConfig& config,
+                      const NetworkOptions& options) {
   const WeightStore store(weights);
-  requireDisparities(store, weights.metadata());
+  const std::string network = networkOf(store, weights.metadata());
+  const bool is_3d = network == "banet-3d";
+  if (!is_3d) requireDisparities2d(store);
+  requireDisparityMetadata(weights.metadata(), is_3d ? "BANet-3D" : "BANet-2D");
   // The key set is checked before anything touches the device.
-  Graph graph = buildBanet2dGraph(kDisparities);
-  store.requireExactly(expectedWeights(graph));
+  Graph graph = is_3d ? buildBanet3dGraph(kDisparities) : buildBanet2dGraph(kDisparities);
+  store.requireExactly(expectedWeights(graph),
+                       (is_3d ? "BANet-3D" : "BANet-2D") + std::string(" (the file's ") +
+                           (weights.metadata().count("model") ? "metadata says " : "keys say ") +
+                           network + ")");
   if (!options.keep_all_tensors) fuseExpansions(graph, options.expand_fusion, options.keep);
   auto impl = std::make_unique<Impl>(rt, config, std::move(graph), options);
   impl->bind(store);
-  return Banet2d(std::move(impl));
+  for (const TensorEntry& t : weights.tensors())
+    impl->weight_values += static_cast<std::uint64_t>(t.elements());
+  return Network(std::move(impl));
 }
 
-void Banet2d::compute(const ops::HostImage& left, const ops::HostImage& right, float* disparity,
+void Network::compute(const ops::HostImage& left, const ops::HostImage& right, float* disparity,
                       std::ptrdiff_t stride_bytes) {
-  Banet2dOutputs outputs;
+  NetworkOutputs outputs;
   outputs.disparity = {disparity, stride_bytes};
   compute(left, right, outputs);
 }
 
-void Banet2d::compute(const ops::HostImage& left, const ops::HostImage& right,
-                      const Banet2dOutputs& outputs) {
+void Network::compute(const ops::HostImage& left, const ops::HostImage& right,
+                      const NetworkOutputs& outputs) {
   submit(left, right, outputs, impl_->sync_frame);
   wait(impl_->sync_frame);
 }
 
-void Banet2d::submit(const ops::HostImage& left, const ops::HostImage& right,
-                     const Banet2dOutputs& outputs, Banet2dFrame& frame) {
+void Network::submit(const ops::HostImage& left, const ops::HostImage& right,
+                     const NetworkOutputs& outputs, NetworkFrame& frame) {
   require(!frame.inFlight(), "the frame is still in flight: wait for it first");
   require(left.width > 0 && left.height > 0, "image size " + std::to_string(left.width) + "x" +
                                                  std::to_string(left.height) + " is not positive");
@@ -418,11 +465,11 @@ void Banet2d::submit(const ops::HostImage& left, const ops::HostImage& right,
       [&] { frame.reads.clear(); });
 }
 
-void Banet2d::prepare(int width, int height, bool confidence, bool attention) {
+void Network::prepare(int width, int height, bool confidence, bool attention) {
   impl_->guarded([&] { impl_->prepare(width, height, confidence, attention); }, [] {});
 }
 
-void Banet2d::enqueue(const ops::DeviceImage& left, const ops::DeviceImage& right,
+void Network::enqueue(const ops::DeviceImage& left, const ops::DeviceImage& right,
                       const DeviceOutputs& outputs) {
   require(left.width == right.width && left.height == right.height,
           "left image is " + std::to_string(left.width) + "x" + std::to_string(left.height) +
@@ -450,7 +497,7 @@ void Banet2d::enqueue(const ops::DeviceImage& left, const ops::DeviceImage& righ
       [] {});
 }
 
-void Banet2d::wait(Banet2dFrame& frame) {
+void Network::wait(NetworkFrame& frame) {
   require(frame.inFlight(), "the frame is not in flight");
   // Emptied however the wait ends: a failed frame is over, the next one is not poisoned.
   std::vector<EventHandle> reads = std::move(frame.reads);
@@ -469,27 +516,31 @@ void Banet2d::wait(Banet2dFrame& frame) {
   frame.right_pixels.clear();
 }
 
-const Graph& Banet2d::graph() const {
+const Graph& Network::graph() const {
   return impl_->graph;
 }
 
-const KernelConfig& Banet2d::config() const {
+const KernelConfig& Network::config() const {
   return impl_->config;
 }
 
-std::vector<float> Banet2d::intermediate(const std::string& name) const {
+std::vector<float> Network::intermediate(const std::string& name) const {
   return download(impl_->rt, impl_->kept(name));
 }
 
-Shape Banet2d::intermediateShape(const std::string& name) const {
+Shape Network::intermediateShape(const std::string& name) const {
   return impl_->kept(name).shape();
 }
 
-std::uint64_t Banet2d::tensorBytes() const {
+std::uint64_t Network::weightValues() const {
+  return impl_->weight_values;
+}
+
+std::uint64_t Network::tensorBytes() const {
   return impl_->bytes;
 }
 
-std::uint64_t Banet2d::unsharedTensorBytes() const {
+std::uint64_t Network::unsharedTensorBytes() const {
   if (impl_->views.empty()) return 0;
   const Shape& in = impl_->views[impl_->tensorIndex(impl_->graph.left_input)].shape();
   std::uint64_t total = 0;

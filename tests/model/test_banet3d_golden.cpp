@@ -1,0 +1,143 @@
+// Golden tests of BANet-3D (host/model/network.cpp running host/model/banet3d_graph.cpp)
+// against the PyTorch reference (tools/banet3d_ref.py) on the fixtures of tests/data
+// (tools/make_fixtures_3d.py): the weights load through the real safetensors path (the
+// network from the file's metadata), each pair runs from its 8-bit images, and the
+// disparity (all three pairs) and the intermediates (64x96) are compared with the
+// reference's float32 run.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "host/model/network.h"
+#include "tests/model/golden_pair.h"
+#include "tests/support/test_support.h"
+
+namespace banet::model {
+namespace {
+
+using test_golden::dataPath;
+using test_golden::errorStats;
+using test_golden::ErrorStats;
+using test_golden::Pair;
+using test_golden::runDisparity;
+
+const char* const kWeights = "banet3d_fixture_weights.safetensors";
+
+Pair pair3d(const std::string& size) {
+  return Pair(size, dataPath("banet3d_fixture_" + size + ".safetensors"));
+}
+
+// A fixture tensor's shape as the tensor that holds it: [1, C, H, W] or a volume
+// [1, C, D, H, W] as C × (D·H) × W (host/tensor/volume.h).
+Shape heldShape(const TensorEntry& e) {
+  const auto dim = [&](std::size_t i) { return static_cast<int>(e.shape[i]); };
+  if (e.shape.size() == 5) return {dim(1), dim(2) * dim(3), dim(4)};
+  return {dim(1), dim(2), dim(3)};
+}
+
+double maxAbs(const std::vector<float>& v) {
+  double m = 0;
+  for (float x : v) m = std::max(m, std::fabs(static_cast<double>(x)));
+  return m;
+}
+
+// Each intermediate with the tolerance it needs, as a fraction of the tensor's largest
+// magnitude: the float32 rounding of another summation order, which grows with the depth
+// of the network before a tensor (as for BANet-2D: tests/model/test_banet2d_golden.cpp).
+// Measured (PoCL, f32_cb8_cpu, 2026-12-21): 8e-7 (s2), 1.5-5.7e-6 (F4..F32, corr, cv),
+// 3.7-6.6e-6 (attn, agg0, agg1), 1.3-2e-6 (d0, disp_padded); the limits leave 10-30x.
+struct Check {
+  const char* name;
+  double tol;  // of max|reference|
+  const char* why;
+};
+const Check kChecks[] = {
+    {"left_padded", 0, "integers: exact"},
+    {"s2_left", 1e-5, "two convs"},
+    {"f4_left", 5e-5, "about 45 layers deep"},
+    {"f4_right", 5e-5, "as f4_left"},
+    {"f8_left", 5e-5, "about 40 layers deep"},
+    {"f16_left", 5e-5, "about 35 layers deep"},
+    {"f32_left", 5e-5, "the backbone's end, about 30 layers deep"},
+    {"corr", 1e-4, "F4 through conv, desc, the norms and a 48-channel mean"},
+    {"cv", 1e-4, "corr through one 3-D conv"},
+    {"attn", 1e-4, "sigmoid of the attention branch; scale ~1"},
+    {"agg0", 2e-4, "about 20 3-D layers on cv, with six excitations"},
+    {"agg1", 2e-4, "as agg0"},
+    {"d0", 2e-4, "softmax regression over D of the fused agg0/agg1"},
+    {"disp_padded", 2e-4, "4·Σ w·d0; the crop is held to 1e-3 px"},
+};
+
+// The network in `config`, loaded once per configuration for the pairs (its kernels build
+// once), keeping the tensors the intermediate checks read.
+Network& goldenModel(const KernelConfig& config) {
+  return test::testLifetime("golden 3d " + config.name(), [&] {
+    NetworkOptions options;
+    for (const Check& c : kChecks) options.keep.insert(c.name);
+    return Network::load(test::testRuntime(), dataPath(kWeights), config, options);
+  });
+}
+
+void expectIntermediatesMatch(Network& model, const Pair& p) {
+  for (const Check& c : kChecks) {
+    SCOPED_TRACE(std::string(c.name) + ": " + c.why);
+    const Shape shape = heldShape(p.file.entry(c.name));
+    ASSERT_EQ(model.intermediateShape(c.name), shape);
+    const std::vector<float> got = model.intermediate(c.name);
+    const std::vector<float> want = p.file.floats(c.name);
+    const double scale = maxAbs(want);
+    const ErrorStats e = errorStats(got, want);
+    std::cout << "[golden 3d] " << p.size << " " << c.name << ": max abs " << e.max_abs
+              << " (scale " << scale << ", relative " << e.max_abs / std::max(scale, 1e-30)
+              << ")\n";
+    EXPECT_TRUE(test::allClose(got, want, shape, {c.tol * scale, 0}));
+  }
+}
+
+// Parameterised by configuration and pair (Configs/Banet3dGolden/<config>: one process per
+// configuration, tests/cmake/register_config_groups.cmake).
+class Banet3dGolden : public ::testing::TestWithParam<std::tuple<KernelConfig, std::string>> {};
+
+// Max abs error <= 1e-3 px, BANet-2D's bound: the reference is float32, 0.9e-4 .. 2.1e-4 px
+// from its float64 run (tools/README.md), and ours differs from it by summation order only.
+// The pair that carries intermediates (64x96) checks them too; a second run gives the same
+// bits.
+TEST_P(Banet3dGolden, DisparityMatchesPyTorch) {
+  const auto& [config, size] = GetParam();
+  Network& model = goldenModel(config);
+  EXPECT_EQ(model.graph().network, "banet-3d");
+  const Pair p = pair3d(size);
+  const std::vector<float> disp = runDisparity(model, p);
+  const std::vector<float> want = p.file.floats("disp");
+  const ErrorStats vs32 = errorStats(disp, want);
+  const ErrorStats vs64 = errorStats(disp, p.file.floats("disp_f64"));
+  std::cout << "[golden 3d] " << p.size << " " << config.name()
+            << " disparity vs PyTorch float32: max abs " << vs32.max_abs << " px, mean abs "
+            << vs32.mean_abs << " px; vs float64: max abs " << vs64.max_abs << " px\n";
+  EXPECT_TRUE(test::allClose(disp, want, {1, p.height, p.width}, {1e-3, 0}));
+  if (p.file.contains("cv")) expectIntermediatesMatch(model, p);
+  EXPECT_EQ(runDisparity(model, p), disp);
+}
+
+std::vector<KernelConfig> goldenConfigs() {
+  std::vector<KernelConfig> out;
+  for (const KernelConfig& c : test::allConfigs())
+    if (c.name() == "f32_cb8_cpu") out.push_back(c);
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Configs, Banet3dGolden,
+                         ::testing::Combine(::testing::ValuesIn(goldenConfigs()),
+                                            ::testing::Values("64x96", "70x100", "75x209")),
+                         [](const ::testing::TestParamInfo<Banet3dGolden::ParamType>& info) {
+                           return std::get<0>(info.param).name() + "_pair_" +
+                                  std::get<1>(info.param);
+                         });
+
+}  // namespace
+}  // namespace banet::model
