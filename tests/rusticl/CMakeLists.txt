@@ -59,8 +59,10 @@ list(APPEND _groups
   # golden's kernels with other weights) and Banet2dGoldenRepeat (ten forwards at 96x224,
   # 12 min).
   "model.golden_f32|banet_tests|Fixtures/Banet2dGolden.DisparityMatchesPyTorch/pair_64x96:Fixtures/Banet2dGolden.IntermediatesMatchPyTorch/pair_64x96"
-  # Emulated fp16 arithmetic in each fp16 configuration (buffers cb 8, images cb 4).
-  "model.golden_f16e|banet_tests|Configs/Banet2dGoldenF16.*_pair_64x96"
+  # Emulated fp16 arithmetic on half images with GPU launch sizes (the Adreno-like form).
+  # f16e_cb8_cpu's golden is PoCL's: its loads and stores run here in the f16s_cb8_cpu
+  # operator groups, its arithmetic in this group (20 s of llvmpipe time saved).
+  "model.golden_f16e|banet_tests|Configs/Banet2dGoldenF16.*/f16e_cb4_img_gpu_pair_64x96"
   # The network in the layouts with GPU launch sizes (the CPU-tile ones are PoCL's, as above).
   "model.layouts|banet_tests|Configs/Banet2dGoldenLayouts.*/f32_cb4_gpu:Configs/Banet2dGoldenLayouts.*/f32_cb4_img_gpu"
   # The loader's checks; RunsAnyInputSize (three sizes, 80 s) and ModulePrefixedKeys (two
