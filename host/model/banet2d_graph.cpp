@@ -93,38 +93,19 @@ void aggregation(Builder& b, const std::string& p, const std::string& in, const 
 }  // namespace
 
 Graph buildBanet2dGraph(int num_disp) {
-  Graph g;
-  g.network = "banet-2d";
-  Builder b(g);
-  g.left_input = b.declare("left_padded", 3, 1);
-  g.right_input = b.declare("right_padded", 3, 1);
-  b.setStage(Stage::kFeatures);
-  for (const std::string side : {"left", "right"})
-    imageFront(b, side, side == "left" ? g.left_input : g.right_input,
-               {32, 16, 32, kAct, kDeconvKernel, false});
-  b.setStage(Stage::kCorrelation);
-  costVolume(b, num_disp);
-  b.setStage(Stage::kAttention);
-  const int attention_inputs[3] = {64, 64, 192};
-  spatialAttention(b, attention_inputs, 32, kAct, "attn");
-
-  LayerSpec split;
-  split.name = "bilateral_split";
-  split.kind = LayerKind::kSplit;
-  split.inputs = {"cv", "attn"};
-  split.outputs = {"cv_detail", "cv_smooth"};
-  split.cin = split.cout = 32;
-  b.add(std::move(split), 4);
-  b.setStage(Stage::kDetailAggregation);
-  aggregation(b, "cost_agg0", "cv_detail", "agg0", num_disp);
-  b.setStage(Stage::kSmoothAggregation);
-  aggregation(b, "cost_agg1", "cv_smooth", "agg1", num_disp);
-
-  b.setStage(Stage::kRegressionUpsample);
-  regressionAndUpsampling(b, num_disp, {64, 16, 32, kAct, kDeconvKernel});
-  g.output = "disp_padded";
-  g.attention = "attn";
-  return g;
+  BilateralNetwork n;
+  n.network = "banet-2d";
+  n.front = {32, 16, 32, kAct, kDeconvKernel, false};
+  n.attention_inputs[0] = 64;
+  n.attention_inputs[1] = 64;
+  n.attention_inputs[2] = 192;
+  n.attention_width = 32;
+  n.cost_channels = 32;
+  n.upsampling = {64, 16, 32, kAct, kDeconvKernel};
+  n.cost_volume = [num_disp](Builder& b) { costVolume(b, num_disp); };
+  n.aggregation = [num_disp](Builder& b, const std::string& p, const std::string& in,
+                             const std::string& out) { aggregation(b, p, in, out, num_disp); };
+  return buildBilateralNetwork(n, num_disp);
 }
 
 }  // namespace banet::model

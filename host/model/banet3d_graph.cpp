@@ -150,38 +150,19 @@ Graph buildBanet3dGraph(int num_disp) {
   if (num_disp <= 0 || num_disp % 8 != 0)
     throw std::invalid_argument("BANet-3D needs a positive multiple of 8 disparity planes, not " +
                                 std::to_string(num_disp));
-  Graph g;
-  g.network = "banet-3d";
-  Builder b(g);
-  g.left_input = b.declare("left_padded", 3, 1);
-  g.right_input = b.declare("right_padded", 3, 1);
-  b.setStage(Stage::kFeatures);
-  for (const std::string side : {"left", "right"})
-    imageFront(b, side, side == "left" ? g.left_input : g.right_input,
-               {48, 32, 48, kAct, kDeconvKernel, true});
-  b.setStage(Stage::kCorrelation);
-  costVolume(b, num_disp);
-  b.setStage(Stage::kAttention);
-  const int attention_inputs[3] = {96, 64, 192};
-  spatialAttention(b, attention_inputs, 64, kAct, "attn");
-
-  LayerSpec split;
-  split.name = "bilateral_split";
-  split.kind = LayerKind::kSplit;
-  split.inputs = {"cv", "attn"};
-  split.outputs = {"cv_detail", "cv_smooth"};
-  split.cin = split.cout = kCostChannels;
-  b.add(std::move(split), 4, num_disp);
-  b.setStage(Stage::kDetailAggregation);
-  hourglass(b, "cost_agg0", "cv_detail", "agg0");
-  b.setStage(Stage::kSmoothAggregation);
-  hourglass(b, "cost_agg1", "cv_smooth", "agg1");
-
-  b.setStage(Stage::kRegressionUpsample);
-  regressionAndUpsampling(b, num_disp, {96, 32, 32, kAct, kDeconvKernel});
-  g.output = "disp_padded";
-  g.attention = "attn";
-  return g;
+  BilateralNetwork n;
+  n.network = "banet-3d";
+  n.front = {48, 32, 48, kAct, kDeconvKernel, true};
+  n.attention_inputs[0] = 96;
+  n.attention_inputs[1] = 64;
+  n.attention_inputs[2] = 192;
+  n.attention_width = 64;
+  n.cost_channels = kCostChannels;
+  n.cost_depth = num_disp;
+  n.upsampling = {96, 32, 32, kAct, kDeconvKernel};
+  n.cost_volume = [num_disp](Builder& b) { costVolume(b, num_disp); };
+  n.aggregation = hourglass;
+  return buildBilateralNetwork(n, num_disp);
 }
 
 }  // namespace banet::model

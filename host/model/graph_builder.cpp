@@ -244,4 +244,37 @@ void regressionAndUpsampling(Builder& b, int num_disp, const UpsamplingPath& pat
   b.add(std::move(up), 1);
 }
 
+Graph buildBilateralNetwork(const BilateralNetwork& n, int num_disp) {
+  Graph g;
+  g.network = n.network;
+  Builder b(g);
+  g.left_input = b.declare("left_padded", 3, 1);
+  g.right_input = b.declare("right_padded", 3, 1);
+  b.setStage(Stage::kFeatures);
+  for (const std::string side : {"left", "right"})
+    imageFront(b, side, side == "left" ? g.left_input : g.right_input, n.front);
+  b.setStage(Stage::kCorrelation);
+  n.cost_volume(b);
+  b.setStage(Stage::kAttention);
+  spatialAttention(b, n.attention_inputs, n.attention_width, n.front.act, "attn");
+
+  LayerSpec split;
+  split.name = "bilateral_split";
+  split.kind = LayerKind::kSplit;
+  split.inputs = {"cv", "attn"};
+  split.outputs = {"cv_detail", "cv_smooth"};
+  split.cin = split.cout = n.cost_channels;
+  b.add(std::move(split), 4, n.cost_depth);
+  b.setStage(Stage::kDetailAggregation);
+  n.aggregation(b, "cost_agg0", "cv_detail", "agg0");
+  b.setStage(Stage::kSmoothAggregation);
+  n.aggregation(b, "cost_agg1", "cv_smooth", "agg1");
+
+  b.setStage(Stage::kRegressionUpsample);
+  regressionAndUpsampling(b, num_disp, n.upsampling);
+  g.output = "disp_padded";
+  g.attention = "attn";
+  return g;
+}
+
 }  // namespace banet::model

@@ -6,6 +6,7 @@
 // ("fnet.block1.0.conv_pw[left]" for the per-image parts).
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -108,5 +109,24 @@ struct UpsamplingPath {
   int deconv_k = 3;
 };
 void regressionAndUpsampling(Builder& b, int num_disp, const UpsamplingPath& path);
+
+// The bilateral network both papers' models are: per image the front, the cost volume "cv"
+// (`cost_volume`), the attention "attn", the bilateral split of cv by A, the detail and
+// smooth aggregations (`aggregation(prefix, in, out)`: cost_agg0 on cv_detail → agg0,
+// cost_agg1 on cv_smooth → agg1), then regression and upsampling; each part in its stage.
+struct BilateralNetwork {
+  std::string network;  // Graph::network
+  ImageFront front;
+  int attention_inputs[3] = {0, 0, 0};  // F4, F8, F16 channels
+  int attention_width = 0;
+  int cost_channels = 0;  // of cv
+  int cost_depth = 1;     // of cv: 1, or D for a volume
+  UpsamplingPath upsampling;
+  std::function<void(Builder&)> cost_volume;
+  std::function<void(Builder&, const std::string& prefix, const std::string& in,
+                     const std::string& out)>
+      aggregation;
+};
+Graph buildBilateralNetwork(const BilateralNetwork& n, int num_disp);
 
 }  // namespace banet::model
