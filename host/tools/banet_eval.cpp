@@ -58,6 +58,7 @@ int run(int argc, char** argv) {
   info.untrained_fixture = model.untrained_fixture;
   info.device = net.deviceDescription();
   info.config = net.configDescription();
+  info.network = net.networkName();
   if (!o.quiet) {
     std::fprintf(stderr, "banet_eval: model %s on %s, %zu pair(s)\n", model.path.c_str(),
                  info.device.c_str(), pairs.size());

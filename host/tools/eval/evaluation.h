@@ -62,6 +62,7 @@ struct RunInfo {
   std::string model;
   bool untrained_fixture = false;
   std::string device;
+  std::string network = "BANet-2D";  // what the model file holds (StereoNet::networkName)
   std::string config;   // the kernel configuration in use (StereoNet::configDescription)
   SgbmParameters sgbm;  // evaluate() sets it: the chosen configuration of the last pair
 };

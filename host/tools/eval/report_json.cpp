@@ -152,6 +152,7 @@ json reportJson(const EvalRun& run, const EvalOptions& o) {
           {"options", options},
           {"model", {{"path", run.info.model}, {"untrained_fixture", run.info.untrained_fixture}}},
           {"device", run.info.device},
+          {"network", run.info.network},
           {"config", run.info.config},
           {"metrics",
            {{"error", "|d - gt| px over pixels with known gt (finite, > 0)"},

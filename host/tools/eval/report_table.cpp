@@ -85,7 +85,8 @@ std::string formatTable(const EvalRun& run, bool per_pair) {
     label_width = std::max(label_width, static_cast<int>(p.stem.size()) + 2);
   const bool sgbm = run.sgbm.has_value();
 
-  std::string text = padded("", label_width + 10) + " | " + padded("BANet-2D", kBanetWidth - 1);
+  std::string text =
+      padded("", label_width + 10) + " | " + padded(run.info.network, kBanetWidth - 1);
   if (sgbm) text += " | OpenCV StereoSGBM (invalid filled)";
   text += "\n" + padded("pair", label_width) +
           "  known px |     EPE  bad-1  bad-2  bad-3     D1       ms";

@@ -1,4 +1,5 @@
-// The table banet_eval prints on stdout: BANet-2D and StereoSGBM side by side.
+// The table banet_eval prints on stdout: BANet (the model file's network) and StereoSGBM side by
+// side.
 #pragma once
 
 #include <string>

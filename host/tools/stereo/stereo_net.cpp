@@ -129,6 +129,11 @@ std::string StereoNet::modelDescription() const {
          std::to_string(m.max_disparity) + " px, " + weights + ")";
 }
 
+std::string StereoNet::networkName() const {
+  const std::string d = modelDescription();
+  return d.substr(0, d.find(' '));
+}
+
 std::string describeConfig(const banet_config_info& c) {
   std::string precision = banet_precision_name(c.precision);
   if (c.fp16_emulated) precision += " (emulated)";

@@ -39,8 +39,10 @@ class StereoNet {
   std::string deviceDescription() const;
   // The configuration in use: "fp32, image storage, cb 4, mad, gpu tiles".
   std::string configDescription() const;
-  // "BANet-3D (D = 48, 3.7 M weights)": the network the model file holds.
+  // "BANet-3D (D = 48, max disparity 192 px, 3.7 M weights)": the network the model file
+  // holds; networkName() is its first word.
   std::string modelDescription() const;
+  std::string networkName() const;
   // formatTimings() of the last compute (stages with profiling).
   std::string lastTimings() const;
 
