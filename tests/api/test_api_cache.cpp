@@ -44,6 +44,7 @@ ContextPtr createWithCache(const std::string& dir, double* ms = nullptr) {
 
 TEST(ApiCache, TheSecondCreateCompilesNothingAndComputesTheSame) {
   const fs::path dir = freshDir("second");
+  const banet::test::RemoveOnExit cleanup(dir);
   const Pair& p = fixture("64x96").pair;
   double first_ms = 0, second_ms = 0;
   ContextPtr first = createWithCache(dir.string(), &first_ms);
@@ -90,6 +91,7 @@ TEST(ApiCache, NoCacheDirWritesNothing) {
 // A cache is an optimisation: one that cannot be used costs time, never the context.
 TEST(ApiCache, AnUnusableCacheDirIsReportedNotFatal) {
   const fs::path blocker = freshDir("blocked");
+  const banet::test::RemoveOnExit cleanup(blocker);
   std::ofstream(blocker.string()) << "a file, not a directory";
   ContextPtr context = createWithCache((blocker / "kernels").string());
   ASSERT_TRUE(context) << banet_last_error();
@@ -116,6 +118,7 @@ TEST(ApiCache, BadArguments) {
 
 TEST(ApiCache, CppWrapperReportsTheSame) {
   const fs::path dir = freshDir("cpp");
+  const banet::test::RemoveOnExit cleanup(dir);
   banet_options options = banet::defaultOptions();
   const std::string dir_text = dir.string();
   options.cache_dir = dir_text.c_str();

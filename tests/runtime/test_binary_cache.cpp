@@ -43,7 +43,9 @@ void writeBytes(const fs::path& path, const std::vector<unsigned char>& bytes) {
 const std::vector<unsigned char> kBinary = {1, 2, 3, 250, 0, 7};
 
 TEST(BinaryCacheFile, StoreThenLoadReturnsTheBytes) {
-  const BinaryCache cache(freshDir("roundtrip").string());  // created by the store
+  const fs::path dir = freshDir("roundtrip");
+  const test::RemoveOnExit cleanup(dir);
+  const BinaryCache cache(dir.string());  // created by the store
   std::string problem;
   ASSERT_TRUE(cache.store("key one", kBinary, problem)) << problem;
   const auto loaded = cache.load("key one", problem);
@@ -55,7 +57,9 @@ TEST(BinaryCacheFile, StoreThenLoadReturnsTheBytes) {
 }
 
 TEST(BinaryCacheFile, AMissingFileIsAPlainMiss) {
-  const BinaryCache cache(freshDir("miss").string());
+  const fs::path dir = freshDir("miss");
+  const test::RemoveOnExit cleanup(dir);
+  const BinaryCache cache(dir.string());
   std::string problem;
   EXPECT_FALSE(cache.load("absent", problem).has_value());
   EXPECT_TRUE(problem.empty());
@@ -72,7 +76,9 @@ TEST(BinaryCacheFile, DisabledCacheNeitherLoadsNorStores) {
 
 // Each damage a file can suffer is rejected with a reason, never loaded.
 TEST(BinaryCacheFile, DamagedFilesAreRejectedWithAReason) {
-  const BinaryCache cache(freshDir("damaged").string());
+  const fs::path dir = freshDir("damaged");
+  const test::RemoveOnExit cleanup(dir);
+  const BinaryCache cache(dir.string());
   std::string problem;
   ASSERT_TRUE(cache.store("k", kBinary, problem)) << problem;
   const fs::path path = cache.pathFor("k");
@@ -112,7 +118,9 @@ long peakRssKib() {
 // used to allocate and zero the 2 GiB that a file of 35 bytes claimed (found by
 // fuzz_binary_cache).
 TEST(BinaryCacheFile, ALengthPastTheEndIsRejectedWithoutAllocatingIt) {
-  const BinaryCache cache(freshDir("length").string());
+  const fs::path dir = freshDir("length");
+  const test::RemoveOnExit cleanup(dir);
+  const BinaryCache cache(dir.string());
   std::string problem;
   ASSERT_TRUE(cache.store("k", kBinary, problem)) << problem;
   const fs::path path = cache.pathFor("k");
@@ -135,7 +143,9 @@ TEST(BinaryCacheFile, ALengthPastTheEndIsRejectedWithoutAllocatingIt) {
 }
 
 TEST(BinaryCacheFile, AFileOfAnotherKeyIsRejected) {
-  const BinaryCache cache(freshDir("other-key").string());
+  const fs::path dir = freshDir("other-key");
+  const test::RemoveOnExit cleanup(dir);
+  const BinaryCache cache(dir.string());
   std::string problem;
   ASSERT_TRUE(cache.store("driver 1.0", kBinary, problem)) << problem;
   // Same file name, other key text: what a hash collision would look like.
@@ -146,6 +156,7 @@ TEST(BinaryCacheFile, AFileOfAnotherKeyIsRejected) {
 
 TEST(BinaryCacheFile, AnUnwritableDirectoryIsReportedNotThrown) {
   const fs::path blocker = freshDir("blocked");
+  const test::RemoveOnExit cleanup(blocker);
   std::ofstream(blocker.string()) << "a file where the directory should be";
   const BinaryCache cache((blocker / "sub").string());
   std::string problem;
@@ -193,6 +204,7 @@ std::vector<float> addWithFreshRuntime(const fs::path& cache_dir, BinaryCacheSta
 
 TEST(RuntimeBinaryCache, SecondRuntimeLoadsWhatTheFirstCompiled) {
   const fs::path dir = freshDir("runtime");
+  const test::RemoveOnExit cleanup(dir);
   BinaryCacheStats first, second;
   std::size_t first_builds = 0, second_builds = 0;
   const auto compiled = addWithFreshRuntime(dir, first, first_builds);
@@ -208,6 +220,7 @@ TEST(RuntimeBinaryCache, SecondRuntimeLoadsWhatTheFirstCompiled) {
 
 TEST(RuntimeBinaryCache, ADamagedFileIsRebuiltAndReplaced) {
   const fs::path dir = freshDir("runtime-damaged");
+  const test::RemoveOnExit cleanup(dir);
   BinaryCacheStats stats;
   std::size_t builds = 0;
   const auto compiled = addWithFreshRuntime(dir, stats, builds);
@@ -231,6 +244,7 @@ TEST(RuntimeBinaryCache, ADamagedFileIsRebuiltAndReplaced) {
 // A binary the driver refuses (valid file, garbage device code) is rebuilt from source.
 TEST(RuntimeBinaryCache, ABinaryTheDriverRefusesIsRebuilt) {
   const fs::path dir = freshDir("runtime-refused");
+  const test::RemoveOnExit cleanup(dir);
   BinaryCacheStats stats;
   std::size_t builds = 0;
   const auto compiled = addWithFreshRuntime(dir, stats, builds);
@@ -257,6 +271,7 @@ TEST(RuntimeBinaryCache, ABinaryTheDriverRefusesIsRebuilt) {
 
 TEST(RuntimeBinaryCache, AnUnusableDirectoryStillBuildsAndSaysWhy) {
   const fs::path blocker = freshDir("runtime-blocked");
+  const test::RemoveOnExit cleanup(blocker);
   std::ofstream(blocker.string()) << "not a directory";
   BinaryCacheStats stats;
   std::size_t builds = 0;

@@ -125,6 +125,7 @@ TEST(Resolve, FillsAutoFromTheDeviceAndRefusesWhatItLacks) {
 
 TEST(ProgramCache, BuildFailureCarriesCallErrorNameAndLog) {
   const fs::path dir = makeKernelDir("broken");
+  const test::RemoveOnExit cleanup(dir);
   std::ofstream(dir / "broken.cl") << "__kernel void broken(__global float* p) { p[0] = q; }\n";
   RuntimeOptions options;
   options.kernel_dir = dir.string();
@@ -143,6 +144,7 @@ TEST(ProgramCache, BuildFailureCarriesCallErrorNameAndLog) {
 
 TEST(ProgramCache, OverrideDirectoryReplacesEmbeddedKernels) {
   const fs::path dir = makeKernelDir("override");
+  const test::RemoveOnExit cleanup(dir);
   std::ofstream(dir / "conv2d.cl") << "__kernel void only_in_override(__global float* p) {}\n";
   RuntimeOptions options;
   options.kernel_dir = dir.string();
