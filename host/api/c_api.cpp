@@ -91,7 +91,9 @@ double millisecondsSince(std::chrono::steady_clock::time_point start) {
       .count();
 }
 
-void copyString(char (&dst)[256], const std::string& src) {
+// Into a fixed char array of a public struct, truncated and zero-padded.
+template <std::size_t N>
+void copyString(char (&dst)[N], const std::string& src) {
   const std::size_t n = std::min(src.size(), sizeof(dst) - 1);
   std::memcpy(dst, src.data(), n);
   std::memset(dst + n, 0, sizeof(dst) - n);
@@ -350,10 +352,7 @@ banet_status banet_get_config_info(const banet_context* context, banet_config_in
     info->tiles = c.tiles == banet::TileClass::kGpu   ? BANET_TILES_GPU
                   : c.tiles == banet::TileClass::kCpu ? BANET_TILES_CPU
                                                       : BANET_TILES_AUTO;
-    const std::string name = c.name();
-    const std::size_t n = std::min(name.size(), sizeof(info->name) - 1);
-    std::memcpy(info->name, name.data(), n);
-    std::memset(info->name + n, 0, sizeof(info->name) - n);
+    banet::api::copyString(info->name, c.name());
     return BANET_OK;
   });
 }
@@ -368,9 +367,7 @@ banet_status banet_get_model_info(const banet_context* context, banet_model_info
       return fail(BANET_BUSY, std::string("banet_get_model_info: ") + banet::api::kBusy);
     const std::string& name = context->model.graph().network;
     info->network = name == "banet-3d" ? BANET_NETWORK_3D : BANET_NETWORK_2D;
-    const std::size_t n = std::min(name.size(), sizeof(info->name) - 1);
-    std::memcpy(info->name, name.data(), n);
-    std::memset(info->name + n, 0, sizeof(info->name) - n);
+    banet::api::copyString(info->name, name);
     info->max_disparity = banet::model::Network::kMaxDisparity;
     info->disparity_planes = banet::model::Network::kDisparities;
     info->weight_values = context->model.weightValues();

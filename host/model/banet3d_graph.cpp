@@ -25,20 +25,9 @@ constexpr Level kLevels[] = {
 std::string conv3d(Builder& b, const std::string& p, const std::string& in, int cin, int cout,
                    int k = 3, int stride = 1, const std::string& out = {}, int offset = 0) {
   const TensorSpec& t = b.get(in);
-  LayerSpec l;
-  l.name = p;
-  l.kind = LayerKind::kConv3d;
-  l.inputs = {in};
-  l.outputs = {out.empty() ? p : out};
-  l.out_offset = offset;
-  l.weight = p + ".conv.weight";
-  l.bn = p + ".bn";
-  l.cin = cin;
-  l.cout = cout;
-  l.ksize = k;
-  l.stride = stride;
-  l.act = kAct;
-  return b.add(std::move(l), t.scale * stride, t.depth / stride);
+  return b.add(weighted(LayerKind::kConv3d, p, in, out,
+                        {p + ".conv", p + ".bn", false, cin, cout, k, stride, kAct}, offset, {}),
+               t.scale * stride, t.depth / stride);
 }
 
 // A k4 s2 p1 ConvTranspose3d: twice the depth, height and width. With a BatchNorm (<p>.bn,
@@ -46,20 +35,9 @@ std::string conv3d(Builder& b, const std::string& p, const std::string& in, int 
 std::string deconv3d(Builder& b, const std::string& p, const std::string& in, int cin, int cout,
                      bool basic, const std::string& out = {}, int offset = 0) {
   const TensorSpec& t = b.get(in);
-  LayerSpec l;
-  l.name = p;
-  l.kind = LayerKind::kDeconv3d;
-  l.inputs = {in};
-  l.outputs = {out.empty() ? p : out};
-  l.out_offset = offset;
-  l.weight = basic ? p + ".conv.weight" : p + ".weight";
-  l.bn = basic ? p + ".bn" : "";
-  l.cin = cin;
-  l.cout = cout;
-  l.ksize = kDeconvKernel;
-  l.stride = 2;
-  l.act = basic ? kAct : Activation::kNone;
-  return b.add(std::move(l), t.scale / 2, t.depth * 2);
+  const Conv c = basic ? Conv{p + ".conv", p + ".bn", false, cin, cout, kDeconvKernel, 2, kAct}
+                       : Conv{p, "", false, cin, cout, kDeconvKernel, 2, Activation::kNone};
+  return b.add(weighted(LayerKind::kDeconv3d, p, in, out, c, offset, {}), t.scale / 2, t.depth * 2);
 }
 
 // conv + desc on both F4, each vector normalised, the channel mean of their products → the

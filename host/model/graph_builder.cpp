@@ -49,8 +49,6 @@ std::string tag(const std::string& name, const std::string& side) {
   return side.empty() ? name : name + "[" + side + "]";
 }
 
-namespace {
-
 LayerSpec weighted(LayerKind kind, const std::string& name, const std::string& in,
                    const std::string& out, const Conv& c, int offset, const std::string& res) {
   LayerSpec l;
@@ -70,6 +68,8 @@ LayerSpec weighted(LayerKind kind, const std::string& name, const std::string& i
   l.act = c.act;
   return l;
 }
+
+namespace {
 
 // timm InvertedResidual (expansion 6): conv_pw/bn1/ReLU6, conv_dw/bn2/ReLU6, conv_pwl/bn3.
 std::string invertedResidual(Builder& b, const std::string& p, const std::string& side,

@@ -43,6 +43,11 @@ struct Conv {
   ops::Activation act = ops::Activation::kNone;
 };
 
+// The layer of `kind` named `name` that reads `in` and writes `out` (empty: a tensor named
+// as the layer) at channel `offset`, with the keys, sizes and activation of `c`.
+LayerSpec weighted(LayerKind kind, const std::string& name, const std::string& in,
+                   const std::string& out, const Conv& c, int offset, const std::string& residual);
+
 // "name" for the shared parts, "name[left]" for the per-image feature net and stems.
 std::string tag(const std::string& name, const std::string& side);
 

@@ -65,4 +65,18 @@ inline ErrorStats errorStats(const std::vector<float>& actual, const std::vector
   return s;
 }
 
+inline double maxAbs(const std::vector<float>& v) {
+  double m = 0;
+  for (float x : v) m = std::max(m, std::fabs(static_cast<double>(x)));
+  return m;
+}
+
+// An intermediate the golden tests compare, with its tolerance (a fraction of the
+// reference's largest magnitude) and why it is that.
+struct Check {
+  const char* name;
+  double tol;
+  const char* why;
+};
+
 }  // namespace banet::model::test_golden

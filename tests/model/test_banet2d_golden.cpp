@@ -19,19 +19,15 @@
 namespace banet::model {
 namespace {
 
+using test_golden::Check;
 using test_golden::dataPath;
 using test_golden::errorStats;
 using test_golden::ErrorStats;
+using test_golden::maxAbs;
 using test_golden::Pair;
 using test_golden::runDisparity;
 
 const char* const kWeights = "banet2d_fixture_weights.safetensors";
-
-double maxAbs(const std::vector<float>& v) {
-  double m = 0;
-  for (float x : v) m = std::max(m, std::fabs(static_cast<double>(x)));
-  return m;
-}
 
 // Softmax over the 9 channels of [9][H][W] logits, as the reference's up_weights.
 std::vector<float> softmax9(const std::vector<float>& logits, std::size_t hw) {
@@ -90,11 +86,6 @@ TEST_P(Banet2dGolden, DisparityMatchesPyTorch) {
 // the depth of the network before a tensor, not with its units. Measured worst relative
 // errors over the three pairs are 0 (inputs), 8e-7 (s2), 2-6e-6 (F4..F16, corr, cv, attn,
 // up_weights) and 8e-6 (agg0/agg1, d0, disp_padded); the limits leave a margin of 10-20x.
-struct Check {
-  const char* name;
-  double tol;  // of max|reference|
-  const char* why;
-};
 const Check kChecks[] = {
     {"left_padded", 0, "integers, padded by replication: exact"},
     {"right_padded", 0, "integers, padded by replication: exact"},

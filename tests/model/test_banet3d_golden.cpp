@@ -20,9 +20,11 @@
 namespace banet::model {
 namespace {
 
+using test_golden::Check;
 using test_golden::dataPath;
 using test_golden::errorStats;
 using test_golden::ErrorStats;
+using test_golden::maxAbs;
 using test_golden::Pair;
 using test_golden::runDisparity;
 
@@ -40,22 +42,11 @@ Shape heldShape(const TensorEntry& e) {
   return {dim(1), dim(2), dim(3)};
 }
 
-double maxAbs(const std::vector<float>& v) {
-  double m = 0;
-  for (float x : v) m = std::max(m, std::fabs(static_cast<double>(x)));
-  return m;
-}
-
 // Each intermediate with the tolerance it needs, as a fraction of the tensor's largest
 // magnitude: the float32 rounding of another summation order, which grows with the depth
 // of the network before a tensor (as for BANet-2D: tests/model/test_banet2d_golden.cpp).
 // Measured (PoCL, f32_cb8_cpu, 2026-12-21): 8e-7 (s2), 1.5-5.7e-6 (F4..F32, corr, cv),
 // 3.7-6.6e-6 (attn, agg0, agg1), 1.3-2e-6 (d0, disp_padded); the limits leave 10-30x.
-struct Check {
-  const char* name;
-  double tol;  // of max|reference|
-  const char* why;
-};
 const Check kChecks[] = {
     {"left_padded", 0, "integers: exact"},
     {"s2_left", 1e-5, "two convs"},

@@ -117,21 +117,24 @@ std::string StereoNet::configDescription() const {
   return describeConfig(c);
 }
 
-std::string StereoNet::modelDescription() const {
+banet_model_info StereoNet::modelInfo() const {
   banet_model_info m{};
   m.struct_size = sizeof m;
   check(banet_get_model_info(context_.get(), &m), "cannot query the model");
-  const double millions = static_cast<double>(m.weight_values) / 1e6;
-  char weights[32];
-  std::snprintf(weights, sizeof weights, "%.1f M weights", millions);
-  return std::string(m.network == BANET_NETWORK_3D ? "BANet-3D" : "BANet-2D") +
-         " (D = " + std::to_string(m.disparity_planes) + ", max disparity " +
-         std::to_string(m.max_disparity) + " px, " + weights + ")";
+  return m;
 }
 
 std::string StereoNet::networkName() const {
-  const std::string d = modelDescription();
-  return d.substr(0, d.find(' '));
+  return modelInfo().network == BANET_NETWORK_3D ? "BANet-3D" : "BANet-2D";
+}
+
+std::string StereoNet::modelDescription() const {
+  const banet_model_info m = modelInfo();
+  char weights[32];
+  std::snprintf(weights, sizeof weights, "%.1f M weights",
+                static_cast<double>(m.weight_values) / 1e6);
+  return networkName() + " (D = " + std::to_string(m.disparity_planes) + ", max disparity " +
+         std::to_string(m.max_disparity) + " px, " + weights + ")";
 }
 
 std::string describeConfig(const banet_config_info& c) {

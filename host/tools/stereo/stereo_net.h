@@ -40,13 +40,14 @@ class StereoNet {
   // The configuration in use: "fp32, image storage, cb 4, mad, gpu tiles".
   std::string configDescription() const;
   // "BANet-3D (D = 48, max disparity 192 px, 3.7 M weights)": the network the model file
-  // holds; networkName() is its first word.
+  // holds; networkName() is "BANet-2D" or "BANet-3D".
   std::string modelDescription() const;
   std::string networkName() const;
   // formatTimings() of the last compute (stages with profiling).
   std::string lastTimings() const;
 
  private:
+  banet_model_info modelInfo() const;
   struct Destroy {
     void operator()(banet_context* c) const { banet_destroy(c); }
   };
