@@ -10,6 +10,9 @@
 // H rows is rows d·H .. d·H + H − 1; `in_d` / `out_d` are the depths (1 for a plane).
 // SLICES 1 maps rows to (slice, row) for the taps in depth and strides; 0 (planes, and a
 // volume's 1×1×1 stride-1 conv) takes every row as a row of its own.
+// IN_DEPTH_LANES 1 (with SLICES): the input is a one-channel volume, held as its D slices in
+// the channel lanes (host/tensor/volume.h: a D×H×W tensor), so tap (kd, ky, kx) reads one
+// value, channel id of row iy, and multiplies the weight block of input lane 0.
 // Work-item: one output channel block (CB channels) × TW consecutive output pixels of a
 // row of one slice, kept as TW register accumulators of CB lanes (the reduction loop runs
 // inside the work-item, every weight block load feeds TW multiply-adds).
@@ -28,6 +31,12 @@
 #endif
 #if !SLICES && KSIZE_D != 1
 #error "taps in depth need SLICES"
+#endif
+#ifndef IN_DEPTH_LANES
+#define IN_DEPTH_LANES 0
+#endif
+#if IN_DEPTH_LANES && !SLICES
+#error "a one-channel volume input needs SLICES"
 #endif
 #ifndef HAS_RESIDUAL
 #define HAS_RESIDUAL 0
@@ -48,7 +57,11 @@ __kernel void conv2d(TENSOR_IN(in), int in_c, int in_d, WEIGHTS(weight), __globa
   const int in_sh = in_h;
   const int od = 0, oy = row;
 #else
-  const int in_sh = in_h / in_d;     // rows of one input slice
+#if IN_DEPTH_LANES
+  const int in_sh = in_h;  // every slice is the whole tensor's rows, at its own channel
+#else
+  const int in_sh = in_h / in_d;  // rows of one input slice
+#endif
   const int out_sh = out_h / out_d;  // rows of one output slice
   const int od = row / out_sh;
   const int oy = row - od * out_sh;
@@ -73,7 +86,11 @@ __kernel void conv2d(TENSOR_IN(in), int in_c, int in_d, WEIGHTS(weight), __globa
     for (int ky = 0; ky < KSIZE; ++ky) {
       const int iy = oy * STRIDE - PAD + ky;
       if (iy < 0 || iy >= in_sh) continue;
+#if IN_DEPTH_LANES
+      const int in_row = iy;
+#else
       const int in_row = id * in_sh + iy;
+#endif
 #pragma unroll
       for (int kx = 0; kx < KSIZE; ++kx) {
         // Per pixel: a clamped source column and a 0/1 factor for the zero padding, so the
@@ -87,6 +104,12 @@ __kernel void conv2d(TENSOR_IN(in), int in_c, int in_d, WEIGHTS(weight), __globa
           ix[p] = clamp(x, 0, in_w - 1);
         }
         const int wrow = ((ob * KSIZE_D + kd) * KSIZE + ky) * KSIZE + kx;
+#if IN_DEPTH_LANES
+        const ACCV wv = LOAD_WEIGHT(weight, cin_pad, wrow, 0);
+#pragma unroll
+        for (int p = 0; p < TW; ++p)
+          acc[p] = MADV((ACCV)(READ_CHANNEL(in, id, in_row, ix[p]) * inside[p]), wv, acc[p]);
+#else
         for (int ib = 0; ib < in_blocks; ++ib) {
           BLOCK_REF v[TW];
 #pragma unroll
@@ -99,6 +122,7 @@ __kernel void conv2d(TENSOR_IN(in), int in_c, int in_d, WEIGHTS(weight), __globa
               acc[p] = MADV((ACCV)(FETCHED_LANE(v[p], l) * inside[p]), wv, acc[p]);
           }
         }
+#endif
       }
     }
   }

@@ -16,6 +16,15 @@
 // output channel block, kept as TW register accumulators of CB lanes.
 // NDRange: (2 · ceil(in_w / TW), out_h, ceil(cout / CB)); dimension 0 interleaves the parity
 // so neighbouring work-items write neighbouring pixels.
+//
+// OUT_DEPTH_LANES 1 (with SLICES; cout 1, BANet-3D's upconv3): the output is a one-channel
+// volume, held as its D slices in the channel lanes (host/tensor/volume.h: a D×H×W tensor).
+// A work-item then computes a block of CB output depths (lane l: depth ob·CB + l) of one row
+// y for TW pixels, one pixel at a time: acc[l] gathers the input blocks times the weight
+// blocks over the input channels in their lanes, and sumEachVector makes lane l the sum of
+// acc[l]. Every lane is a useful output (a cout-block of one channel would use one lane).
+// The weights are then [tap][cin_pad] (rows of the taps, the input channels in the lanes).
+// NDRange: (2 · ceil(in_w / TW), out_h (one slice's rows), ceil(out_d / CB)).
 #ifndef TW
 #define TW 4
 #endif
@@ -27,6 +36,12 @@
 #endif
 #ifndef SLICES
 #define SLICES 0
+#endif
+#ifndef OUT_DEPTH_LANES
+#define OUT_DEPTH_LANES 0
+#endif
+#if OUT_DEPTH_LANES && !SLICES
+#error "a one-channel volume output needs SLICES"
 #endif
 #if SLICES
 #define TAPS_D KSIZE  // taps in depth
@@ -40,6 +55,54 @@
 // weight: [cout/CB][(kd)][ky][kx][cin_pad][CB] (cin_pad = cin rounded up to CB, zeros beyond
 //         cin): rows (ob, (kd,) ky, kx) of cin_pad blocks.
 // bias:   [cout_pad]; residual: tensor of the output's shape (read only with HAS_RESIDUAL).
+#if OUT_DEPTH_LANES
+// weight: [tap (kd, ky, kx)][cin_pad] as rows of cin_pad / CB blocks; bias: [1, zeros].
+__kernel void conv_transpose2d(TENSOR_IN(in), int in_c, int in_d, WEIGHTS(weight),
+                               __global const FLT* bias, TENSOR_IN(residual), TENSOR_OUT(out),
+                               int out_c_offset, int cout, int out_d) {
+  const int px = (int)(get_global_id(0) % STRIDE);
+  const int mx0 = (int)(get_global_id(0) / STRIDE) * TW;
+  const int oy = (int)get_global_id(1);
+  const int ob = (int)get_global_id(2);
+  if (mx0 >= in_w || oy >= out_h || ob * CB >= out_d) return;
+  const int in_sh = in_h / in_d;  // rows of one input slice
+  const int in_blocks = (in_c + CB - 1) / CB;
+  const ACCV b = (ACCV)(LOAD(bias, 0));
+
+  for (int p = 0; p < TW && mx0 + p < in_w; ++p) {
+    const int mx = mx0 + p;
+    ACCV acc[CB];
+#pragma unroll
+    for (int l = 0; l < CB; ++l) {
+      acc[l] = (ACCV)(0);
+      const int od = ob * CB + l;  // past out_d: computed, then zeroed by keepLanes
+      for (int kd = (od + PAD) % STRIDE; kd < KSIZE; kd += STRIDE) {
+        const int id = (od + PAD - kd) / STRIDE;
+        if (id < 0 || id >= in_d) continue;
+        for (int ky = (oy + PAD) % STRIDE; ky < KSIZE; ky += STRIDE) {
+          const int iy = (oy + PAD - ky) / STRIDE;
+          if (iy < 0 || iy >= in_sh) continue;
+          const int in_row = id * in_sh + iy;
+          for (int kx = (px + PAD) % STRIDE; kx < KSIZE; kx += STRIDE) {
+            const int ix = mx + (px + PAD - kx) / STRIDE;
+            if (ix < 0 || ix >= in_w) continue;
+            const int tap = (kd * KSIZE + ky) * KSIZE + kx;
+            for (int ib = 0; ib < in_blocks; ++ib)
+              acc[l] = MADV(READ_BLOCK(in, ib, in_row, ix), LOAD_WEIGHT(weight, in_blocks, tap, ib),
+                            acc[l]);
+          }
+        }
+      }
+    }
+    const int ox = mx * STRIDE + px;
+    ACCV v = RNDV(sumEachVector(acc) + b);
+#if HAS_RESIDUAL
+    v = RNDV(v + READ_BLOCK(residual, ob, oy, ox));
+#endif
+    WRITE_BLOCK(out, ob, oy, ox, keepLanes(activate(v), out_d - ob * CB));
+  }
+}
+#else
 __kernel void conv_transpose2d(TENSOR_IN(in), int in_c, int in_d, WEIGHTS(weight),
                                __global const FLT* bias, TENSOR_IN(residual), TENSOR_OUT(out),
                                int out_c_offset, int cout, int out_d) {
@@ -124,3 +187,4 @@ __kernel void conv_transpose2d(TENSOR_IN(in), int in_c, int in_d, WEIGHTS(weight
     storeBlock(activate(v), TENSOR(out), ob, cout, out_c_offset, row, ox);
   }
 }
+#endif

@@ -8,54 +8,14 @@
 // needs only whole-block reads (L·m once, R at x − d for each l) and one multiply-add per
 // (disparity, block). A pairwise transpose-and-add turns the tile into the
 // output block (lane l = Σ lanes of acc[l]). Lanes with x − d < 0 are skipped (they stay 0).
-// VOLUME_OUT 1 (BANet-3D): out is a 1×D×h×w volume (host/tensor/volume.h), disparity d of
-// pixel (y, x) at channel 0 of row d·h + y: each lane of the result goes to its own row.
+// BANet-3D's normalised correlation is the same volume with m = 1/C: a one-channel volume
+// holds its D slices in the channel lanes (host/tensor/volume.h), so it is this D×h×w tensor.
 // NDRange: (ceil(w / TW), h, ceil(disparities / CB)).
 #ifndef TW
 #define TW 4
 #endif
-#ifndef VOLUME_OUT
-#define VOLUME_OUT 0
-#endif
 
-#if CB == 4
-#define LOG2_CB 2
-#elif CB == 8
-#define LOG2_CB 3
-#else
-#define LOG2_CB 4
-#endif
-
-// Lane l of the result is the sum of the CB lanes of v[l], by a pairwise tree:
-// pairSum(a, b) = (a.even + a.odd, b.even + b.odd) keeps a's partial sums in the low half
-// and b's in the high half, so combining v[0..CB) pairwise, level by level, leaves lane l
-// holding v[l]'s sum. The tree is walked like a binary counter (pending[k] waits for its
-// partner at level k), so few partial vectors are live at once; the trip counts are
-// constant, so it unrolls fully and stays in registers.
-inline ACCV pairSum(ACCV a, ACCV b) {
-  return (ACCV)(a.even + a.odd, b.even + b.odd);
-}
-
-inline ACCV sumEachVector(const ACCV v[CB]) {
-  ACCV pending[LOG2_CB];
-  ACCV sum = (ACCV)(0);
-#pragma unroll
-  for (int l = 0; l < CB; ++l) {
-    sum = v[l];
-#pragma unroll
-    for (int k = 0; k < LOG2_CB; ++k) {
-      if ((l & (1 << k)) == 0) {
-        pending[k] = sum;
-        break;
-      }
-      sum = pairSum(pending[k], sum);
-    }
-  }
-  return sum;  // after the last vector (all bits set) the whole tree is combined
-}
-
-// left, right: channels×h×w; mean_weight: [channels padded to CB, zeros]; out: disparities×h×w
-// (VOLUME_OUT: 1×(disparities·h)×w).
+// left, right: channels×h×w; mean_weight: [channels padded to CB, zeros]; out: disparities×h×w.
 __kernel void correlation_volume(TENSOR_IN(left), TENSOR_IN(right), int channels,
                                  __global const FLT* mean_weight, TENSOR_OUT(out),
                                  int disparities) {
@@ -81,16 +41,6 @@ __kernel void correlation_volume(TENSOR_IN(left), TENSOR_IN(right), int channels
         if (first_column - l >= 0)
           acc[l] = MADV(weighted_left, READ_BLOCK(right, b, y, first_column - l), acc[l]);
     }
-#if VOLUME_OUT
-    const ACCV sums = sumEachVector(acc);
-#pragma unroll
-    for (int l = 0; l < CB; ++l) {
-      const int d = ob * CB + l;  // a whole block: channel 0, the padding lanes zero
-      if (d < disparities)
-        WRITE_BLOCK(out, 0, d * left_h + y, x, keepLanes((ACCV)(laneOf(sums, l)), 1));
-    }
-#else
     storeBlock(sumEachVector(acc), TENSOR(out), ob, disparities, 0, y, x);
-#endif
   }
 }

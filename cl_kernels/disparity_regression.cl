@@ -11,9 +11,8 @@
 // same e. Padding lanes (level ≥ D) are −∞, so e = 0 there. The whole op is fp32 in every
 // precision mode (F32V), and costs are capped at ±COST_CAP first, so an fp16 cost that
 // overflowed to ±inf upstream still gives a finite softmax instead of NaN.
-// COST_SLICES 1 (BANet-3D): agg0 and agg1 are 1×D×h×w volumes (host/tensor/volume.h), level
-// d of pixel (y, x) at channel 0 of row d·h + y; each block of levels is gathered lane by
-// lane (D·h rows instead of D channels; the same arithmetic after the gather).
+// BANet-3D's aggregation outputs are one-channel volumes, which host/tensor/volume.h holds as
+// D×h×w tensors: the same input.
 // NDRange: (ceil(w / TW), h).
 #ifndef TW
 #define TW 4
@@ -23,9 +22,6 @@
 #endif
 #ifndef HAS_CONFIDENCE
 #define HAS_CONFIDENCE 0
-#endif
-#ifndef COST_SLICES
-#define COST_SLICES 0
 #endif
 #define BLOCKS ((DISPARITIES + CB - 1) / CB)
 // The largest finite half: fp16 costs are at most this, fp32 ones of a sane net far less.
@@ -50,26 +46,7 @@ inline F32V blockLevels(int b) {
   return (F32V)(b * CB) + BANET_CAT(convert_float, CB)(LANE_IDS);
 }
 
-#if COST_SLICES
-// Levels b·CB .. b·CB + CB − 1 of pixel (y, x) of a 1×D×h×w volume; lanes past D read
-// nothing (the caller masks them to −∞).
-#define READ_COSTS(t, b, y, x) readCostSlices(TENSOR(t), b, y, x, disparity_h)
-inline F32V readCostSlices(TENSOR_IN(t), int b, int y, int x, int h) {
-  F32V v = (F32V)(0);
-  const F32V lanes = BANET_CAT(convert_float, CB)(LANE_IDS);
-#pragma unroll
-  for (int l = 0; l < CB; ++l) {
-    const int level = b * CB + l;
-    if (level < DISPARITIES)
-      v = select(v, (F32V)(READ_CHANNEL_F32(t, 0, level * h + y, x)), lanes == (F32V)(l));
-  }
-  return v;
-}
-#else
-#define READ_COSTS(t, b, y, x) READ_BLOCK_F32(t, b, y, x)
-#endif
-
-// agg0, agg1: D×h×w (COST_SLICES: 1×D·h×w); attention, disparity, confidence: 1×h×w
+// agg0, agg1: D×h×w; attention, disparity, confidence: 1×h×w
 // (confidence is written only with HAS_CONFIDENCE).
 __kernel void disparity_regression(TENSOR_IN(agg0), TENSOR_IN(agg1), TENSOR_IN(attention),
                                    TENSOR_OUT(disparity), TENSOR_OUT(confidence)) {
@@ -86,8 +63,8 @@ __kernel void disparity_regression(TENSOR_IN(agg0), TENSOR_IN(agg1), TENSOR_IN(a
     F32V vmax = (F32V)(-INFINITY);
 #pragma unroll
     for (int b = 0; b < BLOCKS; ++b) {
-      const F32V c0 = clamp(READ_COSTS(agg0, b, y, x), -COST_CAP, COST_CAP);
-      const F32V c1 = clamp(READ_COSTS(agg1, b, y, x), -COST_CAP, COST_CAP);
+      const F32V c0 = clamp(READ_BLOCK_F32(agg0, b, y, x), -COST_CAP, COST_CAP);
+      const F32V c1 = clamp(READ_BLOCK_F32(agg1, b, y, x), -COST_CAP, COST_CAP);
       const F32V c = a * c0 + (1 - a) * c1;
       cost[b] = select((F32V)(-INFINITY), c, blockLevels(b) < (F32V)(DISPARITIES));
       vmax = fmax(vmax, cost[b]);

@@ -1,5 +1,7 @@
 #include "bench/banet_bench/layer_cost.h"
 
+#include "host/model/tensor_plan.h"
+
 namespace banet::bench {
 
 namespace {
@@ -18,13 +20,19 @@ LayerCost layerCost(const model::Graph& graph, const model::LayerSpec& layer, in
     return static_cast<double>(padded_width / t.scale) * (padded_height / t.scale) * t.depth;
   };
   const double storage = static_cast<double>(config.storageBytes());
+  // Bytes of `channels` of a tensor; a one-channel volume is its D slices as channels
+  // (host/tensor/volume.h), as the memory plan allocates it.
+  const auto bytes = [&](const std::string& tensor, int channels) {
+    const model::TensorSpec& t = graph.tensor(tensor);
+    if (t.channels == 1 && t.depth > 1)
+      return static_cast<double>(model::tensorElements(t, config.cb, padded_height, padded_width)) *
+             storage;
+    return blocked(channels, config.cb) * pixels(tensor) * storage;
+  };
   LayerCost cost;
-  for (const auto& in : layer.inputs)
-    cost.bytes += blocked(graph.tensor(in).channels, config.cb) * pixels(in) * storage;
-  if (!layer.residual.empty())
-    cost.bytes += blocked(layer.cout, config.cb) * pixels(layer.residual) * storage;
-  for (const auto& out : layer.outputs)
-    cost.bytes += blocked(layer.cout, config.cb) * pixels(out) * storage;
+  for (const auto& in : layer.inputs) cost.bytes += bytes(in, graph.tensor(in).channels);
+  if (!layer.residual.empty()) cost.bytes += bytes(layer.residual, layer.cout);
+  for (const auto& out : layer.outputs) cost.bytes += bytes(out, layer.cout);
 
   const double out_pixels = layer.outputs.empty() ? 0 : pixels(layer.outputs[0]);
   const double in_pixels = layer.inputs.empty() ? 0 : pixels(layer.inputs[0]);

@@ -78,13 +78,16 @@ Session startSession(const BenchOptions& options, std::pair<int, int> first_size
 
   // Resolved, so the name the output prints is the one the kernels are built for (and a
   // configuration the device cannot run fails here, with its reason).
-  const KernelConfig config = s.rt->resolve(s.rt->defaultConfig());
-  const std::uint64_t before = s.rt->allocatedBytes();
+  // The file is read first: its network's channel block preference enters the default.
   t0 = Clock::now();
+  const model::SafeTensors weights = model::SafeTensors::fromFile(options.model);
+  const KernelConfig config =
+      s.rt->resolve(s.rt->defaultConfig(model::preferredChannelBlock(weights)));
+  const std::uint64_t before = s.rt->allocatedBytes();
   model::NetworkOptions net_options;
   net_options.expand_fusion = options.fusion;
-  s.net = std::make_unique<model::Network>(
-      model::Network::load(*s.rt, options.model, config, net_options));
+  s.net =
+      std::make_unique<model::Network>(model::Network::load(*s.rt, weights, config, net_options));
   s.startup.load_ms = msSince(t0);
   s.weight_bytes = s.rt->allocatedBytes() - before;
 

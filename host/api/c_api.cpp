@@ -49,13 +49,14 @@ void requireContext(const banet_context* context) {
 }
 
 // Runtime creation is serialised inside Runtime itself (host/runtime/runtime.cpp). The
-// configuration starts from the device's auto choice (and env BANET_CONFIG), takes the
-// options, and is resolved before anything is built: a device that cannot run it throws
-// Unsupported.
+// configuration starts from the device's auto choice for the file's network (and env
+// BANET_CONFIG), takes the options, and is resolved before anything is built: a device
+// that cannot run it throws Unsupported.
 banet_status createContext(const model::SafeTensors& weights, const ContextOptions& options,
                            banet_context** out) {
   auto rt = std::make_unique<runtime::Runtime>(options.runtime);
-  const KernelConfig config = rt->resolve(requestedConfig(rt->defaultConfig(), options.config));
+  const KernelConfig base = rt->defaultConfig(model::preferredChannelBlock(weights));
+  const KernelConfig config = rt->resolve(requestedConfig(base, options.config));
   auto context =
       std::make_unique<banet_context>(std::move(rt), options.runtime.profiling, config, weights);
   context->max_frames_in_flight = static_cast<std::size_t>(options.max_frames_in_flight);

@@ -78,9 +78,11 @@ class EpilogueLayer : public LayerOp {
   Op op_;
 };
 
-// The volume (C, D, H, W) a tensor of `depth` slices holds (host/tensor/volume.h).
-VolumeShape volumeOf(const DeviceTensor& t, int depth) {
+// The volume (C, D, H, W) of `channels` a tensor of `depth` slices holds
+// (host/tensor/volume.h: one channel is D×H×W, more are C×(D·H)×W).
+VolumeShape volumeOf(const DeviceTensor& t, int channels, int depth) {
   const Shape& s = t.shape();
+  if (channels == 1) return {1, depth, s.h, s.w};
   return {s.c, depth, s.h / depth, s.w};
 }
 
@@ -89,18 +91,18 @@ template <typename Op>
 class VolumeEpilogueLayer : public LayerOp {
  public:
   template <typename... Args>
-  explicit VolumeEpilogueLayer(int depth, Args&&... args)
-      : depth_(depth), op_(std::forward<Args>(args)...) {}
+  VolumeEpilogueLayer(int channels, int depth, Args&&... args)
+      : channels_(channels), depth_(depth), op_(std::forward<Args>(args)...) {}
   void enqueue(const std::vector<const DeviceTensor*>& in, const std::vector<DeviceTensor*>& out,
                const DeviceTensor* residual, int out_offset, const std::string& label) override {
     ops::Epilogue epi;
     epi.residual = residual;
     epi.channel_offset = out_offset;
-    op_.enqueue(*in[0], volumeOf(*in[0], depth_), *out[0], epi, label);
+    op_.enqueue(*in[0], volumeOf(*in[0], channels_, depth_), *out[0], epi, label);
   }
 
  private:
-  int depth_;
+  int channels_, depth_;  // the input's
   Op op_;
 };
 
@@ -154,43 +156,44 @@ class CorrelationLayer : public LayerOp {
 class SplitLayer : public LayerOp {
  public:
   SplitLayer(runtime::Runtime& rt, int channels, int depth, const KernelConfig& config)
-      : depth_(depth), op_(rt, {channels}, config) {}
+      : channels_(channels), depth_(depth), op_(rt, {channels}, config) {}
   void enqueue(const std::vector<const DeviceTensor*>& in, const std::vector<DeviceTensor*>& out,
                const DeviceTensor*, int, const std::string& label) override {
     if (depth_ > 1)
-      op_.enqueue(*in[0], volumeOf(*in[0], depth_), *in[1], *out[0], *out[1], label);
+      op_.enqueue(*in[0], volumeOf(*in[0], channels_, depth_), *in[1], *out[0], *out[1], label);
     else
       op_.enqueue(*in[0], *in[1], *out[0], *out[1], label);
   }
 
  private:
-  int depth_;
+  int channels_, depth_;
   ops::BilateralSplit op_;
 };
 
 // A volume is multiplied by the same (2-D) guide in every slice.
 class MultiplyLayer : public LayerOp {
  public:
-  MultiplyLayer(runtime::Runtime& rt, int depth, const KernelConfig& config)
-      : depth_(depth), op_(rt, {ops::ElementwiseKind::kMultiply, ops::Activation::kNone}, config) {}
+  MultiplyLayer(runtime::Runtime& rt, int channels, int depth, const KernelConfig& config)
+      : channels_(channels),
+        depth_(depth),
+        op_(rt, {ops::ElementwiseKind::kMultiply, ops::Activation::kNone}, config) {}
   void enqueue(const std::vector<const DeviceTensor*>& in, const std::vector<DeviceTensor*>& out,
                const DeviceTensor*, int, const std::string& label) override {
     if (depth_ > 1)
-      op_.enqueueBroadcast(*in[0], volumeOf(*in[0], depth_), *in[1], *out[0], label);
+      op_.enqueueBroadcast(*in[0], volumeOf(*in[0], channels_, depth_), *in[1], *out[0], label);
     else
       op_.enqueue(*in[0], *in[1], *out[0], label);
   }
 
  private:
-  int depth_;
+  int channels_, depth_;
   ops::Elementwise op_;
 };
 
 class RegressionLayer : public LayerOp {
  public:
-  RegressionLayer(runtime::Runtime& rt, int disparities, bool cost_slices,
-                  const KernelConfig& config)
-      : op_(rt, {disparities, cost_slices}, config) {}
+  RegressionLayer(runtime::Runtime& rt, int disparities, const KernelConfig& config)
+      : op_(rt, {disparities}, config) {}
   void enqueue(const std::vector<const DeviceTensor*>& in, const std::vector<DeviceTensor*>& out,
                const DeviceTensor*, int, const std::string& label) override {
     op_.enqueue(*in[0], *in[1], *in[2], *out[0], nullptr, label);
@@ -266,34 +269,35 @@ std::unique_ptr<LayerOp> makeLayerOp(runtime::Runtime& rt, const LayerSpec& l,
           rt, ops::ConvTranspose2dDesc{l.cin, l.cout, l.ksize, l.act}, f.weight, f.bias, config);
     }
     case LayerKind::kCorrelation: {
-      // A volume output (BANet-3D) is the plain mean over the channels, D slices of one.
+      // A volume output (BANet-3D) is the plain mean over the channels: one channel of D
+      // slices, held as D channels (host/tensor/volume.h), as BANet-2D's D×H×W volume.
       const bool volume = l.out_depth > 1;
       const std::vector<float> mean =
           volume ? std::vector<float>(l.cin, 1.0f / l.cin) : store.values(l.weight, weightShape(l));
       return std::make_unique<CorrelationLayer>(
-          rt, ops::CorrelationVolumeDesc{l.cin, volume ? l.out_depth : l.cout, volume}, mean,
-          config);
+          rt, ops::CorrelationVolumeDesc{l.cin, volume ? l.out_depth : l.cout}, mean, config);
     }
     case LayerKind::kResize:
       return std::make_unique<ResizeLayer>(rt, config);
     case LayerKind::kSplit:
       return std::make_unique<SplitLayer>(rt, l.cout, l.depth, config);
     case LayerKind::kMultiply:
-      return std::make_unique<MultiplyLayer>(rt, l.depth, config);
+      return std::make_unique<MultiplyLayer>(rt, l.cin, l.depth, config);
     case LayerKind::kRegression:
-      return std::make_unique<RegressionLayer>(rt, l.cin, l.depth > 1, config);
+      return std::make_unique<RegressionLayer>(rt, l.cin, config);
     case LayerKind::kNormalize:
       return std::make_unique<NormalizeLayer>(rt, l.cin, config);
     case LayerKind::kConv3d: {
       const Folded f = readFolded(l, store);
       return std::make_unique<VolumeEpilogueLayer<ops::Conv3d>>(
-          l.depth, rt, ops::Conv3dDesc{l.cin, l.cout, l.ksize, l.stride, l.act}, f.weight, f.bias,
-          config);
+          l.cin, l.depth, rt, ops::Conv3dDesc{l.cin, l.cout, l.ksize, l.stride, l.act}, f.weight,
+          f.bias, config);
     }
     case LayerKind::kDeconv3d: {
       const Folded f = readFolded(l, store);
       return std::make_unique<VolumeEpilogueLayer<ops::ConvTranspose3d>>(
-          l.depth, rt, ops::ConvTranspose3dDesc{l.cin, l.cout, l.act}, f.weight, f.bias, config);
+          l.cin, l.depth, rt, ops::ConvTranspose3dDesc{l.cin, l.cout, l.act}, f.weight, f.bias,
+          config);
     }
     case LayerKind::kUpsample:
       return std::make_unique<UpsampleLayer>(rt, config);

@@ -15,6 +15,7 @@
 #include "host/ops/crop_output.h"
 #include "host/ops/disparity_regression.h"
 #include "host/ops/resize_bilinear.h"
+#include "host/tensor/volume.h"
 
 namespace banet::model {
 namespace {
@@ -117,6 +118,7 @@ struct Network::Impl {
     std::vector<int> inputs, outputs;
     int residual = -1;
     std::shared_ptr<LayerOp> op;
+    std::vector<int> zero_first;  // outputs this layer writes first whose bytes are zeroed
   };
 
   // An optional output: a 1-channel map at 1/4 resolution, upsampled ×4 into `padded`
@@ -163,10 +165,16 @@ struct Network::Impl {
   void bind(const WeightStore& store) {
     // Left and right feature nets read the same keys: they share one op.
     std::map<std::string, std::shared_ptr<LayerOp>> by_weight;
+    std::vector<bool> written(graph.tensors.size(), false);
     for (const LayerSpec& l : graph.layers) {
-      Bound b{&l, {}, {}, -1, nullptr};
+      Bound b{&l, {}, {}, -1, nullptr, {}};
       for (const auto& in : l.inputs) b.inputs.push_back(tensorIndex(in));
-      for (const auto& out : l.outputs) b.outputs.push_back(tensorIndex(out));
+      for (const auto& out : l.outputs) {
+        const int t = tensorIndex(out);
+        b.outputs.push_back(t);
+        if (plan.zero_first[t] && !written[t]) b.zero_first.push_back(t);
+        written[t] = true;
+      }
       if (!l.residual.empty()) b.residual = tensorIndex(l.residual);
       std::shared_ptr<LayerOp>& shared = by_weight[l.weight];
       if (l.weight.empty() || !shared) {
@@ -219,7 +227,7 @@ struct Network::Impl {
 
   Shape tensorShape(int tensor, int padded_h, int padded_w) const {
     const TensorSpec& t = graph.tensors[tensor];
-    return {t.channels, t.depth * (padded_h / t.scale), padded_w / t.scale};  // volume.h
+    return VolumeShape{t.channels, t.depth, padded_h / t.scale, padded_w / t.scale}.planes();
   }
 
   // Bytes of a graph tensor at a padded size, as DeviceTensor allocates them.
@@ -271,7 +279,7 @@ struct Network::Impl {
     if (want_confidence) {
       if (!regression) {
         const LayerSpec& reg = regressionLayer();
-        regression.emplace(rt, ops::DisparityRegressionDesc{reg.cin, reg.depth > 1}, config);
+        regression.emplace(rt, ops::DisparityRegressionDesc{reg.cin}, config);
       }
       ensureTensor(rt, confidence_quarter, quarter, config);
       ensureTensor(rt, confidence_map.padded, full, config);
@@ -286,12 +294,14 @@ struct Network::Impl {
 
   DeviceTensor& tensor(int i) { return views[i]; }
   DeviceTensor& tensor(const std::string& name) { return tensor(tensorIndex(name)); }
-  // A tensor whose values survive the pass, for intermediate().
+  // A tensor whose values survive the pass, for intermediate(): a kept one or the output
+  // (the last written).
   DeviceTensor& kept(const std::string& name) {
     const int i = tensorIndex(name);
-    require(plan.kept[i], "tensor '" + name +
-                              "' shares memory with later tensors; name it in "
-                              "NetworkOptions::keep to read it after compute()");
+    require(plan.kept[i] || name == graph.output,
+            "tensor '" + name +
+                "' shares memory with later tensors; name it in "
+                "NetworkOptions::keep to read it after compute()");
     require(!slots.empty(), "no intermediates before the first compute()");
     return tensor(i);
   }
@@ -305,6 +315,7 @@ struct Network::Impl {
       out.clear();
       for (int i : b.inputs) in.push_back(&tensor(i));
       for (int i : b.outputs) out.push_back(&tensor(i));
+      for (int i : b.zero_first) rt.fillZero(tensor(i).memory(), tensor(i).bytes());
       const bool with_confidence = want_confidence && b.spec->kind == LayerKind::kRegression;
       if (with_confidence) {
         // The layer op writes d0 only; the same kernel (agg0, agg1, attn → d0) also writes
@@ -382,6 +393,10 @@ Network::Network(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Network::Network(Network&&) noexcept = default;
 Network& Network::operator=(Network&&) noexcept = default;
 Network::~Network() = default;
+
+int preferredChannelBlock(const SafeTensors& weights) {
+  return networkOf(WeightStore(weights), weights.metadata()) == "banet-3d" ? 8 : 0;
+}
 
 Network Network::load(runtime::Runtime& rt, const std::string& path, const KernelConfig& config,
                       const NetworkOptions& options) {

@@ -23,11 +23,11 @@
 namespace banet::model {
 
 struct NetworkOptions {
-  // Tensors of one shape whose lifetimes do not overlap share device memory (at 544×960,
-  // f32 cb8: 427 MB instead of 1.76 GB), so most intermediates are overwritten during a
+  // Tensors whose lifetimes do not overlap share device memory (tensor_plan.h), so most
+  // intermediates, the inputs (left_padded, right_padded) too, are overwritten during a
   // pass. These stay readable through intermediate() after compute(): the tensors named
-  // in `keep`, or every tensor with `keep_all_tensors` (tests, debugging). The inputs
-  // (left_padded, right_padded) and the output (disp_padded) always stay.
+  // in `keep`, or every tensor with `keep_all_tensors` (tests, debugging), and the output
+  // (disp_padded), the last written.
   std::set<std::string> keep;
   bool keep_all_tensors = false;
   // Inverted-residual expansions run fused into their depthwise conv (graph_fusion.h), the
@@ -58,6 +58,12 @@ struct NetworkFrame {
   std::vector<EventHandle> reads;
   bool inFlight() const { return !reads.empty(); }
 };
+
+// The channel block a file's network prefers on buffer storage, a cap on the device's
+// automatic choice (Runtime::defaultConfig): BANet-3D's volumes have 8 channels, which a
+// block of 16 pads to twice their size (960×544 fp32: 356 MB of tensors instead of 206).
+// 0: none (BANet-2D). Throws ModelFormatError as load() for a file of neither network.
+int preferredChannelBlock(const SafeTensors& weights);
 
 class Network {
  public:

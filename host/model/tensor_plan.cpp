@@ -5,24 +5,37 @@
 #include <map>
 #include <numeric>
 
+#include "host/tensor/volume.h"
+
 namespace banet::model {
 
 namespace {
 
-int paddedChannels(const TensorSpec& tensor, int cb) {
-  return (tensor.channels + cb - 1) / cb * cb;
+// The channels and slices of the DeviceTensor that holds a tensor (host/tensor/volume.h:
+// a one-channel volume holds its slices as channels).
+Shape storedPerPixel(const TensorSpec& tensor) {
+  return VolumeShape{tensor.channels, tensor.depth, 1, 1}.planes();
+}
+int storedChannels(const TensorSpec& tensor) {
+  return storedPerPixel(tensor).c;
+}
+int storedSlices(const TensorSpec& tensor) {
+  return storedPerPixel(tensor).h;
+}
+int paddedStoredChannels(const TensorSpec& tensor, int cb) {
+  return (storedChannels(tensor) + cb - 1) / cb * cb;
 }
 
 }  // namespace
 
 double relativeSize(const TensorSpec& tensor, int cb) {
-  return paddedChannels(tensor, cb) * static_cast<double>(tensor.depth) /
+  return paddedStoredChannels(tensor, cb) * static_cast<double>(storedSlices(tensor)) /
          (static_cast<double>(tensor.scale) * tensor.scale);
 }
 
 std::uint64_t tensorElements(const TensorSpec& tensor, int cb, int padded_h, int padded_w) {
-  return static_cast<std::uint64_t>(paddedChannels(tensor, cb)) *
-         static_cast<std::uint64_t>(tensor.depth) *
+  return static_cast<std::uint64_t>(paddedStoredChannels(tensor, cb)) *
+         static_cast<std::uint64_t>(storedSlices(tensor)) *
          static_cast<std::uint64_t>(padded_h / tensor.scale) *
          static_cast<std::uint64_t>(padded_w / tensor.scale);
 }
@@ -46,16 +59,22 @@ TensorPlan planTensors(const Graph& graph, const std::set<std::string>& keep, bo
   TensorPlan plan;
   plan.slot_of.assign(n, -1);
   plan.kept.assign(n, false);
+  plan.zero_first.assign(n, false);
   for (int i = 0; i < n; ++i) {
     const std::string& name = graph.tensors[i].name;
-    plan.kept[i] = keep_all || keep.count(name) != 0 || name == graph.output ||
-                   name == graph.left_input || name == graph.right_input;
-    if (plan.kept[i]) last[i] = kForever;
+    plan.kept[i] = keep_all || keep.count(name) != 0;
+    // The output is written last and read after the pass (the crop), so it lives to the end:
+    // it may share with tensors that died before it, and still holds the pass's result.
+    if (plan.kept[i] || name == graph.output) last[i] = kForever;
   }
 
   std::vector<double> size(n);
   for (int i = 0; i < n; ++i) size[i] = relativeSize(graph.tensors[i], rules.cb);
-  const auto wholeBlocks = [&](int t) { return graph.tensors[t].channels % rules.cb == 0; };
+  const auto wholeBlocks = [&](int t) { return storedChannels(graph.tensors[t]) % rules.cb == 0; };
+  // The graph inputs' writer (ops::ImageInput) writes whole blocks, its padding lanes zero.
+  const auto writesPadding = [&](int t) {
+    return graph.tensors[t].name == graph.left_input || graph.tensors[t].name == graph.right_input;
+  };
   const auto sameShape = [&](int a, int b) {
     return graph.tensors[a].channels == graph.tensors[b].channels &&
            graph.tensors[a].scale == graph.tensors[b].scale &&
@@ -74,9 +93,7 @@ TensorPlan planTensors(const Graph& graph, const std::set<std::string>& keep, bo
     for (int s = 0; s < static_cast<int>(members.size()) && !plan.kept[t] && slot < 0; ++s) {
       const int owner = plan.slot_tensor[s];
       if (plan.kept[owner]) continue;
-      const bool fits =
-          sameShape(owner, t) || (rules.across_shapes && wholeBlocks(owner) && wholeBlocks(t));
-      if (!fits) continue;
+      if (!sameShape(owner, t) && !rules.across_shapes) continue;
       const bool disjoint = std::all_of(members[s].begin(), members[s].end(), [&](int m) {
         return last[m] < first[t] || last[t] < first[m];
       });
@@ -89,6 +106,14 @@ TensorPlan planTensors(const Graph& graph, const std::set<std::string>& keep, bo
     }
     members[slot].push_back(t);
     plan.slot_of[t] = slot;
+  }
+  // A partial block's padding lanes must read as zero, and most writers leave them as they
+  // are: in a slot that a tensor of another shape also uses, they are zeroed first.
+  for (int t = 0; t < n; ++t) {
+    if (wholeBlocks(t) || writesPadding(t)) continue;
+    const std::vector<int>& mates = members[plan.slot_of[t]];
+    plan.zero_first[t] =
+        std::any_of(mates.begin(), mates.end(), [&](int m) { return !sameShape(m, t); });
   }
   return plan;
 }

@@ -1,7 +1,7 @@
 // Memory plan of a Graph: which device allocation (slot) each graph tensor lives in.
 // Tensors whose lifetimes do not overlap share a slot, so a forward pass at 544×960 needs a
-// fraction of the memory of one buffer per tensor. Kept tensors (inputs, the output, the
-// tensors tests and debugging read) get slots of their own.
+// fraction of the memory of one buffer per tensor. Kept tensors (those tests and debugging
+// read) get slots of their own; the output lives to the end of the pass.
 #pragma once
 
 #include <cstdint>
@@ -17,22 +17,25 @@ struct TensorPlan {
   std::vector<int> slot_of;      // per graph tensor: its slot
   std::vector<int> slot_tensor;  // per slot: its largest graph tensor (its allocation's shape)
   std::vector<bool> kept;        // per graph tensor: whether it has a slot of its own
+  // Per graph tensor: its bytes are zeroed before its first writer (a partial channel block
+  // in a slot shared with another shape, whose bytes would be its padding lanes).
+  std::vector<bool> zero_first;
 };
 
 struct PlanRules {
   // Channel block of the storage: a tensor holds ceil(C / cb) blocks of cb lanes.
   int cb = 4;
   // Whether tensors of different shapes may share a slot's memory (buffer storage: a
-  // tensor is a view of the first bytes of its slot). Only tensors of whole blocks do:
-  // the padding lanes of a partial block must stay zero and no kernel writes them, so such
-  // a tensor shares only with tensors of its own shape. Image storage shares by shape only.
+  // tensor is a view of the first bytes of its slot). The padding lanes of a partial block
+  // must read as zero and most kernels do not write them, so such a tensor in a slot with
+  // another shape is marked zero_first. Image storage shares by shape only.
   bool across_shapes = false;
 };
 
 // A tensor is live from the layer that first writes it (before the first layer for the
 // graph inputs) to the last layer that reads it, inclusive, so a layer's output never
-// shares a slot with one of its inputs or its residual. The graph output and the tensors
-// named in `keep` (every tensor when `keep_all`) are never shared.
+// shares a slot with one of its inputs or its residual; the graph output to the end. The
+// tensors named in `keep` (every tensor when `keep_all`) are never shared.
 // Greedy by size (as TFLite's shared-object planner): the largest tensor first, each into
 // the first slot it may share whose tensors' lifetimes are all disjoint from its own.
 TensorPlan planTensors(const Graph& graph, const std::set<std::string>& keep, bool keep_all,

@@ -15,6 +15,9 @@ Conv3d::Conv3d(runtime::Runtime& rt, const Conv3dDesc& desc, const std::vector<f
       tile_width_(tileWidth(rt.resolve(config), kCpuTileWidth)) {
   const std::string op = "conv3d";
   require(desc.cin > 0 && desc.cout > 0, op, "channel counts must be positive");
+  require(desc.cout > 1, op,
+          "a one-channel output volume (its depth in the channel lanes) is not supported; "
+          "cout must be at least 2");
   require(desc.ksize == 1 || desc.ksize == 3, op,
           "kernel size must be 1 or 3, got " + std::to_string(desc.ksize));
   require(desc.stride == 1 || desc.stride == 2, op,
@@ -29,12 +32,15 @@ Conv3d::Conv3d(runtime::Runtime& rt, const Conv3dDesc& desc, const std::vector<f
 }
 
 const runtime::Kernel& Conv3d::kernel(bool residual) const {
-  // A 1×1×1 stride-1 conv maps each row to itself: the kernel's plane path, no slices.
-  const bool slices = desc_.ksize > 1 || desc_.stride > 1;
+  // A 1×1×1 stride-1 conv maps each row to itself: the kernel's plane path, no slices. A
+  // one-channel input holds its depth in the lanes (volume.h), which only the slices path reads.
+  const bool depth_lanes = desc_.cin == 1;
+  const bool slices = desc_.ksize > 1 || desc_.stride > 1 || depth_lanes;
   return kernels_.get(rt_, config_, desc_.act,
                       {{"KSIZE", desc_.ksize},
                        {"KSIZE_D", desc_.ksize},
                        {"SLICES", slices ? 1 : 0},
+                       {"IN_DEPTH_LANES", depth_lanes ? 1 : 0},
                        {"STRIDE", desc_.stride},
                        {"TW", tile_width_}},
                       residual);

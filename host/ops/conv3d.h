@@ -1,7 +1,10 @@
 // Dense k×k×k convolution of a volume (k = 1 or 3; stride 1 or 2 in every dimension; zero
 // padding k/2) with the conv2d epilogue (bias, residual, activation, channel offset): the
 // 3-D convs of BANet-3D's hourglasses. Kernel: cl_kernels/conv2d.cl, with taps in depth
-// (KSIZE_D) and slices (SLICES); the test: tests/ops/test_conv3d.cpp.
+// (KSIZE_D) and slices (SLICES); the test: tests/ops/test_conv3d.cpp. A one-channel input
+// volume (BANet-3D's corr_stem) is read with its depth in the channel lanes (IN_DEPTH_LANES,
+// host/tensor/volume.h); a one-channel output is not supported (BANet-3D's only one comes
+// from ConvTranspose3d).
 #pragma once
 
 #include <vector>

@@ -2,7 +2,9 @@
 // padding 1 in depth, height and width: exactly twice the input in each. Fused bias /
 // residual / activation epilogue, output at a channel offset: BANet-3D's hourglass
 // up-sampling (upconv1..3). Kernel: cl_kernels/conv_transpose2d.cl with SLICES 1; the
-// test: tests/ops/test_conv_transpose3d.cpp.
+// test: tests/ops/test_conv_transpose3d.cpp. A one-channel output (upconv3) is written with
+// its depth in the channel lanes (OUT_DEPTH_LANES, host/tensor/volume.h), whole, so at
+// channel offset 0 only; a one-channel input is not supported (BANet-3D has none).
 #pragma once
 
 #include <string>
@@ -37,6 +39,7 @@ class ConvTranspose3d {
 
  private:
   const runtime::Kernel& kernel(bool residual) const;
+  bool depthLanes() const { return desc_.cout == 1; }  // the output's depth in the lanes
 
   runtime::Runtime& rt_;
   ConvTranspose3dDesc desc_;

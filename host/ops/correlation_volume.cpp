@@ -1,7 +1,5 @@
 #include "host/ops/correlation_volume.h"
 
-#include "host/tensor/volume.h"
-
 namespace banet::ops {
 namespace {
 constexpr int kTileWidth = 4;  // TW in cl_kernels/correlation_volume.cl
@@ -18,14 +16,12 @@ CorrelationVolume::CorrelationVolume(runtime::Runtime& rt, const CorrelationVolu
           "mean weight has " + std::to_string(mean_weight.size()) + " values, expected " +
               std::to_string(desc.channels) + " (1 x C x 1 x 1)");
   kernel_ = rt.kernel("correlation_volume", "correlation_volume", config,
-                      KernelDefines{{"TW", tileWidth(rt.resolve(config), kTileWidth)},
-                                    {"VOLUME_OUT", desc.volume_output ? 1 : 0}});
+                      KernelDefines{{"TW", tileWidth(rt.resolve(config), kTileWidth)}});
   // Padded to whole blocks: the kernel loads the weights a block at a time.
   mean_weight_ = uploadValues(rt, padChannels(mean_weight, desc.channels, config.cb), config);
 }
 
 Shape CorrelationVolume::outputShape(const Shape& in) const {
-  if (desc_.volume_output) return VolumeShape{1, desc_.disparities, in.h, in.w}.planes();
   return {desc_.disparities, in.h, in.w};
 }
 

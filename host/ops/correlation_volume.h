@@ -11,10 +11,8 @@ namespace banet::ops {
 
 struct CorrelationVolumeDesc {
   int channels = 0;     // C of the left and right features
-  int disparities = 0;  // D, the output channels
-  // BANet-3D: the output is a 1×D×H×W volume (host/tensor/volume.h), a tensor of
-  // 1×(D·H)×W, instead of D×H×W.
-  bool volume_output = false;
+  int disparities = 0;  // D, the output channels (BANet-3D: the D slices of a one-channel
+                        // volume, which host/tensor/volume.h holds as this D×H×W tensor)
 };
 
 class CorrelationVolume {
@@ -26,8 +24,7 @@ class CorrelationVolume {
   const CorrelationVolumeDesc& desc() const { return desc_; }
   Shape outputShape(const Shape& in) const;
   // Enqueues out[d](y, x) = Σ_c m[c]·left[c](y, x)·right[c](y, x − d) (0 for x < d); does
-  // not wait. left and right must both be C×H×W; out must be D×H×W (volume_output:
-  // 1×(D·H)×W).
+  // not wait. left and right must both be C×H×W; out must be D×H×W.
   void enqueue(const DeviceTensor& left, const DeviceTensor& right, DeviceTensor& out,
                const std::string& label = "correlation_volume") const;
 

@@ -1,7 +1,5 @@
 #include "host/ops/disparity_regression.h"
 
-#include "host/tensor/volume.h"
-
 namespace banet::ops {
 namespace {
 constexpr int kTileWidth = 4;  // TW in cl_kernels/disparity_regression.cl
@@ -21,7 +19,6 @@ runtime::Kernel DisparityRegression::buildKernel(bool with_confidence) const {
   return rt_.kernel("disparity_regression", "disparity_regression", config_,
                     {{"TW", tileWidth(rt_.resolve(config_), kTileWidth)},
                      {"DISPARITIES", desc_.disparities},
-                     {"COST_SLICES", desc_.cost_slices ? 1 : 0},
                      {"HAS_CONFIDENCE", with_confidence ? 1 : 0}});
 }
 
@@ -34,16 +31,8 @@ void DisparityRegression::enqueue(const DeviceTensor& agg0, const DeviceTensor& 
                                   DeviceTensor* confidence, const std::string& label) const {
   const std::string op = "disparity_regression";
   require(static_cast<bool>(agg0), op, "agg0 tensor is not allocated");
-  int h = agg0.shape().h;
-  if (desc_.cost_slices) {
-    require(h % desc_.disparities == 0, op,
-            "agg0 has " + std::to_string(h) + " rows, not " + std::to_string(desc_.disparities) +
-                " slices of a volume");
-    h /= desc_.disparities;
-  }
-  const Shape own{1, h, agg0.shape().w};
-  const Shape in = desc_.cost_slices ? VolumeShape{1, desc_.disparities, h, own.w}.planes()
-                                     : Shape{desc_.disparities, h, own.w};
+  const Shape own{1, agg0.shape().h, agg0.shape().w};
+  const Shape in{desc_.disparities, own.h, own.w};
   requireTensor(agg0, op, "agg0", in, config_);
   requireTensor(agg1, op, "agg1", in, config_);
   requireTensor(attention, op, "attention", own, config_);

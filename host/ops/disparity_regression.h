@@ -10,10 +10,8 @@
 namespace banet::ops {
 
 struct DisparityRegressionDesc {
-  int disparities = 0;  // D, the channels of both aggregation outputs
-  // BANet-3D: the aggregation outputs are 1×D×H×W volumes (host/tensor/volume.h), tensors
-  // of 1×(D·H)×W, instead of D×H×W.
-  bool cost_slices = false;
+  int disparities = 0;  // D, the channels of both aggregation outputs (BANet-3D: one-channel
+                        // volumes, which host/tensor/volume.h holds as D×H×W tensors)
 };
 
 class DisparityRegression {
@@ -25,8 +23,7 @@ class DisparityRegression {
   Shape outputShape(const Shape& in) const;
   // Enqueues, per pixel, C = A⊙agg0 + (1−A)⊙agg1, P = softmax_d(C), disparity = Σ d·P[d]
   // and, when `confidence` is non-null, confidence = Σ P[d] over |d − disparity| ≤ 1; does
-  // not wait. agg0 and agg1 are D×H×W (cost_slices: 1×(D·H)×W); attention, disparity and
-  // confidence are 1×H×W.
+  // not wait. agg0 and agg1 are D×H×W; attention, disparity and confidence are 1×H×W.
   void enqueue(const DeviceTensor& agg0, const DeviceTensor& agg1, const DeviceTensor& attention,
                DeviceTensor& disparity, DeviceTensor* confidence = nullptr,
                const std::string& label = "disparity_regression") const;

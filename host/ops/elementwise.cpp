@@ -56,7 +56,10 @@ void Elementwise::enqueueBroadcast(const DeviceTensor& volume, const VolumeShape
                                    const DeviceTensor& plane, DeviceTensor& out,
                                    const std::string& label) const {
   const std::string op = std::string("elementwise ") + elementwiseKindName(desc_.kind);
-  // Any channel count: the volume's own (a tensor cannot have none).
+  // Any channel count but one: the volume's own (a tensor cannot have none). A one-channel
+  // volume holds its depth in the lanes (host/tensor/volume.h), which a plane does not have.
+  require(shape.c != 1 || shape.d == 1, op,
+          "a one-channel volume (its depth in the channel lanes) cannot take a plane's broadcast");
   requireVolume(volume, op, "volume", shape, shape.c, config_);
   requireTensor(plane, op, "plane", {shape.c, shape.h, shape.w}, config_);
   requireTensor(out, op, "output", shape.planes(), config_);

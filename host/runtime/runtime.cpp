@@ -139,8 +139,11 @@ EventHandle Runtime::marker() {
   return EventHandle(event);
 }
 
-KernelConfig Runtime::defaultConfig() const {
-  return parseConfigSpec(options_.config, autoConfig(device_));
+KernelConfig Runtime::defaultConfig(int max_cb) const {
+  KernelConfig automatic = autoConfig(device_);
+  if (max_cb > 0 && automatic.storage == Storage::kBuffer && automatic.cb > max_cb)
+    automatic.cb = max_cb;
+  return parseConfigSpec(options_.config, automatic);
 }
 
 KernelConfig Runtime::resolve(const KernelConfig& config) const {
@@ -314,16 +317,17 @@ void Runtime::readImage(const Buffer& image, std::size_t width, std::size_t heig
                                     0, nullptr, nullptr));
 }
 
-void Runtime::fillZero(const Buffer& buffer) {
+void Runtime::fillZero(const Buffer& buffer, std::size_t bytes) {
+  bytes = std::min(bytes, buffer.bytes());
   if (options_.whole_writes) {
-    const std::vector<unsigned char> zeros(buffer.bytes(), 0);
+    const std::vector<unsigned char> zeros(bytes, 0);
     BANET_CL_CHECK(clEnqueueWriteBuffer(queue_.get(), buffer.get(), CL_TRUE, 0, zeros.size(),
                                         zeros.data(), 0, nullptr, nullptr));
     return;
   }
   const cl_uchar zero = 0;
-  BANET_CL_CHECK(clEnqueueFillBuffer(queue_.get(), buffer.get(), &zero, sizeof(zero), 0,
-                                     buffer.bytes(), 0, nullptr, nullptr));
+  BANET_CL_CHECK(clEnqueueFillBuffer(queue_.get(), buffer.get(), &zero, sizeof(zero), 0, bytes, 0,
+                                     nullptr, nullptr));
 }
 
 void Runtime::write(const Buffer& dst, const void* src, std::size_t bytes, std::size_t offset) {

@@ -84,9 +84,10 @@ class Runtime {
   cl_context context() const { return context_.get(); }
   cl_command_queue queue() const { return queue_.get(); }
   // The configuration `auto` picks from the device's capabilities (autoConfig(), in
-  // host/runtime/auto_config.h), then RuntimeOptions::config / env BANET_CONFIG overrides
-  // (parseConfigSpec).
-  KernelConfig defaultConfig() const;
+  // host/runtime/auto_config.h), its buffer channel block capped at `max_cb` when given (a
+  // network's preference: model::preferredChannelBlock), then RuntimeOptions::config / env
+  // BANET_CONFIG overrides (parseConfigSpec).
+  KernelConfig defaultConfig(int max_cb = 0) const;
   // `config` with every kAuto filled in for this device. Throws Unsupported for what the
   // device cannot run (fp16 arithmetic without cl_khr_fp16, images without image support).
   KernelConfig resolve(const KernelConfig& config) const;
@@ -120,7 +121,9 @@ class Runtime {
   void readImage(const Buffer& image, std::size_t width, std::size_t height, void* dst);
   void write(const Buffer& dst, const void* src, std::size_t bytes, std::size_t offset = 0);
   void read(const Buffer& src, void* dst, std::size_t bytes, std::size_t offset = 0);
-  void fillZero(const Buffer& buffer);
+  // Zeroes the first `bytes` of a buffer (all of it by default); enqueued, no wait (except
+  // with whole_writes).
+  void fillZero(const Buffer& buffer, std::size_t bytes = SIZE_MAX);
   // Enqueues a barrier on the events (an application's wait list) before what follows.
   void waitFor(cl_uint count, const cl_event* events);
   // A marker after everything enqueued so far: its event completes with them.

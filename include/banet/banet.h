@@ -130,7 +130,9 @@ typedef struct banet_options {
      muladd=fma|mad|auto, tiles=cpu|gpu|auto ("cb=4,storage=image,muladd=mad"). A bad
      spec is BANET_INVALID_ARGUMENT. NULL or "": none. */
   const char* config;
-  int channel_block; /* 0 = auto (4 on GPU-class devices, 16 on CPUs), 4, 8 or 16 */
+  int channel_block; /* 0 = auto (4 on GPU-class devices, 16 on CPUs, at most 8 for
+                        BANet-3D, whose 8-channel volumes a block of 16 pads to twice their
+                        size), 4, 8 or 16 */
   banet_storage storage;
   banet_muladd muladd;
   banet_tiles tiles;

@@ -14,9 +14,9 @@
 namespace banet_api_test {
 namespace {
 
-ContextPtr createFrom(const std::string& file) {
+ContextPtr createFrom(const std::string& file, const banet_options* options = nullptr) {
   banet_context* context = nullptr;
-  EXPECT_EQ(banet_create(dataPath(file).c_str(), nullptr, &context), BANET_OK)
+  EXPECT_EQ(banet_create(dataPath(file).c_str(), options, &context), BANET_OK)
       << banet_last_error();
   return ContextPtr(context);
 }
@@ -63,6 +63,27 @@ TEST(ApiModel, InfoRejectsBadArguments) {
   info.struct_size = 4;
   EXPECT_EQ(banet_get_model_info(context.get(), &info), BANET_INVALID_ARGUMENT);
   EXPECT_NE(std::string(banet_last_error()).find("info->struct_size"), std::string::npos);
+}
+
+// BANet-3D's volumes have 8 channels: on buffers the automatic channel block is at most 8
+// (16 would double them), unless the caller asks for another.
+TEST(ApiModel, Banet3dDefaultsToAChannelBlockOfAtMostEight) {
+  ContextPtr context = createFrom("banet3d_fixture_weights.safetensors");
+  ASSERT_TRUE(context);
+  banet_config_info config{};
+  config.struct_size = sizeof(config);
+  ASSERT_EQ(banet_get_config_info(context.get(), &config), BANET_OK) << banet_last_error();
+  if (config.storage == BANET_STORAGE_BUFFER) {
+    EXPECT_LE(config.channel_block, 8);
+  }
+  banet_options options;
+  banet_options_init(&options);
+  options.channel_block = 16;
+  options.storage = BANET_STORAGE_BUFFER;
+  ContextPtr sixteen = createFrom("banet3d_fixture_weights.safetensors", &options);
+  ASSERT_TRUE(sixteen);
+  ASSERT_EQ(banet_get_config_info(sixteen.get(), &config), BANET_OK) << banet_last_error();
+  EXPECT_EQ(config.channel_block, 16);
 }
 
 // 1e-3 px: the golden bound (tests/model/test_banet3d_golden.cpp) through the C API's

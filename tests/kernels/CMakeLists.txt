@@ -18,8 +18,10 @@ set(_fp16_macros -DFLT=half -DFLT_IS_HALF=1 -DACC=half -DACC_IS_HALF=1 -DFP16_EM
 # expansions as the inverted-residual blocks have).
 set(_spec_macros -DKSIZE=3 -DSTRIDE=2 -DACT=3 -DHAS_RESIDUAL=1 -DHAS_CONFIDENCE=1
                  -DDISPARITIES=48 -DTW=2 -DOB=1 -DTB=2 -DEXPAND_ACT=2)
-# The volume forms: taps and strides in depth, costs read from and written to volume slices.
-set(_volume_macros -DSLICES=1 -DKSIZE_D=3 -DCOST_SLICES=1 -DVOLUME_OUT=1)
+# The volume forms: taps and strides in depth; and with a one-channel volume's depth in the
+# channel lanes (conv2d reads one, conv_transpose2d writes one).
+set(_volume_macros -DSLICES=1 -DKSIZE_D=3)
+set(_depth_lanes_macros ${_volume_macros} -DIN_DEPTH_LANES=1 -DOUT_DEPTH_LANES=1)
 foreach(_cl IN LISTS _banet_cl_files)
   get_filename_component(_family ${_cl} NAME_WE)
   foreach(_storage buffer image)
@@ -34,14 +36,16 @@ foreach(_cl IN LISTS _banet_cl_files)
               -DSTORAGE_IMAGE=${_image} ${_spec_macros} ${_cl})
     set_tests_properties(KernelFp16Offline.${_family}_${_storage} PROPERTIES LABELS fp16_offline)
     # The families with a volume form (BANet-3D, host/tensor/volume.h) again in that form.
-    if(_family MATCHES "^(conv2d|conv_transpose2d|correlation_volume|disparity_regression)$")
-      add_test(NAME KernelFp16Offline.${_family}_${_storage}_volume
-        COMMAND ${BANET_CLANG} -x cl -cl-std=CL1.2 -Xclang -finclude-default-header
-                -Xclang -cl-ext=+cl_khr_fp16 -fsyntax-only -Werror
-                -include ${CMAKE_SOURCE_DIR}/cl_kernels/common.clh ${_fp16_macros}
-                -DSTORAGE_IMAGE=${_image} ${_spec_macros} ${_volume_macros} ${_cl})
-      set_tests_properties(KernelFp16Offline.${_family}_${_storage}_volume PROPERTIES
-                           LABELS fp16_offline)
+    if(_family MATCHES "^(conv2d|conv_transpose2d)$")
+      foreach(_form volume depth_lanes)
+        add_test(NAME KernelFp16Offline.${_family}_${_storage}_${_form}
+          COMMAND ${BANET_CLANG} -x cl -cl-std=CL1.2 -Xclang -finclude-default-header
+                  -Xclang -cl-ext=+cl_khr_fp16 -fsyntax-only -Werror
+                  -include ${CMAKE_SOURCE_DIR}/cl_kernels/common.clh ${_fp16_macros}
+                  -DSTORAGE_IMAGE=${_image} ${_spec_macros} ${_${_form}_macros} ${_cl})
+        set_tests_properties(KernelFp16Offline.${_family}_${_storage}_${_form} PROPERTIES
+                             LABELS fp16_offline)
+      endforeach()
     endif()
   endforeach()
 endforeach()

@@ -12,6 +12,7 @@
 #include "host/model/graph_fusion.h"
 #include "host/model/layer_ops.h"
 #include "host/model/tensor_plan.h"
+#include "tests/model/plan_check.h"
 
 namespace banet::model {
 namespace {
@@ -81,61 +82,6 @@ TEST(Banet2dGraph, DisparityCountIsAParameter) {
   EXPECT_EQ(keys.at("cost_agg1.conv_final.weight"), (TensorShape{40, 32, 1, 1}));
 }
 
-// fp32 bytes of a tensor `t` at a padded H×W with channel block cb, written out here rather
-// than taken from tensorElements(): the test's own reference for the planner's totals.
-double tensorBytes(const TensorSpec& t, int h, int w, int cb) {
-  return 4.0 * ((t.channels + cb - 1) / cb * cb) * (h / t.scale) * (w / t.scale);
-}
-
-// Replays the layers against a plan: a slot holds one tensor at a time, from its first
-// write to its last read; a kept tensor's slot holds only it; a tensor fits its slot (the
-// slot's first tensor is its largest) and shares it with another shape only where the
-// rules allow: whole blocks on both sides, buffer storage.
-void expectValidPlan(const Graph& g, const TensorPlan& plan, const PlanRules& rules,
-                     const std::set<std::string>& keep) {
-  std::map<std::string, int> index;
-  for (std::size_t i = 0; i < g.tensors.size(); ++i) index[g.tensors[i].name] = static_cast<int>(i);
-  std::vector<int> holder(plan.slot_tensor.size(), -1);
-  auto use = [&](const std::string& name, bool write) {
-    const int t = index.at(name), s = plan.slot_of.at(t);
-    const TensorSpec& owner = g.tensors[plan.slot_tensor[s]];
-    const TensorSpec& tensor = g.tensors[t];
-    const bool same_shape = owner.channels == tensor.channels && owner.scale == tensor.scale;
-    if (!same_shape) {
-      EXPECT_TRUE(rules.across_shapes) << name << " shares " << owner.name;
-      EXPECT_EQ(tensor.channels % rules.cb, 0) << name << " has padding lanes";
-      EXPECT_EQ(owner.channels % rules.cb, 0) << owner.name << " has padding lanes";
-    }
-    EXPECT_LE(relativeSize(tensor, rules.cb), relativeSize(owner, rules.cb)) << name;
-    if (write && holder[s] != t) {
-      EXPECT_TRUE(holder[s] < 0 || !plan.kept[holder[s]])
-          << name << " overwrites kept " << g.tensors[holder[s]].name;
-      holder[s] = t;
-    }
-    EXPECT_EQ(holder[s], t) << name << " was overwritten by " << g.tensors[holder[s]].name;
-  };
-  use(g.left_input, true);
-  use(g.right_input, true);
-  for (const auto& l : g.layers) {
-    SCOPED_TRACE(l.name);
-    for (const auto& in : l.inputs) use(in, false);
-    if (!l.residual.empty()) use(l.residual, false);
-    for (const auto& out : l.outputs) {
-      for (const auto& in : l.inputs)  // never an input's slot (the ops reject aliasing)
-        EXPECT_NE(plan.slot_of[index.at(out)], plan.slot_of[index.at(in)]) << out << " " << in;
-      use(out, true);
-    }
-  }
-  for (const auto& name : keep) use(name, false);  // still there after the pass
-  use(g.output, false);
-}
-
-double plannedBytes(const Graph& g, const TensorPlan& plan, int cb) {
-  double planned = 0;
-  for (int t : plan.slot_tensor) planned += tensorBytes(g.tensors[t], 544, 960, cb);
-  return planned;
-}
-
 // tensorElements (what Network allocates, checks against the device and reports) against
 // the formula above, for every tensor of the graph in each channel block.
 TEST(Banet2dGraph, TensorElementsAreBlocksTimesPixels) {
@@ -168,13 +114,14 @@ TEST(Banet2dGraph, TensorPlanSharesOnlyDisjointLifetimes) {
     SCOPED_TRACE("image storage, cb 4");
     expectValidPlan(g, planTensors(g, keep, false, images), images, keep);
   }
-  const double shape_bytes = plannedBytes(g, shape_plan, 8);
-  const double across_bytes = plannedBytes(g, across_plan, 8);
+  const double shape_bytes = plannedBytes(g, shape_plan, 544, 960, 8);
+  const double across_bytes = plannedBytes(g, across_plan, 544, 960, 8);
   std::cout << "[plan] 544x960 f32_cb8: " << g.tensors.size() << " tensors; by shape "
             << shape_plan.slot_tensor.size() << " slots, " << shape_bytes / 1e6
             << " MB; across shapes " << across_plan.slot_tensor.size() << " slots, "
             << across_bytes / 1e6 << " MB (one buffer per tensor: " << all / 1e6 << " MB)\n";
-  // Regression guards on the planner, not tolerances: measured 0.24 and 0.46 (2026-12-19).
+  // Regression guards on the planner, not tolerances: measured 0.24 and 0.32 (2026-12-22:
+  // partial blocks share too, zeroed first; 0.46 before).
   EXPECT_LT(shape_bytes, 0.25 * all);
   EXPECT_LT(across_bytes, 0.5 * shape_bytes);
 
@@ -195,7 +142,7 @@ TEST(Banet2dGraph, FusedPlansAreValidAndSmaller) {
     fuseExpansions(g, f, keep);
     const TensorPlan plan = planTensors(g, keep, false, across);
     expectValidPlan(g, plan, across, keep);
-    bytes[f] = plannedBytes(g, plan, 8);
+    bytes[f] = plannedBytes(g, plan, 544, 960, 8);
     std::cout << "[plan] 544x960 f32_cb8 fusion " << expandFusionName(f) << ": " << bytes[f] / 1e6
               << " MB of tensors in " << plan.slot_tensor.size() << " slots\n";
   }
@@ -206,9 +153,9 @@ TEST(Banet2dGraph, FusedPlansAreValidAndSmaller) {
   EXPECT_LE(bytes[ExpandFusion::kAll], bytes[ExpandFusion::kStrided]);
 }
 
-// A partial block (9 channels in blocks of 8) keeps its padding lanes zero only in a slot
-// of its own shape; whole blocks of different shapes share.
-TEST(Banet2dGraph, TensorPlanSharesAcrossShapesOnlyWholeBlocks) {
+// A partial block (9 channels in blocks of 8) may share another shape's memory only zeroed
+// first (its padding lanes would be that tensor's values); whole blocks share as they are.
+TEST(Banet2dGraph, TensorPlanZeroesPartialBlocksThatShareAcrossShapes) {
   Graph g;
   g.left_input = "l";
   g.right_input = "r";
@@ -222,15 +169,20 @@ TEST(Banet2dGraph, TensorPlanSharesAcrossShapesOnlyWholeBlocks) {
     l.outputs = {std::move(out)};
     return l;
   };
-  // a (16) dies at layer 1, so b (8) and then c (9) could reuse its memory; d too.
+  // a (16) dies at layer 1, so c (9, at layer 2) and d (8, at layer 3) may reuse its memory.
   g.layers = {layer("0", {"l", "r"}, "a"), layer("1", {"a"}, "b"), layer("2", {"b"}, "c"),
               layer("3", {"c"}, "d"), layer("4", {"d"}, "out")};
   const TensorPlan plan = planTensors(g, {}, false, PlanRules{8, true});
   const auto slot = [&](int t) { return plan.slot_of[t]; };
-  EXPECT_NE(slot(4 /*c*/), slot(2 /*a*/)) << "a partial block shared another shape's memory";
-  EXPECT_EQ(slot(5 /*d*/), slot(2 /*a*/)) << "whole blocks of another shape did not share";
+  EXPECT_EQ(slot(4 /*c*/), slot(2 /*a*/)) << "a partial block did not share";
+  EXPECT_TRUE(plan.zero_first[4]) << "a partial block in another shape's memory is not zeroed";
+  EXPECT_FALSE(plan.zero_first[2]);  // whole blocks
+  EXPECT_FALSE(plan.zero_first[3]);
+  expectValidPlan(g, plan, PlanRules{8, true}, {});
   const TensorPlan by_shape = planTensors(g, {}, false, PlanRules{8, false});
-  EXPECT_NE(by_shape.slot_of[5], by_shape.slot_of[2]);
+  EXPECT_NE(by_shape.slot_of[4], by_shape.slot_of[2]);
+  EXPECT_FALSE(by_shape.zero_first[4]);  // only its own shape: zero padding stays zero
+  expectValidPlan(g, by_shape, PlanRules{8, false}, {});
 }
 
 }  // namespace

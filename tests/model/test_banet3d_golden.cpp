@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "host/model/network.h"
+#include "host/tensor/volume.h"
 #include "tests/model/golden_pair.h"
 #include "tests/support/test_support.h"
 
@@ -35,10 +36,10 @@ Pair pair3d(const std::string& size) {
 }
 
 // A fixture tensor's shape as the tensor that holds it: [1, C, H, W] or a volume
-// [1, C, D, H, W] as C × (D·H) × W (host/tensor/volume.h).
+// [1, C, D, H, W] as C × (D·H) × W, one channel as D × H × W (host/tensor/volume.h).
 Shape heldShape(const TensorEntry& e) {
   const auto dim = [&](std::size_t i) { return static_cast<int>(e.shape[i]); };
-  if (e.shape.size() == 5) return {dim(1), dim(2) * dim(3), dim(4)};
+  if (e.shape.size() == 5) return VolumeShape{dim(1), dim(2), dim(3), dim(4)}.planes();
   return {dim(1), dim(2), dim(3)};
 }
 

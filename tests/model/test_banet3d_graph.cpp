@@ -1,11 +1,13 @@
 // Tests of the BANet-3D layer list (host/model/banet3d_graph.cpp) without a device: it reads
 // exactly the authors' key set with their shapes (the fixture weights of
 // tools/make_fixtures_3d.py), runs in a valid order with every tensor written once, its
-// volumes have the depths of docs/banet3d.md, and each layer declares its stage.
+// volumes have the depths of docs/banet3d.md, each layer declares its stage, and its memory
+// plan replays validly within the 256 MB at 960×544 in fp32.
 #include "host/model/banet3d_graph.h"
 
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <map>
 #include <set>
 #include <string>
@@ -14,6 +16,7 @@
 #include "host/model/layer_ops.h"
 #include "host/model/safetensors.h"
 #include "host/model/tensor_plan.h"
+#include "tests/model/plan_check.h"
 
 namespace banet::model {
 namespace {
@@ -50,6 +53,37 @@ TEST(Banet3dGraph, EveryTensorIsWrittenOnceBeforeItIsRead) {
   for (const auto& t : g.tensors) EXPECT_TRUE(complete(t.name)) << t.name;
   EXPECT_EQ(g.network, "banet-3d");
   EXPECT_EQ(g.output, "disp_padded");
+}
+
+// The plans Network makes (buffers: across shapes; images: by shape, cb 4) replay validly,
+// and the fp32 tensors of a 960×544 pass fit 256 MB with buffers at cb 4 and 8 (the
+// volumes are 8 channels: cb 16 pads them to twice their size).
+TEST(Banet3dGraph, TensorPlanIsValidAndFitsTheBudget) {
+  const Graph g = buildBanet3dGraph(48);
+  for (const PlanRules& rules :
+       {PlanRules{4, true}, PlanRules{8, true}, PlanRules{16, true}, PlanRules{4, false}}) {
+    SCOPED_TRACE("cb " + std::to_string(rules.cb) + (rules.across_shapes ? " buffers" : " images"));
+    const TensorPlan plan = planTensors(g, {}, false, rules);
+    expectValidPlan(g, plan, rules, {});
+    for (const auto& t : g.tensors)  // the planner's sizes are the formula's
+      EXPECT_EQ(4.0 * static_cast<double>(tensorElements(t, rules.cb, 544, 960)),
+                tensorBytes(t, 544, 960, rules.cb))
+          << t.name;
+    const double mb = plannedBytes(g, plan, 544, 960, rules.cb) / 1e6;
+    std::cout << "[plan 3d] 960x544 f32 cb" << rules.cb
+              << (rules.across_shapes ? " buffers: " : " images: ") << mb << " MB in "
+              << plan.slot_tensor.size() << " slots\n";
+    // A regression guard on the planner, not a tolerance: measured 202 (cb 4) and 206 (cb 8)
+    // MB (2026-12-22); one more 8-channel volume at 1/4 would add 50 MB.
+    if (rules.across_shapes && rules.cb <= 8) {
+      EXPECT_LE(mb, 256.0);
+    }
+  }
+  // One-channel volumes hold their D slices as channels: whole blocks, D = 48.
+  for (const auto& t : g.tensors)
+    if (t.name == "corr" || t.name == "agg0" || t.name == "agg1") {
+      EXPECT_EQ(tensorElements(t, 16, 544, 960), 48u * 136 * 240) << t.name;
+    }
 }
 
 TEST(Banet3dGraph, VolumesHaveTheirDepthAtEachLevel) {

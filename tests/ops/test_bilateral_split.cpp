@@ -22,7 +22,8 @@ struct SplitCase {
 const SplitCase kCases[] = {
     {"c32", 32, 5, 7, 1},          {"c5_odd", 5, 3, 11, 1},   {"c17", 17, 4, 9, 1},
     {"one_pixel", 3, 1, 1, 1},     {"volume_c8", 8, 3, 5, 4},  // the map scales every slice alike
-    {"volume_c5_odd", 5, 2, 3, 3},
+    {"volume_c5_odd", 5, 2, 3, 3}, {"volume_c1", 1, 3, 5, 6},  // one channel: its 6 slices as
+                                                               // channels (host/tensor/volume.h)
 };
 
 void PrintTo(const SplitCase& c, std::ostream* os) {

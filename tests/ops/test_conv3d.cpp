@@ -26,7 +26,8 @@ struct Conv3dCase {
 
 // Odd sizes in every dimension, channel counts off the block, stride 2 on odd sizes and on
 // a depth of 1, the 1×1×1 concat-and-squeeze of the hourglass at a channel offset, a
-// residual. Four kernel builds a configuration: cases that differ in shape only share one.
+// residual, a one-channel input. Five kernel builds a configuration: cases that differ in
+// shape only share one.
 const Conv3dCase kCases[] = {
     {"k3_s1_leaky", 8, 16, 3, 1, 4, 5, 7, true, Activation::kLeakyRelu, false, 0, 16},
     {"k3_s1_odd_offset", 3, 5, 3, 1, 2, 6, 5, true, Activation::kLeakyRelu, false, 3, 10},
@@ -34,6 +35,9 @@ const Conv3dCase kCases[] = {
     {"k3_s2_depth_one", 4, 8, 3, 2, 1, 3, 3, true, Activation::kLeakyRelu, false, 0, 8},
     {"k1_concat_offset", 12, 8, 1, 1, 3, 4, 6, true, Activation::kLeakyRelu, false, 8, 16},
     {"k3_residual", 6, 4, 3, 1, 3, 3, 5, true, Activation::kNone, true, 0, 4},
+    // corr_stem: one input channel, its D slices in the lanes (host/tensor/volume.h), D off
+    // the block.
+    {"k3_one_channel_in", 1, 8, 3, 1, 5, 6, 7, true, Activation::kLeakyRelu, false, 0, 8},
 };
 
 void PrintTo(const Conv3dCase& c, std::ostream* os) {
@@ -119,6 +123,18 @@ TEST(Conv3dErrors, RejectsBadDescriptionsAndArguments) {
   DeviceTensor other_layout(rt, vin.planes(), other);
   EXPECT_THROW(conv.enqueue(other_layout, vin, out), InvalidArgument);
   conv.enqueue(in, vin, out);  // and the valid call still works
+
+  // A one-channel output is refused; a one-channel input is its slices as channels.
+  EXPECT_THROW(
+      ops::Conv3d(rt, {4, 1, 3, 1, Activation::kNone}, std::vector<float>(4 * 27), {}, config),
+      InvalidArgument);
+  ops::Conv3d stem(rt, {1, 8, 3, 1, Activation::kNone}, std::vector<float>(8 * 27, 0.1f), {},
+                   config);
+  const VolumeShape one{1, 3, 5, 6};
+  DeviceTensor lanes(rt, {3, 5, 6}, config);       // 1×3×5×6 as 3×5×6
+  DeviceTensor slices(rt, {1, 3 * 5, 6}, config);  // as a C×(D·H)×W tensor: refused
+  EXPECT_THROW(stem.enqueue(slices, one, out), InvalidArgument);
+  stem.enqueue(lanes, one, out);
   rt.finish();
 }
 

@@ -25,13 +25,15 @@ struct ConvTranspose3dCase {
 };
 
 // The hourglass's three: an upconv into the first channels of its concatenation, one at an
-// odd offset (images refuse it), the last one to a single channel without bias; odd sizes
+// odd offset (images refuse it), the last one to a single channel; odd sizes
 // in every dimension, and one voxel (every tap but the centre's parity falls outside).
 // Three kernel builds a configuration.
 const ConvTranspose3dCase kCases[] = {
     {"upconv_concat_first", 12, 8, 2, 3, 4, true, Activation::kLeakyRelu, false, 0, 16},
     {"odd_offset", 5, 6, 3, 2, 3, false, Activation::kLeakyRelu, false, 3, 10},
-    {"last_one_channel", 16, 1, 3, 3, 5, false, Activation::kNone, false, 0, 1},
+    // upconv3: one output channel, written as its 6 slices in the lanes (host/tensor/volume.h:
+    // a 6×6×10 tensor, D off the block); with a bias, which the authors' has not.
+    {"last_one_channel", 16, 1, 3, 3, 5, true, Activation::kNone, false, 0, 6},
     {"one_voxel_residual", 3, 4, 1, 1, 1, true, Activation::kNone, true, 0, 4},
 };
 
@@ -112,6 +114,20 @@ TEST(ConvTranspose3dErrors, RejectsBadDescriptionsAndArguments) {
   DeviceTensor other_layout(rt, vin.planes(), otherLayout(config));
   EXPECT_THROW(deconv.enqueue(other_layout, vin, out), InvalidArgument);
   deconv.enqueue(in, vin, out);  // and the valid call still works
+
+  // A one-channel input is refused; a one-channel output is its slices as channels, whole.
+  EXPECT_THROW(
+      ops::ConvTranspose3d(rt, {1, 8, Activation::kNone}, std::vector<float>(8 * 64), {}, config),
+      InvalidArgument);
+  ops::ConvTranspose3d last(rt, {4, 1, Activation::kNone}, std::vector<float>(4 * 64, 0.1f), {},
+                            config);
+  DeviceTensor lanes(rt, {4, 6, 10}, config);       // 1×4×6×10 as 4×6×10
+  DeviceTensor slices(rt, {1, 4 * 6, 10}, config);  // as a C×(D·H)×W tensor: refused
+  DeviceTensor wider(rt, {8, 6, 10}, config);       // a wider tensor: refused
+  EXPECT_THROW(last.enqueue(in, vin, slices), InvalidArgument);
+  EXPECT_THROW(last.enqueue(in, vin, wider), InvalidArgument);
+  EXPECT_THROW(last.enqueue(in, vin, lanes, {nullptr, 4}), InvalidArgument);  // an offset
+  last.enqueue(in, vin, lanes);
   rt.finish();
 }
 

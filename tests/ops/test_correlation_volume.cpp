@@ -6,7 +6,6 @@
 
 #include "host/runtime/cl_error.h"
 #include "tests/reference/ref_correlation_volume.h"
-#include "tests/support/padding_lanes.h"
 #include "tests/support/test_support.h"
 
 namespace banet::test {
@@ -15,18 +14,18 @@ namespace {
 struct CorrelationCase {
   const char* name;
   int channels, disparities, h, w;
-  bool banet_mean;  // m = 1/C as in the checkpoints, else random per-channel weights
-  bool volume;      // out as a 1×D×H×W volume (BANet-3D), not D×H×W
+  bool banet_mean;  // m = 1/C as in the checkpoints (BANet-3D's mean), else random weights
 };
 
 // D off the block and past the width (all-zero planes), odd sizes, C off the block.
+// BANet-3D's 1×D×H×W volume is this D×H×W tensor (host/tensor/volume.h).
 const CorrelationCase kCases[] = {
-    {"banet_c32_d48", 32, 48, 3, 53, true, false},
-    {"d_past_width", 7, 13, 4, 9, false, false},
-    {"one_channel", 1, 5, 5, 7, false, false},
-    {"c20_d19_odd", 20, 19, 6, 33, false, false},
-    {"single_disparity", 3, 1, 2, 3, false, false},
-    {"banet3d_c48_d19_volume", 48, 19, 3, 29, true, true},  // D off the block, past x < d
+    {"banet_c32_d48", 32, 48, 3, 53, true},
+    {"d_past_width", 7, 13, 4, 9, false},
+    {"one_channel", 1, 5, 5, 7, false},
+    {"c20_d19_odd", 20, 19, 6, 33, false},
+    {"single_disparity", 3, 1, 2, 3, false},
+    {"banet3d_c48_d19", 48, 19, 3, 29, true},  // D off the block, past x < d
 };
 
 void PrintTo(const CorrelationCase& c, std::ostream* os) {
@@ -45,7 +44,7 @@ TEST_P(CorrelationVolumeTest, MatchesNaiveReference) {
   const auto mean = roundToStorage(c.banet_mean ? std::vector<float>(c.channels, 1.0f / c.channels)
                                                 : randomValues(c.channels, 3),
                                    config.precision);
-  ops::CorrelationVolume corr(rt, {c.channels, c.disparities, c.volume}, mean, config);
+  ops::CorrelationVolume corr(rt, {c.channels, c.disparities}, mean, config);
   const Shape out_shape = corr.outputShape(in_shape);
 
   // Pre-fill the output so a pixel the kernel skips (such as x < d) would show.
@@ -53,21 +52,14 @@ TEST_P(CorrelationVolumeTest, MatchesNaiveReference) {
   DeviceTensor dleft = makeTensor(rt, in_shape, config, left);
   DeviceTensor dright = makeTensor(rt, in_shape, config, right);
   DeviceTensor dout = makeTensor(rt, out_shape, config, prefill);
-  // A volume's padding lanes are written too (whole blocks of one channel): garbage there
-  // first, so one the kernel left would show.
-  if (c.volume) fillRawBytes(rt, dout);
   corr.enqueue(dleft, dright, dout);
   const auto got = download(rt, dout);
 
-  // A 1×D×H×W volume's values are in the D×H×W order: one reference for both.
   const auto expected = ref::correlationVolume(left, right, in_shape, mean, c.disparities);
   // A sum of C products of values in [-1, 1], as in conv2d: fp32 rounding grows like
   // C·2^-24, 2e-6·C leaves a wide margin while a wrong shift or channel errs by ~0.1.
   const double n = c.channels;
   EXPECT_TRUE(allClose(got, expected, out_shape, storageTolerance(config, {2e-6 * n, 1e-5})));
-  if (c.volume) {
-    EXPECT_TRUE(paddingLanesZero(downloadRaw(rt, dout), dout));
-  }
 }
 
 std::string caseName(const ::testing::TestParamInfo<CorrelationVolumeTest::ParamType>& info) {

@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include "host/runtime/cl_error.h"
-#include "host/tensor/volume.h"
 #include "tests/reference/ref_disparity_regression.h"
 #include "tests/support/test_support.h"
 
@@ -17,19 +16,15 @@ struct RegressionCase {
   int disparities, h, w;
   float logit_scale;  // aggregation outputs are uniform in [-scale, scale]
   bool confidence;    // also request the confidence output
-  bool slices;        // costs as a 1×D×H×W volume (BANet-3D), not D×H×W
 };
 
 // D on and off the block, D = 1, odd sizes, and logits whose exp overflows fp32 (e^100)
-// unless the softmax subtracts the maximum; BANet-3D's D = 48 levels as volume slices.
+// unless the softmax subtracts the maximum. BANet-3D's one-channel volumes of D slices are
+// D×H×W tensors (host/tensor/volume.h): these same cases.
 const RegressionCase kCases[] = {
-    {"d48_confidence", 48, 5, 7, 4.0f, true, false},
-    {"d13_no_confidence", 13, 3, 9, 2.0f, false, false},
-    {"d5_confidence", 5, 4, 3, 1.0f, true, false},
-    {"large_logits_pm100", 48, 3, 5, 100.0f, true, false},
-    {"single_disparity", 1, 2, 3, 1.0f, true, false},
-    {"d20_row", 20, 1, 11, 8.0f, true, false},
-    {"d48_slices_confidence", 48, 3, 5, 4.0f, true, true},
+    {"d48_confidence", 48, 5, 7, 4.0f, true},  {"d13_no_confidence", 13, 3, 9, 2.0f, false},
+    {"d5_confidence", 5, 4, 3, 1.0f, true},    {"large_logits_pm100", 48, 3, 5, 100.0f, true},
+    {"single_disparity", 1, 2, 3, 1.0f, true}, {"d20_row", 20, 1, 11, 8.0f, true},
 };
 
 void PrintTo(const RegressionCase& c, std::ostream* os) {
@@ -43,19 +38,17 @@ TEST_P(DisparityRegressionTest, MatchesNaiveReference) {
   const auto& [config, c] = GetParam();
   auto& rt = testRuntime();
   const Shape in_shape{c.disparities, c.h, c.w};
-  // A 1×D×H×W volume's values are in the D×H×W order too; only its tensor's shape differs.
-  const Shape tensor_shape = c.slices ? VolumeShape{1, c.disparities, c.h, c.w}.planes() : in_shape;
   const float s = c.logit_scale;
   const auto agg0 = roundToStorage(randomValues(in_shape.elements(), 1, -s, s), config.precision);
   const auto agg1 = roundToStorage(randomValues(in_shape.elements(), 2, -s, s), config.precision);
-  ops::DisparityRegression regression(rt, {c.disparities, c.slices}, config);
+  ops::DisparityRegression regression(rt, {c.disparities}, config);
   const Shape map = regression.outputShape(in_shape);
   const auto attention =
       roundToStorage(randomValues(map.elements(), 3, 0.0f, 1.0f), config.precision);
 
   // Pre-filled outputs, so a pixel the kernel skips would show.
-  DeviceTensor dagg0 = makeTensor(rt, tensor_shape, config, agg0);
-  DeviceTensor dagg1 = makeTensor(rt, tensor_shape, config, agg1);
+  DeviceTensor dagg0 = makeTensor(rt, in_shape, config, agg0);
+  DeviceTensor dagg1 = makeTensor(rt, in_shape, config, agg1);
   DeviceTensor da = makeTensor(rt, map, config, attention);
   DeviceTensor disparity = makeTensor(
       rt, map, config, roundToStorage(randomValues(map.elements(), 4), config.precision));
@@ -151,16 +144,6 @@ TEST(DisparityRegressionErrors, RejectsBadDescriptionsAndArguments) {
   EXPECT_THROW(regression.enqueue(agg0, agg1, a, other_layout), InvalidArgument);
   regression.enqueue(agg0, agg1, a, disparity, &confidence);  // the valid calls still work
   regression.enqueue(agg0, agg1, a, disparity);
-
-  // Costs as volume slices: 1×(D·H)×W tensors, whole slices only.
-  ops::DisparityRegression slices(rt, {10, true}, config);
-  DeviceTensor vol0(rt, {1, 40, 5}, config);
-  DeviceTensor vol1(rt, {1, 40, 5}, config);
-  DeviceTensor vol_partial(rt, {1, 39, 5}, config);
-  EXPECT_THROW(slices.enqueue(agg0, agg1, a, disparity), InvalidArgument);  // channels layout
-  EXPECT_THROW(slices.enqueue(vol_partial, vol1, a, disparity), InvalidArgument);
-  EXPECT_THROW(slices.enqueue(vol0, vol1, map_small, disparity), InvalidArgument);
-  slices.enqueue(vol0, vol1, a, disparity);
   rt.finish();
 }
 

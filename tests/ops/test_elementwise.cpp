@@ -170,6 +170,11 @@ TEST(ElementwiseErrors, RejectsBadBroadcasts) {
   EXPECT_THROW(mul.enqueueBroadcast(volume, v, plane, unallocated), InvalidArgument);
   DeviceTensor other_layout(rt, {4, 5, 6}, otherLayout(config));
   EXPECT_THROW(mul.enqueueBroadcast(volume, v, other_layout, out), InvalidArgument);
+  // A one-channel volume holds its slices as channels (host/tensor/volume.h): refused.
+  const VolumeShape one{1, 4, 5, 6};
+  DeviceTensor one_volume(rt, one.planes(), config);
+  DeviceTensor one_plane(rt, {1, 5, 6}, config);
+  EXPECT_THROW(mul.enqueueBroadcast(one_volume, one, one_plane, one_volume), InvalidArgument);
   mul.enqueueBroadcast(volume, v, plane, out);  // and the valid call still works
   rt.finish();
 }
