@@ -21,8 +21,8 @@
 // volume, held as its D slices in the channel lanes (host/tensor/volume.h: a D×H×W tensor).
 // A work-item then computes a block of CB output depths (lane l: depth ob·CB + l) of one row
 // y for TW pixels, one pixel at a time: acc[l] gathers the input blocks times the weight
-// blocks over the input channels in their lanes, and sumEachVector makes lane l the sum of
-// acc[l]. Every lane is a useful output (a cout-block of one channel would use one lane).
+// blocks over the input channels in their lanes, and lane l of the result is the sum of
+// acc[l]'s lanes. Every lane is a useful output (a cout-block of one channel would use one).
 // The weights are then [tap][cin_pad] (rows of the taps, the input channels in the lanes).
 // NDRange: (2 · ceil(in_w / TW), out_h (one slice's rows), ceil(out_d / CB)).
 #ifndef TW
@@ -95,7 +95,17 @@ __kernel void conv_transpose2d(TENSOR_IN(in), int in_c, int in_d, WEIGHTS(weight
       }
     }
     const int ox = mx * STRIDE + px;
-    ACCV v = RNDV(sumEachVector(acc) + b);
+    // Lane l: the sum of acc[l]'s lanes, one lane at a time (a pairwise tree as the
+    // correlation's sumEachVector crashes Oclgrind's --uninitialized run here).
+    ACCV sums = (ACCV)(0);
+#pragma unroll
+    for (int l = 0; l < CB; ++l) {
+      ACC s = 0;
+#pragma unroll
+      for (int k = 0; k < CB; ++k) s += laneOf(acc[l], k);
+      sums = select(sums, (ACCV)(s), LANE_IDS == (ACCV)(l));
+    }
+    ACCV v = RNDV(sums + b);
 #if HAS_RESIDUAL
     v = RNDV(v + READ_BLOCK(residual, ob, oy, ox));
 #endif

@@ -15,6 +15,42 @@
 #define TW 4
 #endif
 
+#if CB == 4
+#define LOG2_CB 2
+#elif CB == 8
+#define LOG2_CB 3
+#else
+#define LOG2_CB 4
+#endif
+
+// Lane l of the result is the sum of the CB lanes of v[l], by a pairwise tree:
+// pairSum(a, b) = (a.even + a.odd, b.even + b.odd) keeps a's partial sums in the low half
+// and b's in the high half, so combining v[0..CB) pairwise, level by level, leaves lane l
+// holding v[l]'s sum. The tree is walked like a binary counter (pending[k] waits for its
+// partner at level k), so few partial vectors are live at once; the trip counts are
+// constant, so it unrolls fully and stays in registers.
+inline ACCV pairSum(ACCV a, ACCV b) {
+  return (ACCV)(a.even + a.odd, b.even + b.odd);
+}
+
+inline ACCV sumEachVector(const ACCV v[CB]) {
+  ACCV pending[LOG2_CB];
+  ACCV sum = (ACCV)(0);
+#pragma unroll
+  for (int l = 0; l < CB; ++l) {
+    sum = v[l];
+#pragma unroll
+    for (int k = 0; k < LOG2_CB; ++k) {
+      if ((l & (1 << k)) == 0) {
+        pending[k] = sum;
+        break;
+      }
+      sum = pairSum(pending[k], sum);
+    }
+  }
+  return sum;  // after the last vector (all bits set) the whole tree is combined
+}
+
 // left, right: channels×h×w; mean_weight: [channels padded to CB, zeros]; out: disparities×h×w.
 __kernel void correlation_volume(TENSOR_IN(left), TENSOR_IN(right), int channels,
                                  __global const FLT* mean_weight, TENSOR_OUT(out),

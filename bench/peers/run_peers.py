@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """BANet-CL next to its peers, measured in one run at the same sizes.
 
-Peers: PyTorch eager CPU (tools/banet_ref.py with the same weights), ONNX Runtime CPU
+Peers: PyTorch eager CPU (tools/banet_ref.py, or tools/banet3d_ref.py for a BANet-3D file,
+with the same weights), ONNX Runtime CPU
 (threads = cores) on an ONNX export of that model, OpenVINO's CPU plugin on the same file
 (fp32, and bf16 where the CPU has it; latency hint), OpenCV DNN (CPU and its OpenCL target)
 on the same ONNX file, and OpenCV StereoSGBM. BANet-CL is build/bin/banet_bench run by this
@@ -77,11 +78,26 @@ def banet_cl(bench: str, model: str, sizes, warmup: int, runs: int):
     return {s: {k: j['network'][s][k] for k in ('median_ms', 'min_ms', 'max_ms')} for s in sizes}
 
 
+def network_of(model_path: str) -> str:
+    """banet-2d or banet-3d: the file's metadata (convert_checkpoint.py writes it), else its keys
+    (as the library decides)."""
+    from safetensors import safe_open
+    with safe_open(model_path, 'pt') as f:
+        named = (f.metadata() or {}).get('model')
+        if named:
+            return named
+        return 'banet-3d' if 'corr_stem.conv.weight' in f.keys() else 'banet-2d'
+
+
 def load_torch_model(model_path: str):
     import torch
     from safetensors.torch import load_file
-    import banet_ref
-    net = banet_ref.BANet2D()
+    if network_of(model_path) == 'banet-3d':
+        import banet3d_ref
+        net = banet3d_ref.BANet3D()
+    else:
+        import banet_ref
+        net = banet_ref.BANet2D()
     state = {k: v.float() for k, v in load_file(model_path).items()}
     net.load_state_dict(state, strict=True)
     net.eval()

@@ -196,7 +196,7 @@ TEST(Banet2dGoldenWeights, IntermediatesNeedARunAndAKeptTensor) {
   const SyntheticPair pair(64, 32);
   pair.run(model);
   EXPECT_EQ(model.intermediateShape("d0"), (Shape{1, 8, 16}));
-  EXPECT_EQ(model.intermediate("disp_padded").size(), 32u * 64u);  // always kept
+  EXPECT_EQ(model.intermediate("disp_padded").size(), 32u * 64u);  // the output: readable
   EXPECT_THROW(model.intermediate("cv"), InvalidArgument);         // shares memory
   options.keep = {"no_such_tensor"};
   EXPECT_THROW(Network::load(test::testRuntime(), kWeightsPath, kConfig, options), InvalidArgument);
