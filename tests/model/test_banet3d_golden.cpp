@@ -131,5 +131,78 @@ INSTANTIATE_TEST_SUITE_P(Configs, Banet3dGolden,
                                   std::get<1>(info.param);
                          });
 
+// fp16 on the 64x96 pair against the float32 reference. fp16 storage rounds every tensor
+// and folded weight to half (2^-12 relative each, compounding over ~100 layers); emulated
+// fp16 arithmetic also rounds every multiply-add (softmax and regression stay fp32, as in
+// that mode). Measured (PoCL, 2-core AMD EPYC, 2026-12-22), the same on cb 8 buffers and
+// cb 4 images: storage max abs 0.49 px, mean 0.047 px; arithmetic max 1.38 px, mean 0.13
+// px. The limits are about twice that (BANet-2D's: tests/model/test_banet2d_golden.cpp).
+constexpr double kF16StorageMaxPx = 1.0;
+constexpr double kF16StorageMeanPx = 0.1;
+constexpr double kF16MaxPx = 3.0;
+constexpr double kF16MeanPx = 0.3;
+
+// Other float32 configurations on the 64x96 pair: the AVX-512 block (cb 16, where the
+// 8-channel volumes fill half a block and the plan zeroes partial blocks), GPU-class tiles
+// over buffers, and the GPU configuration (images, cb 4); float32 throughout, so the same
+// 1e-3 px. Left out, each a network build (13-38 s cold on PoCL) for no host or kernel
+// path of its own: f32_cb4_cpu and f32_cb8_mad_cpu (measured 2026-12-22: 1.5e-4 px, as
+// these), which the operator groups cover.
+class Banet3dGoldenLayouts : public ::testing::TestWithParam<KernelConfig> {};
+
+TEST_P(Banet3dGoldenLayouts, DisparityMatchesPyTorch) {
+  Network model = Network::load(test::testRuntime(), dataPath(kWeights), GetParam());
+  const Pair p = pair3d("64x96");
+  const std::vector<float> disp = runDisparity(model, p);
+  const ErrorStats e = errorStats(disp, p.file.floats("disp"));
+  std::cout << "[golden 3d] " << p.size << " " << GetParam().name()
+            << " disparity vs PyTorch float32: max abs " << e.max_abs << " px, mean abs "
+            << e.mean_abs << " px\n";
+  EXPECT_TRUE(test::allClose(disp, p.file.floats("disp"), {1, p.height, p.width}, {1e-3, 0}));
+}
+
+std::vector<KernelConfig> otherFp32Configs() {
+  std::vector<KernelConfig> out;
+  for (const KernelConfig& c : test::allConfigs())
+    if (c.name() == "f32_cb16_cpu" || c.name() == "f32_cb4_gpu" || c.name() == "f32_cb4_img_gpu")
+      out.push_back(c);
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Configs, Banet3dGoldenLayouts, ::testing::ValuesIn(otherFp32Configs()),
+                         test::configName);
+
+// fp16 storage and emulated fp16 arithmetic on the 64x96 pair, in the GPU configuration
+// (images, cb 4: the mode a phone runs); the cb 8 buffer forms measured the same (above),
+// and f16e_cb8_cpu's build is the slowest of all (38 s cold).
+class Banet3dGoldenF16 : public ::testing::TestWithParam<KernelConfig> {};
+
+TEST_P(Banet3dGoldenF16, DisparityIsClose) {
+  const KernelConfig& config = GetParam();
+  Network model = Network::load(test::testRuntime(), dataPath(kWeights), config);
+  const Pair p = pair3d("64x96");
+  const std::vector<float> disp = runDisparity(model, p);
+  for (float d : disp) ASSERT_TRUE(std::isfinite(d)) << "fp16 produced a non-finite disparity";
+  const ErrorStats e = errorStats(disp, p.file.floats("disp"));
+  std::cout << "[golden 3d] " << p.size << " " << config.name()
+            << " disparity vs PyTorch float32: max abs " << e.max_abs << " px, mean abs "
+            << e.mean_abs << " px\n";
+  const bool storage_only = config.precision == Precision::kF16Storage;
+  EXPECT_TRUE(test::allClose(disp, p.file.floats("disp"), {1, p.height, p.width},
+                             {storage_only ? kF16StorageMaxPx : kF16MaxPx, 0}));
+  EXPECT_LE(e.mean_abs, storage_only ? kF16StorageMeanPx : kF16MeanPx);
+}
+
+std::vector<KernelConfig> fp16Configs() {
+  std::vector<KernelConfig> out;
+  for (const KernelConfig& c : test::allConfigs())
+    if (c.precision != Precision::kF32 && c.storage == Storage::kImage) out.push_back(c);
+  return out;
+}
+
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(Banet3dGoldenF16);  // a device without images
+INSTANTIATE_TEST_SUITE_P(Configs, Banet3dGoldenF16, ::testing::ValuesIn(fp16Configs()),
+                         test::configName);
+
 }  // namespace
 }  // namespace banet::model
