@@ -20,7 +20,8 @@ constexpr const char* kDescription =
     "                   [--json OUT.json] [--plot OUT.png] [--device SPEC] [--config SPEC]\n"
     "                   [--fusion none|auto|strided|all] [--no-startup] [--peak-only]\n"
     "                   [--stream N [--in-flight K]]\n\n"
-    "Profiles one BANet-2D forward pass per size: whole-network wall time of compute()\n"
+    "Profiles one forward pass per size of the model file's network (BANet-2D or\n"
+    "BANet-3D): whole-network wall time of compute()\n"
     "(upload, every launch, one wait, read-back; median/min/max over --runs), every kernel\n"
     "launch from profiling events, or the host clock where the driver's timestamps are\n"
     "implausible (the output says which; n/a: no usable time), with its variant, precision,\n"
@@ -98,6 +99,7 @@ void defineOptions(CLI::App& app, BenchOptions& o) {
   cli::addValue(
       app, "--config", "SPEC", [&o](const std::string& v) { return storeConfig(v, &o.config); },
       "the kernel configuration, overrides of the device's auto choice\n"
+      "(for BANet-3D a buffer block of at most 8, its volumes' width)\n"
       "(as BANET_CONFIG: gpu, cpu, cb=4|8|16, storage=buffer|image,\n"
       "precision=fp32|fp16-storage|fp16|fp16-emulated,\n"
       "muladd=fma|mad|auto, tiles=cpu|gpu|auto, comma-separated)");
