@@ -113,6 +113,7 @@ std::uint64_t tensorBytesOf(const DeviceTensor& t, const KernelConfig& config) {
 }  // namespace
 
 struct Network::Impl {
+  bool poison_memory = false;  // NetworkOptions::poison_memory, buffers only
   struct Bound {
     const LayerSpec* spec;
     std::vector<int> inputs, outputs;
@@ -141,6 +142,7 @@ struct Network::Impl {
     for (std::size_t i = 0; i < graph.tensors.size(); ++i)
       index[graph.tensors[i].name] = static_cast<int>(i);
     for (const auto& name : options.keep) tensorIndex(name);  // rejects unknown names
+    poison_memory = options.poison_memory && cfg.storage != Storage::kImage;
     plan = planTensors(graph, options.keep, options.keep_all_tensors,
                        PlanRules{cfg.cb, /*across_shapes=*/cfg.storage != Storage::kImage});
     attention = tensorIndex(graph.attention);
@@ -214,6 +216,9 @@ struct Network::Impl {
     } catch (const std::bad_alloc&) {
       throw OutOfMemory("Network: host memory ran out allocating the tensors for " + size);
     }
+    if (poison_memory)
+      for (std::size_t s = 0; s < fresh.size(); ++s)
+        if (!plan.needs_zeroed_allocation[s]) rt.fillBytes(fresh[s].memory(), 0xFF);  // NaN
     // Every graph tensor as a view of its slot (the slot's largest tensor has its shape).
     std::vector<DeviceTensor> fresh_views;
     fresh_views.reserve(graph.tensors.size());

@@ -33,6 +33,11 @@ struct NetworkOptions {
   // Inverted-residual expansions run fused into their depthwise conv (graph_fusion.h), the
   // expanded tensors never stored; none with keep_all_tensors, which keeps every tensor.
   ExpandFusion expand_fusion = ExpandFusion::kAuto;
+  // Tests: fill the tensor memory with NaN bytes when it is allocated (buffer storage),
+  // except where the plan relies on zeros (TensorPlan::needs_zeroed_allocation), so a
+  // kernel that reads what no layer wrote, or padding lanes the plan failed to zero,
+  // turns the disparity into NaN instead of passing unseen.
+  bool poison_memory = false;
 };
 
 // A caller's float plane of the input's size: rows `stride` bytes apart (stride >= width · 4;

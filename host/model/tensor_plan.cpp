@@ -109,11 +109,13 @@ TensorPlan planTensors(const Graph& graph, const std::set<std::string>& keep, bo
   }
   // A partial block's padding lanes must read as zero, and most writers leave them as they
   // are: in a slot that a tensor of another shape also uses, they are zeroed first.
+  plan.needs_zeroed_allocation.assign(members.size(), false);
   for (int t = 0; t < n; ++t) {
     if (wholeBlocks(t) || writesPadding(t)) continue;
     const std::vector<int>& mates = members[plan.slot_of[t]];
     plan.zero_first[t] =
         std::any_of(mates.begin(), mates.end(), [&](int m) { return !sameShape(m, t); });
+    if (!plan.zero_first[t]) plan.needs_zeroed_allocation[plan.slot_of[t]] = true;
   }
   return plan;
 }

@@ -20,6 +20,10 @@ struct TensorPlan {
   // Per graph tensor: its bytes are zeroed before its first writer (a partial channel block
   // in a slot shared with another shape, whose bytes would be its padding lanes).
   std::vector<bool> zero_first;
+  // Per slot: whether a tensor of it relies on the allocation's zeros (a partial block that
+  // is not zeroed first: in a slot of its own shape only, or kept). Any other slot's bytes
+  // are written before they are read (NetworkOptions::poison_memory tests that).
+  std::vector<bool> needs_zeroed_allocation;
 };
 
 struct PlanRules {

@@ -317,17 +317,17 @@ void Runtime::readImage(const Buffer& image, std::size_t width, std::size_t heig
                                     0, nullptr, nullptr));
 }
 
-void Runtime::fillZero(const Buffer& buffer, std::size_t bytes) {
+void Runtime::fillBytes(const Buffer& buffer, unsigned char value, std::size_t bytes) {
   bytes = std::min(bytes, buffer.bytes());
   if (options_.whole_writes) {
-    const std::vector<unsigned char> zeros(bytes, 0);
-    BANET_CL_CHECK(clEnqueueWriteBuffer(queue_.get(), buffer.get(), CL_TRUE, 0, zeros.size(),
-                                        zeros.data(), 0, nullptr, nullptr));
+    const std::vector<unsigned char> filled(bytes, value);
+    BANET_CL_CHECK(clEnqueueWriteBuffer(queue_.get(), buffer.get(), CL_TRUE, 0, filled.size(),
+                                        filled.data(), 0, nullptr, nullptr));
     return;
   }
-  const cl_uchar zero = 0;
-  BANET_CL_CHECK(clEnqueueFillBuffer(queue_.get(), buffer.get(), &zero, sizeof(zero), 0, bytes, 0,
-                                     nullptr, nullptr));
+  const cl_uchar pattern = value;
+  BANET_CL_CHECK(clEnqueueFillBuffer(queue_.get(), buffer.get(), &pattern, sizeof(pattern), 0,
+                                     bytes, 0, nullptr, nullptr));
 }
 
 void Runtime::write(const Buffer& dst, const void* src, std::size_t bytes, std::size_t offset) {

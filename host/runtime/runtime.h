@@ -121,9 +121,10 @@ class Runtime {
   void readImage(const Buffer& image, std::size_t width, std::size_t height, void* dst);
   void write(const Buffer& dst, const void* src, std::size_t bytes, std::size_t offset = 0);
   void read(const Buffer& src, void* dst, std::size_t bytes, std::size_t offset = 0);
-  // Zeroes the first `bytes` of a buffer (all of it by default); enqueued, no wait (except
-  // with whole_writes).
-  void fillZero(const Buffer& buffer, std::size_t bytes = SIZE_MAX);
+  // Sets the first `bytes` of a buffer (all of it by default) to `value` / to zero;
+  // enqueued, no wait (except with whole_writes).
+  void fillBytes(const Buffer& buffer, unsigned char value, std::size_t bytes = SIZE_MAX);
+  void fillZero(const Buffer& buffer, std::size_t bytes = SIZE_MAX) { fillBytes(buffer, 0, bytes); }
   // Enqueues a barrier on the events (an application's wait list) before what follows.
   void waitFor(cl_uint count, const cl_event* events);
   // A marker after everything enqueued so far: its event completes with them.

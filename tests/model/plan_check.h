@@ -60,6 +60,9 @@ inline void expectValidPlan(const Graph& g, const TensorPlan& plan, const PlanRu
     bool mixed = false;
     for (int m : members[s]) mixed = mixed || !sameShape(g.tensors[m], tensor);
     EXPECT_EQ(plan.zero_first.at(t), partial && mixed && !input) << name;
+    if (partial && !mixed && !input) {
+      EXPECT_TRUE(plan.needs_zeroed_allocation.at(s)) << name << " relies on zeroed memory";
+    }
     EXPECT_LE(relativeSize(tensor, rules.cb), relativeSize(owner, rules.cb)) << name;
     if (write && holder[s] != t) {
       EXPECT_TRUE(holder[s] < 0 || !plan.kept[holder[s]])
@@ -79,6 +82,16 @@ inline void expectValidPlan(const Graph& g, const TensorPlan& plan, const PlanRu
         EXPECT_NE(plan.slot_of[index.at(out)], plan.slot_of[index.at(in)]) << out << " " << in;
       use(out, true);
     }
+  }
+  // A slot relies on a zeroed allocation only for a partial block that is not zeroed first.
+  for (std::size_t s = 0; s < members.size(); ++s) {
+    bool relies = false;
+    for (int m : members[s]) {
+      const TensorSpec& t = g.tensors[m];
+      const bool input = t.name == g.left_input || t.name == g.right_input;
+      relies = relies || (storedChannels(t) % rules.cb != 0 && !input && !plan.zero_first[m]);
+    }
+    EXPECT_EQ(plan.needs_zeroed_allocation.at(s), relies) << "slot " << s;
   }
   for (const auto& name : keep) use(name, false);  // still there after the pass
   use(g.output, false);                            // the output too, the last written

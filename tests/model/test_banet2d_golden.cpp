@@ -173,7 +173,9 @@ TEST_P(Banet2dGolden, F16StorageDisparityIsClose) {
 class Banet2dGoldenLayouts : public ::testing::TestWithParam<KernelConfig> {};
 
 TEST_P(Banet2dGoldenLayouts, DisparityMatchesPyTorch) {
-  Network model = Network::load(test::testRuntime(), dataPath(kWeights), GetParam());
+  NetworkOptions options;
+  options.poison_memory = true;  // a read of unwritten memory (padding lanes) would give NaN
+  Network model = Network::load(test::testRuntime(), dataPath(kWeights), GetParam(), options);
   const Pair p("64x96");
   const std::vector<float> disp = runDisparity(model, p);
   const std::vector<float> want = p.file.floats("disp");

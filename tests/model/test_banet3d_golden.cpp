@@ -71,6 +71,7 @@ Network& goldenModel(const KernelConfig& config) {
   return test::testLifetime("golden 3d " + config.name(), [&] {
     NetworkOptions options;
     for (const Check& c : kChecks) options.keep.insert(c.name);
+    options.poison_memory = true;  // a read of unwritten memory would give NaN
     return Network::load(test::testRuntime(), dataPath(kWeights), config, options);
   });
 }
@@ -151,7 +152,9 @@ constexpr double kF16MeanPx = 0.3;
 class Banet3dGoldenLayouts : public ::testing::TestWithParam<KernelConfig> {};
 
 TEST_P(Banet3dGoldenLayouts, DisparityMatchesPyTorch) {
-  Network model = Network::load(test::testRuntime(), dataPath(kWeights), GetParam());
+  NetworkOptions options;
+  options.poison_memory = true;  // cb 16: the volumes' padding lanes must be zeroed, not NaN
+  Network model = Network::load(test::testRuntime(), dataPath(kWeights), GetParam(), options);
   const Pair p = pair3d("64x96");
   const std::vector<float> disp = runDisparity(model, p);
   const ErrorStats e = errorStats(disp, p.file.floats("disp"));
