@@ -84,9 +84,17 @@ struct Graph {
   std::vector<TensorSpec> tensors;
   std::vector<LayerSpec> layers;  // in execution order
   std::string left_input, right_input, output;
-  // The attention map A (1 channel, 1/4 resolution), an output on request. The other one,
-  // the confidence, is a second output the kRegression layer writes only when asked.
-  std::string attention;
+  // The outputs a caller may ask for besides the disparity, each a one-channel graph tensor
+  // at 1/4 resolution that the executor upsamples ×4 and crops like the disparity, right
+  // after the layer that writes it. `on_request`: that layer writes it only when asked (the
+  // regression's confidence, a second output of its kernel); else every pass computes it
+  // (the attention map A, which the split reads).
+  struct OptionalOutput {
+    std::string name;    // "confidence", "attention": NetworkOutputs' fields
+    std::string tensor;  // the graph tensor
+    bool on_request = false;
+  };
+  std::vector<OptionalOutput> optional_outputs;
 
   const TensorSpec& tensor(const std::string& name) const;  // throws std::out_of_range
   // The stage of a launch by its label: a layer's, or kRegressionUpsample for the

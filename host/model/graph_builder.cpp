@@ -222,7 +222,7 @@ void regressionAndUpsampling(Builder& b, int num_disp, const UpsamplingPath& pat
   reg.name = "regression";
   reg.kind = LayerKind::kRegression;
   reg.inputs = {"agg0", "agg1", "attn"};
-  reg.outputs = {"d0"};
+  reg.outputs = {"d0", "confidence"};  // the second only when asked (Graph::optional_outputs)
   reg.cin = num_disp;
   reg.cout = 1;
   b.add(std::move(reg), 4);
@@ -273,7 +273,7 @@ Graph buildBilateralNetwork(const BilateralNetwork& n, int num_disp) {
   b.setStage(Stage::kRegressionUpsample);
   regressionAndUpsampling(b, num_disp, n.upsampling);
   g.output = "disp_padded";
-  g.attention = "attn";
+  g.optional_outputs = {{"confidence", "confidence", true}, {"attention", "attn", false}};
   return g;
 }
 

@@ -54,8 +54,8 @@ int fuseExpansions(Graph& graph, ExpandFusion fusion, const std::set<std::string
     for (const auto& in : l.inputs) ++readers[in];
     if (!l.residual.empty()) ++readers[l.residual];
   }
-  const std::set<std::string> outputs = {graph.output, graph.attention, graph.left_input,
-                                         graph.right_input};
+  std::set<std::string> outputs = {graph.output, graph.left_input, graph.right_input};
+  for (const auto& o : graph.optional_outputs) outputs.insert(o.tensor);
   std::vector<LayerSpec> layers;
   std::set<std::string> removed;
   for (std::size_t i = 0; i < graph.layers.size(); ++i) {

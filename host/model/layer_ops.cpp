@@ -196,7 +196,8 @@ class RegressionLayer : public LayerOp {
       : op_(rt, {disparities}, config) {}
   void enqueue(const std::vector<const DeviceTensor*>& in, const std::vector<DeviceTensor*>& out,
                const DeviceTensor*, int, const std::string& label) override {
-    op_.enqueue(*in[0], *in[1], *in[2], *out[0], nullptr, label);
+    // out[1], the confidence, is null unless a caller asked for it (Graph::optional_outputs).
+    op_.enqueue(*in[0], *in[1], *in[2], *out[0], out.size() > 1 ? out[1] : nullptr, label);
   }
 
  private:

@@ -17,8 +17,9 @@ namespace banet::model {
 class LayerOp {
  public:
   virtual ~LayerOp() = default;
-  // Enqueues the layer (never waits). `inputs`/`outputs` follow the LayerSpec's order;
-  // `residual` is null when the layer has none.
+  // Enqueues the layer (never waits). `inputs`/`outputs` follow the LayerSpec's order; an
+  // output written on request (Graph::OptionalOutput::on_request) is null when not asked
+  // for; `residual` is null when the layer has none.
   virtual void enqueue(const std::vector<const DeviceTensor*>& inputs,
                        const std::vector<DeviceTensor*>& outputs, const DeviceTensor* residual,
                        int out_offset, const std::string& label) = 0;

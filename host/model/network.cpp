@@ -13,7 +13,6 @@
 #include "host/model/tensor_plan.h"
 #include "host/model/weight_store.h"
 #include "host/ops/crop_output.h"
-#include "host/ops/disparity_regression.h"
 #include "host/ops/resize_bilinear.h"
 #include "host/tensor/volume.h"
 
@@ -122,9 +121,13 @@ struct Network::Impl {
     std::vector<int> zero_first;  // outputs this layer writes first whose bytes are zeroed
   };
 
-  // An optional output: a 1-channel map at 1/4 resolution, upsampled ×4 into `padded`
-  // (the padded input size), then cropped to the caller's size.
+  // An optional output (Graph::optional_outputs): its graph tensor, a 1-channel map at 1/4
+  // resolution, upsampled ×4 into `padded` (the padded input size) right after the layer
+  // that writes it, then cropped to the caller's size.
   struct OptionalMap {
+    const Graph::OptionalOutput* spec;
+    int tensor = -1;
+    std::size_t writer = 0;  // the layer that writes it
     DeviceTensor padded;
     ops::CropOutput crop;
     OptionalMap(runtime::Runtime& rt, const KernelConfig& cfg) : crop(rt, cfg) {}
@@ -136,26 +139,39 @@ struct Network::Impl {
         graph(std::move(g)),
         left_input(runtime, cfg),
         right_input(runtime, cfg),
-        crop(runtime, cfg),
-        confidence_map(runtime, cfg),
-        attention_map(runtime, cfg) {
+        crop(runtime, cfg) {
     for (std::size_t i = 0; i < graph.tensors.size(); ++i)
       index[graph.tensors[i].name] = static_cast<int>(i);
     for (const auto& name : options.keep) tensorIndex(name);  // rejects unknown names
     poison_memory = options.poison_memory && cfg.storage != Storage::kImage;
     plan = planTensors(graph, options.keep, options.keep_all_tensors,
                        PlanRules{cfg.cb, /*across_shapes=*/cfg.storage != Storage::kImage});
-    attention = tensorIndex(graph.attention);
-    // A's memory may be reused after its last reader: it is upsampled right after it.
-    for (std::size_t l = 0; l < graph.layers.size(); ++l)
-      for (const auto& in : graph.layers[l].inputs)
-        if (in == graph.attention) attention_last_reader = l;
+    // Each optional output is upsampled right after its writer, so the plan may reuse its
+    // memory from the next layer on.
+    for (const Graph::OptionalOutput& o : graph.optional_outputs) {
+      OptionalMap map(rt, config);
+      map.spec = &o;
+      map.tensor = tensorIndex(o.tensor);
+      map.writer = writerOf(o.tensor);
+      optional.push_back(std::move(map));
+    }
   }
 
-  const LayerSpec& regressionLayer() const {
-    for (const LayerSpec& l : graph.layers)
-      if (l.kind == LayerKind::kRegression) return l;
-    throw std::logic_error("the graph has no regression layer");
+  std::size_t writerOf(const std::string& tensor) const {
+    for (std::size_t l = 0; l < graph.layers.size(); ++l)
+      for (const auto& out : graph.layers[l].outputs)
+        if (out == tensor) return l;
+    throw std::logic_error("no layer writes the optional output " + tensor);
+  }
+
+  // The map of an optional output by name (Graph::OptionalOutput::name).
+  OptionalMap& optionalMap(const std::string& name) {
+    for (OptionalMap& m : optional)
+      if (m.spec->name == name) return m;
+    throw std::logic_error("the graph has no optional output " + name);
+  }
+  bool wanted(const OptionalMap& m, bool want_confidence, bool want_attention) const {
+    return m.spec->name == "confidence" ? want_confidence : want_attention;
   }
 
   int tensorIndex(const std::string& name) const {
@@ -193,9 +209,7 @@ struct Network::Impl {
     // Free the old size first; `slots` stays empty (reallocated next call) if this throws.
     views.clear();
     slots.clear();
-    confidence_quarter = DeviceTensor();
-    confidence_map.padded = DeviceTensor();
-    attention_map.padded = DeviceTensor();
+    for (OptionalMap& m : optional) m.padded = DeviceTensor();
     bytes = optional_bytes = 0;
     const std::string size = std::to_string(padded_w) + "x" + std::to_string(padded_h);
     requireFits(padded_h, padded_w, size);
@@ -273,27 +287,19 @@ struct Network::Impl {
                           mib(d.max_alloc_bytes) + ", CL_DEVICE_MAX_MEM_ALLOC_SIZE)");
   }
 
-  // The tensors and ops of the requested optional outputs at the current size.
+  // The maps and the upsampling of the requested optional outputs at the current size.
   void prepareOptional(bool want_confidence, bool want_attention) {
     if (!want_confidence && !want_attention) return;
     const Shape& in = tensor(graph.left_input).shape();
-    const int scale = graph.tensors[attention].scale;
-    const Shape full{1, in.h, in.w}, quarter{1, in.h / scale, in.w / scale};
+    const Shape full{1, in.h, in.w};
     if (!upsample || upsample->desc().out_h != in.h || upsample->desc().out_w != in.w)
       upsample.emplace(rt, ops::ResizeBilinearDesc{in.h, in.w}, config);
-    if (want_confidence) {
-      if (!regression) {
-        const LayerSpec& reg = regressionLayer();
-        regression.emplace(rt, ops::DisparityRegressionDesc{reg.cin}, config);
-      }
-      ensureTensor(rt, confidence_quarter, quarter, config);
-      ensureTensor(rt, confidence_map.padded, full, config);
-    }
-    if (want_attention) ensureTensor(rt, attention_map.padded, full, config);
     bytes -= optional_bytes;
-    optional_bytes = tensorBytesOf(confidence_quarter, config) +
-                     tensorBytesOf(confidence_map.padded, config) +
-                     tensorBytesOf(attention_map.padded, config);
+    optional_bytes = 0;
+    for (OptionalMap& m : optional) {
+      if (wanted(m, want_confidence, want_attention)) ensureTensor(rt, m.padded, full, config);
+      optional_bytes += tensorBytesOf(m.padded, config);
+    }
     bytes += optional_bytes;
   }
 
@@ -320,19 +326,18 @@ struct Network::Impl {
       out.clear();
       for (int i : b.inputs) in.push_back(&tensor(i));
       for (int i : b.outputs) out.push_back(&tensor(i));
+      // An output written on request is null unless asked for (the regression's kernel then
+      // writes d0 alone, bit-identical either way).
+      for (const OptionalMap& m : optional)
+        if (m.writer == l && m.spec->on_request && !wanted(m, want_confidence, want_attention))
+          for (std::size_t o = 0; o < b.outputs.size(); ++o)
+            if (b.outputs[o] == m.tensor) out[o] = nullptr;
       for (int i : b.zero_first) rt.fillZero(tensor(i).memory(), tensor(i).bytes());
-      const bool with_confidence = want_confidence && b.spec->kind == LayerKind::kRegression;
-      if (with_confidence) {
-        // The layer op writes d0 only; the same kernel (agg0, agg1, attn → d0) also writes
-        // the confidence when given a tensor for it, leaving d0 bit-identical.
-        regression->enqueue(*in[0], *in[1], *in[2], *out[0], &confidence_quarter, b.spec->name);
-        upsampleInto(confidence_quarter, confidence_map.padded, "confidence_upsample");
-      } else {
-        b.op->enqueue(in, out, b.residual >= 0 ? &tensor(b.residual) : nullptr, b.spec->out_offset,
-                      b.spec->name);
-      }
-      if (want_attention && l == attention_last_reader)
-        upsampleInto(tensor(attention), attention_map.padded, "attention_upsample");
+      b.op->enqueue(in, out, b.residual >= 0 ? &tensor(b.residual) : nullptr, b.spec->out_offset,
+                    b.spec->name);
+      for (OptionalMap& m : optional)
+        if (m.writer == l && wanted(m, want_confidence, want_attention))
+          upsampleInto(tensor(m.tensor), m.padded, m.spec->name + "_upsample");
     }
   }
 
@@ -385,13 +390,10 @@ struct Network::Impl {
   ops::ImageInput left_input, right_input;  // one staging buffer each
   ops::CropOutput crop;
 
-  // Optional outputs, allocated when first asked for at a size.
-  int attention = -1;                                  // graph tensor of A
-  std::size_t attention_last_reader = 0;               // layer after which A is upsampled
-  std::optional<ops::ResizeBilinear> upsample;         // 1/4 resolution → padded size
-  std::optional<ops::DisparityRegression> regression;  // the regression with confidence
-  DeviceTensor confidence_quarter;
-  OptionalMap confidence_map, attention_map;
+  // Optional outputs (Graph::optional_outputs), their maps allocated when first asked for
+  // at a size.
+  std::vector<OptionalMap> optional;
+  std::optional<ops::ResizeBilinear> upsample;  // 1/4 resolution → padded size
 };
 
 Network::Network(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -467,19 +469,18 @@ void Network::submit(const ops::HostImage& left, const ops::HostImage& right,
                               "right_input");
         m.run(want_confidence, want_attention);
         m.crop.enqueue(m.tensor(m.graph.output), left.width, left.height, 0, "crop_output");
-        if (want_confidence)
-          m.confidence_map.crop.enqueue(m.confidence_map.padded, left.width, left.height, 0,
-                                        "confidence_crop");
-        if (want_attention)
-          m.attention_map.crop.enqueue(m.attention_map.padded, left.width, left.height, 0,
-                                       "attention_crop");
+        for (Impl::OptionalMap& o : m.optional)
+          if (m.wanted(o, want_confidence, want_attention))
+            o.crop.enqueue(o.padded, left.width, left.height, 0, o.spec->name + "_crop");
         frame.reads.push_back(m.crop.readAsync(outputs.disparity.data, outputs.disparity.stride));
         if (want_confidence)
           frame.reads.push_back(
-              m.confidence_map.crop.readAsync(outputs.confidence.data, outputs.confidence.stride));
+              m.optionalMap("confidence")
+                  .crop.readAsync(outputs.confidence.data, outputs.confidence.stride));
         if (want_attention)
           frame.reads.push_back(
-              m.attention_map.crop.readAsync(outputs.attention.data, outputs.attention.stride));
+              m.optionalMap("attention")
+                  .crop.readAsync(outputs.attention.data, outputs.attention.stride));
         m.rt.flush();
       },
       [&] { frame.reads.clear(); });
@@ -507,12 +508,14 @@ void Network::enqueue(const ops::DeviceImage& left, const ops::DeviceImage& righ
         m.right_input.enqueue(right, m.tensor(m.graph.right_input), "right_input");
         m.run(want_confidence, want_attention);
         m.crop.enqueueInto(m.tensor(m.graph.output), w, h, 0, outputs.disparity, "crop_output");
-        if (want_confidence)
-          m.confidence_map.crop.enqueueInto(m.confidence_map.padded, w, h, 0, outputs.confidence,
-                                            "confidence_crop");
-        if (want_attention)
-          m.attention_map.crop.enqueueInto(m.attention_map.padded, w, h, 0, outputs.attention,
-                                           "attention_crop");
+        if (want_confidence) {
+          Impl::OptionalMap& o = m.optionalMap("confidence");
+          o.crop.enqueueInto(o.padded, w, h, 0, outputs.confidence, "confidence_crop");
+        }
+        if (want_attention) {
+          Impl::OptionalMap& o = m.optionalMap("attention");
+          o.crop.enqueueInto(o.padded, w, h, 0, outputs.attention, "attention_crop");
+        }
       },
       [] {});
 }

@@ -55,6 +55,10 @@ TensorPlan planTensors(const Graph& graph, const std::set<std::string>& keep, bo
     for (const auto& in : layer.inputs) last[index.at(in)] = l;
     if (!layer.residual.empty()) last[index.at(layer.residual)] = l;
   }
+  // A tensor no layer reads (an optional output, which the executor reads right after its
+  // writer) still lives through its writer: it must not share an input's memory.
+  for (int i = 0; i < n; ++i)
+    if (first[i] != kForever) last[i] = std::max(last[i], first[i]);
 
   TensorPlan plan;
   plan.slot_of.assign(n, -1);

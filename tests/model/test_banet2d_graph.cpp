@@ -12,6 +12,7 @@
 #include "host/model/graph_fusion.h"
 #include "host/model/layer_ops.h"
 #include "host/model/tensor_plan.h"
+#include "tests/model/optional_outputs_check.h"
 #include "tests/model/plan_check.h"
 
 namespace banet::model {
@@ -28,6 +29,10 @@ TEST(Banet2dGraph, ReadsExactlyTheCheckpointKeysAndShapes) {
     ASSERT_NE(it, keys.end()) << t.name << " is not read by any layer";
     EXPECT_EQ(it->second, t.shape) << t.name;
   }
+}
+
+TEST(Banet2dGraph, DeclaresItsOptionalOutputs) {
+  expectOptionalOutputsAsTheExecutorAssumes(buildBanet2dGraph(48));
 }
 
 TEST(Banet2dGraph, EveryTensorIsWrittenOnceBeforeItIsRead) {

@@ -16,6 +16,7 @@
 #include "host/model/layer_ops.h"
 #include "host/model/safetensors.h"
 #include "host/model/tensor_plan.h"
+#include "tests/model/optional_outputs_check.h"
 #include "tests/model/plan_check.h"
 
 namespace banet::model {
@@ -32,6 +33,10 @@ TEST(Banet3dGraph, ReadsExactlyTheCheckpointKeysAndShapes) {
     ASSERT_NE(it, keys.end()) << t.name << " is not read by any layer";
     EXPECT_EQ(it->second, t.shape) << t.name;
   }
+}
+
+TEST(Banet3dGraph, DeclaresItsOptionalOutputs) {
+  expectOptionalOutputsAsTheExecutorAssumes(buildBanet3dGraph(48));
 }
 
 TEST(Banet3dGraph, EveryTensorIsWrittenOnceBeforeItIsRead) {
