@@ -10,6 +10,19 @@
 // serves 8 pixels. fp32 in every precision mode; logits are capped at ±LOGIT_CAP (the
 // largest finite half) so an fp16 overflow upstream cannot turn the softmax into NaN.
 // NDRange: (w, h), the coarse size.
+// OUT_CB: the output's channel block, CB unless it is a narrow tensor (buffers: a block of
+// 4 lanes, host/runtime/kernel_config.h, narrowLayout), as the network's disparity.
+#ifndef OUT_CB
+#define OUT_CB CB
+#endif
+#if OUT_CB != CB && STORAGE_IMAGE
+#error "a narrow output is a buffer"
+#endif
+#if OUT_CB != CB
+#define WRITE_OUT(y, x, v) STORE_F32((v), out, blockIndex(0, (y), (x), out_h, out_w) * OUT_CB)
+#else
+#define WRITE_OUT(y, x, v) WRITE_CHANNEL0_F32(out, y, x, v)
+#endif
 #define FACTOR 4
 #define TAPS 9
 #define LOGIT_CAP 65504.0f
@@ -54,13 +67,13 @@ __kernel void context_upsample(TENSOR_IN(disparity), TENSOR_IN(logits), TENSOR_O
       weighted = MAD_F32(e, (float8)(coarse[k]), weighted);
     }
     const float8 disp = (float8)(FACTOR)*weighted / sum;
-    WRITE_CHANNEL0_F32(out, y, x, disp.s0);
-    WRITE_CHANNEL0_F32(out, y, x + 1, disp.s1);
-    WRITE_CHANNEL0_F32(out, y, x + 2, disp.s2);
-    WRITE_CHANNEL0_F32(out, y, x + 3, disp.s3);
-    WRITE_CHANNEL0_F32(out, y + 1, x, disp.s4);
-    WRITE_CHANNEL0_F32(out, y + 1, x + 1, disp.s5);
-    WRITE_CHANNEL0_F32(out, y + 1, x + 2, disp.s6);
-    WRITE_CHANNEL0_F32(out, y + 1, x + 3, disp.s7);
+    WRITE_OUT(y, x, disp.s0);
+    WRITE_OUT(y, x + 1, disp.s1);
+    WRITE_OUT(y, x + 2, disp.s2);
+    WRITE_OUT(y, x + 3, disp.s3);
+    WRITE_OUT(y + 1, x, disp.s4);
+    WRITE_OUT(y + 1, x + 1, disp.s5);
+    WRITE_OUT(y + 1, x + 2, disp.s6);
+    WRITE_OUT(y + 1, x + 3, disp.s7);
   }
 }

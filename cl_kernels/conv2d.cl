@@ -38,6 +38,15 @@
 #if IN_DEPTH_LANES && !SLICES
 #error "a one-channel volume input needs SLICES"
 #endif
+// IN_CB: the input's channel block, CB unless the input is a narrow tensor (buffers, at
+// most 4 channels in blocks of 4 lanes: host/runtime/kernel_config.h, narrowLayout), as
+// the stems read the 3-channel images: then each tap reads 4 lanes, not CB.
+#ifndef IN_CB
+#define IN_CB CB
+#endif
+#if IN_CB != CB && (STORAGE_IMAGE || IN_DEPTH_LANES)
+#error "a narrow input is a buffer plane"
+#endif
 #ifndef HAS_RESIDUAL
 #define HAS_RESIDUAL 0
 #endif
@@ -58,7 +67,7 @@ __kernel void conv2d(TENSOR_IN(in), int in_c, int in_d, WEIGHTS(weight), __globa
   const int od = 0, oy = row;
 #else
 #if IN_DEPTH_LANES
-  const int in_sh = in_h;  // every slice is the whole tensor's rows, at its own channel
+  const int in_sh = in_h;            // every slice is the whole tensor's rows, at its own channel
 #else
   const int in_sh = in_h / in_d;  // rows of one input slice
 #endif
@@ -67,8 +76,8 @@ __kernel void conv2d(TENSOR_IN(in), int in_c, int in_d, WEIGHTS(weight), __globa
   const int oy = row - od * out_sh;
 #endif
 
-  const int in_blocks = (in_c + CB - 1) / CB;
-  const int cin_pad = in_blocks * CB;
+  const int in_blocks = (in_c + IN_CB - 1) / IN_CB;
+  const int cin_pad = (in_c + CB - 1) / CB * CB;  // a weight row's blocks
   // Unrolled loops over private arrays keep them in registers (PoCL leaves a rolled loop's
   // array on the stack). The arrays are indexed by pixel and lane only, so the tap rows in
   // depth and height stay rolled: unrolled, a 3×3×3 kernel is 27 copies of the CB·TW block
@@ -109,6 +118,20 @@ __kernel void conv2d(TENSOR_IN(in), int in_c, int in_d, WEIGHTS(weight), __globa
 #pragma unroll
         for (int p = 0; p < TW; ++p)
           acc[p] = MADV((ACCV)(READ_CHANNEL(in, id, in_row, ix[p]) * inside[p]), wv, acc[p]);
+#elif IN_CB != CB
+        for (int ib = 0; ib < in_blocks; ++ib) {
+          __global const FLT* v[TW];  // the IN_CB lanes of a narrow block
+#pragma unroll
+          for (int p = 0; p < TW; ++p)
+            v[p] = in + blockIndex(ib, in_row, ix[p], in_h, in_w) * IN_CB;
+#pragma unroll
+          for (int l = 0; l < IN_CB; ++l) {
+            const ACCV wv = LOAD_WEIGHT(weight, cin_pad, wrow, ib * IN_CB + l);
+#pragma unroll
+            for (int p = 0; p < TW; ++p)
+              acc[p] = MADV((ACCV)((ACC)LOAD(v[p], l) * inside[p]), wv, acc[p]);
+          }
+        }
 #else
         for (int ib = 0; ib < in_blocks; ++ib) {
           BLOCK_REF v[TW];

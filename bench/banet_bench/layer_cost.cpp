@@ -20,14 +20,15 @@ LayerCost layerCost(const model::Graph& graph, const model::LayerSpec& layer, in
     return static_cast<double>(padded_width / t.scale) * (padded_height / t.scale) * t.depth;
   };
   const double storage = static_cast<double>(config.storageBytes());
-  // Bytes of `channels` of a tensor; a one-channel volume is its D slices as channels
-  // (host/tensor/volume.h), as the memory plan allocates it.
+  // Bytes of `channels` of a tensor in its own block (a narrow one's is 4 lanes); a
+  // one-channel volume is its D slices as channels (host/tensor/volume.h), as the memory
+  // plan allocates it.
   const auto bytes = [&](const std::string& tensor, int channels) {
     const model::TensorSpec& t = graph.tensor(tensor);
     if (t.channels == 1 && t.depth > 1)
       return static_cast<double>(model::tensorElements(t, config.cb, padded_height, padded_width)) *
              storage;
-    return blocked(channels, config.cb) * pixels(tensor) * storage;
+    return blocked(channels, model::blockOf(t, config.cb)) * pixels(tensor) * storage;
   };
   LayerCost cost;
   for (const auto& in : layer.inputs) cost.bytes += bytes(in, graph.tensor(in).channels);

@@ -57,6 +57,10 @@ struct TensorSpec {
   int channels = 0;
   int scale = 1;
   int depth = 1;
+  // Held in blocks of kNarrowBlock lanes (host/runtime/kernel_config.h, narrowLayout): the
+  // full-resolution images and disparity, at most 4 channels; every layer that reads or
+  // writes it is built for that.
+  bool narrow = false;
 };
 
 struct LayerSpec {

@@ -273,6 +273,9 @@ Graph buildBilateralNetwork(const BilateralNetwork& n, int num_disp) {
   b.setStage(Stage::kRegressionUpsample);
   regressionAndUpsampling(b, num_disp, n.upsampling);
   g.output = "disp_padded";
+  // The full-resolution images and disparity take 4 lanes a pixel, not a whole block.
+  for (TensorSpec& t : g.tensors)
+    t.narrow = t.name == g.left_input || t.name == g.right_input || t.name == g.output;
   g.optional_outputs = {{"confidence", "confidence", true}, {"attention", "attn", false}};
   return g;
 }

@@ -206,7 +206,8 @@ class RegressionLayer : public LayerOp {
 
 class UpsampleLayer : public LayerOp {
  public:
-  UpsampleLayer(runtime::Runtime& rt, const KernelConfig& config) : op_(rt, config) {}
+  UpsampleLayer(runtime::Runtime& rt, const KernelConfig& config, bool narrow_output)
+      : op_(rt, config, narrow_output) {}
   void enqueue(const std::vector<const DeviceTensor*>& in, const std::vector<DeviceTensor*>& out,
                const DeviceTensor*, int, const std::string& label) override {
     op_.enqueue(*in[0], *in[1], *out[0], label);
@@ -239,12 +240,18 @@ void expectedWeights(const LayerSpec& l, std::map<std::string, TensorShape>& sha
 }
 
 std::unique_ptr<LayerOp> makeLayerOp(runtime::Runtime& rt, const LayerSpec& l,
-                                     const WeightStore& store, const KernelConfig& config) {
+                                     const WeightStore& store, const KernelConfig& config,
+                                     NarrowTensors narrow) {
+  if ((narrow.input && l.kind != LayerKind::kConv) ||
+      (narrow.output && l.kind != LayerKind::kUpsample))
+    throw std::logic_error("a " + std::string(layerKindName(l.kind)) + " layer (" + l.name +
+                           ") cannot take a narrow tensor");
   switch (l.kind) {
     case LayerKind::kConv: {
       const Folded f = readFolded(l, store);
       return std::make_unique<EpilogueLayer<ops::Conv2d>>(
-          rt, ops::Conv2dDesc{l.cin, l.cout, l.ksize, l.stride, l.act}, f.weight, f.bias, config);
+          rt, ops::Conv2dDesc{l.cin, l.cout, l.ksize, l.stride, l.act, narrow.input}, f.weight,
+          f.bias, config);
     }
     case LayerKind::kPointwise: {
       const Folded f = readFolded(l, store);
@@ -301,7 +308,7 @@ std::unique_ptr<LayerOp> makeLayerOp(runtime::Runtime& rt, const LayerSpec& l,
           config);
     }
     case LayerKind::kUpsample:
-      return std::make_unique<UpsampleLayer>(rt, config);
+      return std::make_unique<UpsampleLayer>(rt, config, narrow.output);
   }
   throw std::logic_error("unknown layer kind");
 }

@@ -32,9 +32,18 @@ void expectedWeights(const LayerSpec& layer, std::map<std::string, TensorShape>&
 // Every key the graph's layers read (fused or not: the same checkpoint loads either).
 std::map<std::string, TensorShape> expectedWeights(const Graph& graph);
 
+// Which of a layer's tensors are narrow (TensorSpec::narrow): its first input, its output.
+// A conv reads a narrow input (the images), the context upsampling writes a narrow output
+// (the disparity); makeLayerOp refuses them for other kinds (std::logic_error).
+struct NarrowTensors {
+  bool input = false;
+  bool output = false;
+};
+
 // The layer's op with its weights from `store`; throws ModelFormatError for a weight that
 // is mis-shaped or not finite.
 std::unique_ptr<LayerOp> makeLayerOp(runtime::Runtime& rt, const LayerSpec& layer,
-                                     const WeightStore& store, const KernelConfig& config);
+                                     const WeightStore& store, const KernelConfig& config,
+                                     NarrowTensors narrow = {});
 
 }  // namespace banet::model

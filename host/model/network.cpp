@@ -137,9 +137,9 @@ struct Network::Impl {
       : rt(runtime),
         config(cfg),
         graph(std::move(g)),
-        left_input(runtime, cfg),
-        right_input(runtime, cfg),
-        crop(runtime, cfg) {
+        left_input(runtime, layoutOf(graph.tensor(graph.left_input))),
+        right_input(runtime, layoutOf(graph.tensor(graph.right_input))),
+        crop(runtime, layoutOf(graph.tensor(graph.output))) {
     for (std::size_t i = 0; i < graph.tensors.size(); ++i)
       index[graph.tensors[i].name] = static_cast<int>(i);
     for (const auto& name : options.keep) tensorIndex(name);  // rejects unknown names
@@ -155,6 +155,11 @@ struct Network::Impl {
       map.writer = writerOf(o.tensor);
       optional.push_back(std::move(map));
     }
+  }
+
+  // The layout a graph tensor is held in: the config's, or narrow (TensorSpec::narrow).
+  KernelConfig layoutOf(const TensorSpec& t) const {
+    return t.narrow ? narrowLayout(config) : config;
   }
 
   std::size_t writerOf(const std::string& tensor) const {
@@ -180,6 +185,18 @@ struct Network::Impl {
     return it->second;
   }
 
+  // A narrow tensor is a layer's first input or its first output (layer_ops.h).
+  NarrowTensors narrowTensorsOf(const LayerSpec& l) const {
+    const auto narrow = [&](const std::string& name) { return graph.tensor(name).narrow; };
+    for (std::size_t i = 0; i < l.inputs.size(); ++i)
+      if (i > 0 && narrow(l.inputs[i])) throw std::logic_error(l.name + ": a narrow second input");
+    for (std::size_t i = 1; i < l.outputs.size(); ++i)
+      if (narrow(l.outputs[i])) throw std::logic_error(l.name + ": a narrow second output");
+    if (!l.residual.empty() && narrow(l.residual))
+      throw std::logic_error(l.name + ": a narrow residual");
+    return {narrow(l.inputs.at(0)), narrow(l.outputs.at(0))};
+  }
+
   void bind(const WeightStore& store) {
     // Left and right feature nets read the same keys: they share one op.
     std::map<std::string, std::shared_ptr<LayerOp>> by_weight;
@@ -196,7 +213,7 @@ struct Network::Impl {
       if (!l.residual.empty()) b.residual = tensorIndex(l.residual);
       std::shared_ptr<LayerOp>& shared = by_weight[l.weight];
       if (l.weight.empty() || !shared) {
-        b.op = makeLayerOp(rt, l, store, config);
+        b.op = makeLayerOp(rt, l, store, config, narrowTensorsOf(l));
         if (!l.weight.empty()) shared = b.op;
       } else {
         b.op = shared;
@@ -217,7 +234,7 @@ struct Network::Impl {
     std::uint64_t total = 0;
     try {
       for (int i : plan.slot_tensor) {
-        fresh.emplace_back(rt, tensorShape(i, padded_h, padded_w), config);
+        fresh.emplace_back(rt, tensorShape(i, padded_h, padded_w), layoutOf(graph.tensors[i]));
         total += fresh.back().paddedElements() * config.storageBytes();
       }
     } catch (const ClError& e) {
@@ -237,8 +254,8 @@ struct Network::Impl {
     std::vector<DeviceTensor> fresh_views;
     fresh_views.reserve(graph.tensors.size());
     for (std::size_t i = 0; i < graph.tensors.size(); ++i)
-      fresh_views.push_back(
-          fresh[plan.slot_of[i]].viewAs(tensorShape(static_cast<int>(i), padded_h, padded_w)));
+      fresh_views.push_back(fresh[plan.slot_of[i]].viewAs(
+          tensorShape(static_cast<int>(i), padded_h, padded_w), layoutOf(graph.tensors[i])));
     slots = std::move(fresh);
     views = std::move(fresh_views);
     bytes = total;

@@ -5,6 +5,7 @@
 #include <map>
 #include <numeric>
 
+#include "host/runtime/kernel_config.h"
 #include "host/tensor/volume.h"
 
 namespace banet::model {
@@ -23,10 +24,15 @@ int storedSlices(const TensorSpec& tensor) {
   return storedPerPixel(tensor).h;
 }
 int paddedStoredChannels(const TensorSpec& tensor, int cb) {
-  return (storedChannels(tensor) + cb - 1) / cb * cb;
+  const int block = blockOf(tensor, cb);
+  return (storedChannels(tensor) + block - 1) / block * block;
 }
 
 }  // namespace
+
+int blockOf(const TensorSpec& tensor, int cb) {
+  return tensor.narrow ? std::min(cb, kNarrowBlock) : cb;
+}
 
 double relativeSize(const TensorSpec& tensor, int cb) {
   return paddedStoredChannels(tensor, cb) * static_cast<double>(storedSlices(tensor)) /
@@ -74,7 +80,9 @@ TensorPlan planTensors(const Graph& graph, const std::set<std::string>& keep, bo
 
   std::vector<double> size(n);
   for (int i = 0; i < n; ++i) size[i] = relativeSize(graph.tensors[i], rules.cb);
-  const auto wholeBlocks = [&](int t) { return storedChannels(graph.tensors[t]) % rules.cb == 0; };
+  const auto wholeBlocks = [&](int t) {
+    return storedChannels(graph.tensors[t]) % blockOf(graph.tensors[t], rules.cb) == 0;
+  };
   // The graph inputs' writer (ops::ImageInput) writes whole blocks, its padding lanes zero.
   const auto writesPadding = [&](int t) {
     return graph.tensors[t].name == graph.left_input || graph.tensors[t].name == graph.right_input;
@@ -82,7 +90,8 @@ TensorPlan planTensors(const Graph& graph, const std::set<std::string>& keep, bo
   const auto sameShape = [&](int a, int b) {
     return graph.tensors[a].channels == graph.tensors[b].channels &&
            graph.tensors[a].scale == graph.tensors[b].scale &&
-           graph.tensors[a].depth == graph.tensors[b].depth;
+           graph.tensors[a].depth == graph.tensors[b].depth &&
+           graph.tensors[a].narrow == graph.tensors[b].narrow;
   };
   // Largest first; among equals, in order of first write (stable and deterministic).
   std::vector<int> order(n);

@@ -45,11 +45,16 @@ struct PlanRules {
 TensorPlan planTensors(const Graph& graph, const std::set<std::string>& keep, bool keep_all,
                        const PlanRules& rules = {});
 
-// A tensor's size relative to the padded input's pixels: blocks × cb × depth / scale².
+// The channel block a tensor is held in with a config of channel block `cb`: cb, or for a
+// narrow tensor (TensorSpec::narrow) at most kNarrowBlock.
+int blockOf(const TensorSpec& tensor, int cb);
+
+// A tensor's size relative to the padded input's pixels: blocks × block × depth / scale²,
+// its own block (blockOf).
 double relativeSize(const TensorSpec& tensor, int cb);
 
-// Elements of a tensor at a padded input size, as DeviceTensor allocates it: ceil(C / cb)
-// blocks of cb lanes at depth · (padded_h / scale) × (padded_w / scale).
+// Elements of a tensor at a padded input size, as DeviceTensor allocates it: ceil(C / b)
+// blocks of b = blockOf(tensor, cb) lanes at depth · (padded_h / scale) × (padded_w / scale).
 std::uint64_t tensorElements(const TensorSpec& tensor, int cb, int padded_h, int padded_w);
 
 }  // namespace banet::model

@@ -2,9 +2,12 @@
 
 namespace banet::ops {
 
-ContextUpsample::ContextUpsample(runtime::Runtime& rt, const KernelConfig& config)
-    : rt_(rt), config_(config) {
-  kernel_ = rt.kernel("context_upsample", "context_upsample", config);
+ContextUpsample::ContextUpsample(runtime::Runtime& rt, const KernelConfig& config,
+                                 bool narrow_output)
+    : rt_(rt), config_(config), out_layout_(narrow_output ? narrowLayout(config) : config) {
+  KernelDefines defines;
+  if (out_layout_.cb != config.cb) defines.set("OUT_CB", out_layout_.cb);
+  kernel_ = rt.kernel("context_upsample", "context_upsample", config, defines);
 }
 
 Shape ContextUpsample::outputShape(const Shape& disparity) const {
@@ -19,7 +22,7 @@ void ContextUpsample::enqueue(const DeviceTensor& disparity, const DeviceTensor&
   requireTensor(disparity, op, "disparity", coarse, config_);
   const Shape own = outputShape(coarse);
   requireTensor(logits, op, "weight logits", {kTaps, own.h, own.w}, config_);
-  requireOutput(out, {}, own, op, config_, {&disparity, &logits});
+  requireOutput(out, {}, own, op, out_layout_, {&disparity, &logits});
   require(out.shape() == own, op,
           "output has shape " + out.shape().str() + ", expected " + own.str());
   kernel_.setArgs(disparity.arg(), logits.arg(), out.arg());

@@ -14,7 +14,9 @@ class ContextUpsample {
   static constexpr int kFactor = 4;  // FACTOR in cl_kernels/context_upsample.cl
   static constexpr int kTaps = 9;    // 3×3 neighbourhood, the logits' channels
 
-  ContextUpsample(runtime::Runtime& rt, const KernelConfig& config);
+  // `narrow_output`: the output is a narrow tensor (host/runtime/kernel_config.h,
+  // narrowLayout), as the network's full-resolution disparity.
+  ContextUpsample(runtime::Runtime& rt, const KernelConfig& config, bool narrow_output = false);
 
   // 1×(4h)×(4w) for a coarse disparity of 1×h×w.
   Shape outputShape(const Shape& disparity) const;
@@ -26,6 +28,7 @@ class ContextUpsample {
  private:
   runtime::Runtime& rt_;
   KernelConfig config_;
+  KernelConfig out_layout_;
   runtime::Kernel kernel_;
 };
 

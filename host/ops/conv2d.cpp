@@ -52,6 +52,9 @@ Conv2d::Conv2d(runtime::Runtime& rt, const Conv2dDesc& desc, const std::vector<f
       static_cast<std::size_t>(desc.cout) * desc.cin * desc.ksize * desc.ksize;
   requireWeightCount(op, weight.size(), expected, "cout x cin x k x k");
   requireBiasCount(op, bias.size(), desc.cout);
+  require(!desc.narrow_input || desc.cin <= kNarrowBlock, op,
+          "a narrow input has at most " + std::to_string(kNarrowBlock) + " channels, got " +
+              std::to_string(desc.cin));
   weight_ =
       uploadTapWeights(rt, weight, desc.cout, desc.cin, desc.ksize * desc.ksize, false, config);
   bias_ = uploadValues(rt, biasOrZeros(bias, desc.cout, config.cb), config);
@@ -59,9 +62,14 @@ Conv2d::Conv2d(runtime::Runtime& rt, const Conv2dDesc& desc, const std::vector<f
 }
 
 const runtime::Kernel& Conv2d::kernel(bool residual) const {
-  return kernels_.get(rt_, config_, desc_.act,
-                      {{"KSIZE", desc_.ksize}, {"STRIDE", desc_.stride}, {"TW", tile_width_}},
-                      residual);
+  KernelDefines defines{{"KSIZE", desc_.ksize}, {"STRIDE", desc_.stride}, {"TW", tile_width_}};
+  const int in_cb = inputLayout().cb;
+  if (in_cb != config_.cb) defines.set("IN_CB", in_cb);  // else IN_CB is CB: the same program
+  return kernels_.get(rt_, config_, desc_.act, defines, residual);
+}
+
+KernelConfig Conv2d::inputLayout() const {
+  return desc_.narrow_input ? narrowLayout(config_) : config_;
 }
 
 Shape Conv2d::outputShape(const Shape& in) const {
@@ -73,7 +81,8 @@ void Conv2d::enqueue(const DeviceTensor& in, DeviceTensor& out, const Epilogue& 
                      const std::string& label) const {
   const std::string op = "conv2d";
   const Shape own = outputShape(in.shape());
-  requireEpilogueArgs(op, in, desc_.cin, own, out, epi, config_);
+  requireTensor(in, op, "input", {desc_.cin, in.shape().h, in.shape().w}, inputLayout());
+  requireOutput(out, epi, own, op, config_, {&in, epi.residual});
   const runtime::Kernel& k = kernel(epi.residual != nullptr);
   k.setArgs(in.arg(), in.shape().c, 1, weight_, bias_, residualArg(epi, in), out.arg(),
             epi.channel_offset, desc_.cout, 1);  // depths 1: a plane

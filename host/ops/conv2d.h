@@ -15,6 +15,9 @@ struct Conv2dDesc {
   int ksize = 3;
   int stride = 1;
   Activation act = Activation::kNone;
+  // The input is a narrow tensor (at most kNarrowBlock channels in blocks of that many
+  // lanes: host/runtime/kernel_config.h, narrowLayout), as the stems read the images.
+  bool narrow_input = false;
 };
 
 class Conv2d {
@@ -31,6 +34,7 @@ class Conv2d {
 
  private:
   const runtime::Kernel& kernel(bool residual) const;
+  KernelConfig inputLayout() const;  // the config's, or narrow (desc.narrow_input)
 
   runtime::Runtime& rt_;
   Conv2dDesc desc_;

@@ -56,6 +56,12 @@ const char* tileClassName(TileClass t) {
   return t == TileClass::kGpu ? "gpu" : t == TileClass::kCpu ? "cpu" : "auto";
 }
 
+KernelConfig narrowLayout(const KernelConfig& config) {
+  KernelConfig narrow = config;
+  narrow.cb = std::min(config.cb, kNarrowBlock);
+  return narrow;
+}
+
 KernelConfig parseConfigSpec(const std::string& spec, KernelConfig c) {
   std::size_t start = 0;
   while (start <= spec.size()) {

@@ -58,6 +58,15 @@ struct KernelConfig {
   bool operator!=(const KernelConfig& o) const { return !(*this == o); }
 };
 
+// Narrow tensors: one of at most kNarrowBlock channels (a graph's input images and its
+// disparity, full resolution) is held in blocks of kNarrowBlock lanes whatever the config's
+// cb, so a 3-channel image at cb 16 takes 4 lanes a pixel, not 16. Its layout is
+// narrowLayout(config): the config with that cb (the config itself with images, whose
+// texels are 4 lanes, or with cb 4). Kernels that read or write such a tensor beside
+// tensors of the config's own cb are told so by a macro (IN_NARROW, OUT_NARROW).
+constexpr int kNarrowBlock = 4;
+KernelConfig narrowLayout(const KernelConfig& config);
+
 const char* precisionName(Precision p);  // "fp32", "fp16-storage", "fp16"
 const char* storageName(Storage s);      // "buffer", "image"
 const char* mulAddName(MulAdd m);        // "auto", "fma", "mad"

@@ -25,7 +25,17 @@ DeviceTensor::DeviceTensor(runtime::Runtime& rt, Shape shape, const KernelConfig
 }
 
 DeviceTensor DeviceTensor::viewAs(Shape shape) const {
+  return viewAs(shape, config_);
+}
+
+DeviceTensor DeviceTensor::viewAs(Shape shape, const KernelConfig& layout) const {
   if (!*this) throw InvalidArgument("a view of an unallocated tensor");
+  KernelConfig same_block = layout;
+  same_block.cb = config_.cb;
+  if (same_block != config_ || (layout.cb != config_.cb && isImage()))
+    throw InvalidArgument("a view in layout " + layout.name() + " of a tensor in " +
+                          config_.name() + " (only buffers change their channel block)");
+  layout.validate();
   if (shape.c <= 0 || shape.h <= 0 || shape.w <= 0)
     throw InvalidArgument("tensor shape " + shape.str() + " has a non-positive dimension");
   if (isImage() && shape != shape_)
@@ -33,7 +43,7 @@ DeviceTensor DeviceTensor::viewAs(Shape shape) const {
                           shape.str() + " (images have one shape)");
   DeviceTensor view;
   view.shape_ = shape;
-  view.config_ = config_;
+  view.config_ = layout;
   view.memory_ = memory_;
   if (view.bytes() > memory_->bytes())
     throw InvalidArgument("a view of " + shape.str() + " (" + std::to_string(view.bytes()) +

@@ -43,6 +43,9 @@ class DeviceTensor {
   // shape is this one's; throws InvalidArgument when it does not fit. Padding lanes of the
   // view read whatever the memory holds: views of another shape need whole blocks.
   DeviceTensor viewAs(Shape shape) const;
+  // The same in another channel block (`layout`: this config with another cb, buffer storage
+  // only): a narrow tensor (kNarrowBlock lanes) in a slot of the config's block, or one.
+  DeviceTensor viewAs(Shape shape, const KernelConfig& layout) const;
 
   const Shape& shape() const { return shape_; }
   const KernelConfig& config() const { return config_; }

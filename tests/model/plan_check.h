@@ -20,11 +20,19 @@ inline int storedChannels(const TensorSpec& t) {
   return t.channels == 1 && t.depth > 1 ? t.depth : t.channels;
 }
 
+// The lanes of a block of `t` with a config of channel block cb: a narrow tensor (the
+// images, the disparity) takes 4 whatever the cb.
+inline int tensorBlock(const TensorSpec& t, int cb) {
+  return t.narrow && cb > 4 ? 4 : cb;
+}
+
 // fp32 bytes of a tensor `t` at a padded H×W with channel block cb, as a formula of the
 // test's own (not tensorElements()): channel blocks × slices × pixels.
 inline double tensorBytes(const TensorSpec& t, int h, int w, int cb) {
   const int slices = storedChannels(t) == t.channels ? t.depth : 1;
-  return 4.0 * ((storedChannels(t) + cb - 1) / cb * cb) * slices * (h / t.scale) * (w / t.scale);
+  const int block = tensorBlock(t, cb);
+  return 4.0 * ((storedChannels(t) + block - 1) / block * block) * slices * (h / t.scale) *
+         (w / t.scale);
 }
 
 inline double plannedBytes(const Graph& g, const TensorPlan& plan, int h, int w, int cb) {
@@ -43,7 +51,8 @@ inline void expectValidPlan(const Graph& g, const TensorPlan& plan, const PlanRu
   std::map<std::string, int> index;
   for (std::size_t i = 0; i < g.tensors.size(); ++i) index[g.tensors[i].name] = static_cast<int>(i);
   const auto sameShape = [](const TensorSpec& a, const TensorSpec& b) {
-    return a.channels == b.channels && a.scale == b.scale && a.depth == b.depth;
+    return a.channels == b.channels && a.scale == b.scale && a.depth == b.depth &&
+           a.narrow == b.narrow;
   };
   std::vector<std::vector<int>> members(plan.slot_tensor.size());
   for (std::size_t t = 0; t < g.tensors.size(); ++t) members.at(plan.slot_of.at(t)).push_back(t);
@@ -56,7 +65,7 @@ inline void expectValidPlan(const Graph& g, const TensorPlan& plan, const PlanRu
       EXPECT_TRUE(rules.across_shapes) << name << " shares " << owner.name;
     }
     const bool input = name == g.left_input || name == g.right_input;
-    const bool partial = storedChannels(tensor) % rules.cb != 0;
+    const bool partial = storedChannels(tensor) % tensorBlock(tensor, rules.cb) != 0;
     bool mixed = false;
     for (int m : members[s]) mixed = mixed || !sameShape(g.tensors[m], tensor);
     EXPECT_EQ(plan.zero_first.at(t), partial && mixed && !input) << name;
@@ -89,7 +98,8 @@ inline void expectValidPlan(const Graph& g, const TensorPlan& plan, const PlanRu
     for (int m : members[s]) {
       const TensorSpec& t = g.tensors[m];
       const bool input = t.name == g.left_input || t.name == g.right_input;
-      relies = relies || (storedChannels(t) % rules.cb != 0 && !input && !plan.zero_first[m]);
+      relies = relies ||
+               (storedChannels(t) % tensorBlock(t, rules.cb) != 0 && !input && !plan.zero_first[m]);
     }
     EXPECT_EQ(plan.needs_zeroed_allocation.at(s), relies) << "slot " << s;
   }

@@ -97,6 +97,26 @@ TEST(Banet2dGraph, TensorElementsAreBlocksTimesPixels) {
                 tensorBytes(t, 544, 960, cb))
           << t.name << " cb " << cb;
   EXPECT_EQ(tensorElements(TensorSpec{"nine", 9, 4}, 8, 64, 96), 16u * 16 * 24);
+  EXPECT_EQ(tensorElements(TensorSpec{"image", 3, 1, 1, true}, 16, 64, 96), 4u * 64 * 96);
+}
+
+// The images and the disparity, the full-resolution tensors of at most 4 channels, are held
+// narrow (4 lanes a pixel): at cb 16 the fused plan at 544×960 then needs 99 MB of fp32
+// tensors, not 134 (the two images and the disparity took a 33 MB block each).
+TEST(Banet2dGraph, FullResolutionImagesAndDisparityAreNarrow) {
+  Graph g = buildBanet2dGraph(48);
+  std::set<std::string> narrow;
+  for (const auto& t : g.tensors)
+    if (t.narrow) narrow.insert(t.name);
+  EXPECT_EQ(narrow, (std::set<std::string>{g.left_input, g.right_input, g.output}));
+  fuseExpansions(g, ExpandFusion::kAuto, {});
+  const PlanRules across{16, true};
+  const TensorPlan plan = planTensors(g, {}, false, across);
+  expectValidPlan(g, plan, across, {});
+  const double bytes = plannedBytes(g, plan, 544, 960, 16);
+  std::cout << "[plan] 544x960 f32_cb16 fusion auto: " << bytes / 1e6 << " MB\n";
+  // A regression guard on the plan, not a tolerance: 98.7 MB measured (2026-12-22).
+  EXPECT_LT(bytes, 100e6);
 }
 
 TEST(Banet2dGraph, TensorPlanSharesOnlyDisjointLifetimes) {

@@ -13,8 +13,9 @@ namespace {
 
 struct UpsampleCase {
   const char* name;
-  int h, w;           // coarse size; the output is 4h×4w
-  float logit_scale;  // logits uniform in [-scale, scale]
+  int h, w;                    // coarse size; the output is 4h×4w
+  float logit_scale;           // logits uniform in [-scale, scale]
+  bool narrow_output = false;  // in blocks of 4 lanes whatever the cb (the network's disparity)
 };
 
 // Odd coarse sizes, a single coarse pixel (every neighbour but the centre outside), and
@@ -24,6 +25,7 @@ const UpsampleCase kCases[] = {
     {"one_coarse_pixel", 1, 1, 4.0f},
     {"h4_w7", 4, 7, 2.0f},
     {"large_logits_pm100", 2, 3, 100.0f},
+    {"h3_w5_narrow_out", 3, 5, 4.0f, true},
 };
 
 void PrintTo(const UpsampleCase& c, std::ostream* os) {
@@ -36,7 +38,7 @@ class ContextUpsampleTest
 TEST_P(ContextUpsampleTest, MatchesNaiveReference) {
   const auto& [config, c] = GetParam();
   auto& rt = testRuntime();
-  ops::ContextUpsample upsample(rt, config);
+  ops::ContextUpsample upsample(rt, config, c.narrow_output);
   const Shape coarse{1, c.h, c.w};
   const Shape full = upsample.outputShape(coarse);
   const Shape logit_shape{ops::ContextUpsample::kTaps, full.h, full.w};
@@ -50,7 +52,7 @@ TEST_P(ContextUpsampleTest, MatchesNaiveReference) {
   DeviceTensor dd0 = makeTensor(rt, coarse, config, d0);
   DeviceTensor dlogits = makeTensor(rt, logit_shape, config, logits);
   // Pre-filled, so a pixel the kernel skips would show.
-  DeviceTensor out = makeTensor(rt, full, config,
+  DeviceTensor out = makeTensor(rt, full, c.narrow_output ? narrowLayout(config) : config,
                                 roundToStorage(randomValues(full.elements(), 3), config.precision));
   upsample.enqueue(dd0, dlogits, out);
 
@@ -96,6 +98,22 @@ TEST(ContextUpsampleErrors, RejectsBadArguments) {
   DeviceTensor other_layout(rt, {9, 12, 20}, other);
   EXPECT_THROW(upsample.enqueue(d0, other_layout, out), InvalidArgument);
   upsample.enqueue(d0, logits, out);  // and the valid call still works
+  rt.finish();
+}
+
+// An op built for a narrow output (cb above 4) refuses an output in the config's own block.
+TEST(ContextUpsampleErrors, NarrowOutputIsChecked) {
+  auto& rt = testRuntime();
+  KernelConfig config = rt.defaultConfig();
+  config.storage = Storage::kBuffer;
+  config.cb = 16;
+  ops::ContextUpsample upsample(rt, config, true);
+  DeviceTensor d0(rt, {1, 3, 5}, config);
+  DeviceTensor logits(rt, {9, 12, 20}, config);
+  DeviceTensor wide(rt, {1, 12, 20}, config);
+  DeviceTensor narrow(rt, {1, 12, 20}, narrowLayout(config));
+  EXPECT_THROW(upsample.enqueue(d0, logits, wide), InvalidArgument);
+  upsample.enqueue(d0, logits, narrow);
   rt.finish();
 }
 

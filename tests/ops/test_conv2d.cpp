@@ -18,8 +18,9 @@ struct ConvCase {
   bool bias;
   Activation act;
   bool residual;
-  int channel_offset;  // where the op writes in a wider output
-  int out_channels;    // channels of that output (>= offset + cout)
+  int channel_offset;         // where the op writes in a wider output
+  int out_channels;           // channels of that output (>= offset + cout)
+  bool narrow_input = false;  // in blocks of 4 lanes whatever the cb (the stems' images)
 };
 
 // Odd sizes, channel counts off the block, stride 2 on odd sizes, every k and epilogue.
@@ -32,6 +33,7 @@ const ConvCase kCases[] = {
     {"k3_offset_concat", 10, 24, 3, 1, 8, 7, true, Activation::kRelu6, false, 24, 48},
     {"k3_odd_offset", 5, 6, 3, 2, 9, 9, true, Activation::kNone, true, 3, 13},
     {"k1_s2", 20, 12, 1, 2, 11, 6, true, Activation::kRelu, false, 0, 12},
+    {"k3_s2_narrow_in", 3, 20, 3, 2, 15, 17, true, Activation::kRelu6, false, 0, 20, true},
 };
 
 void PrintTo(const ConvCase& c, std::ostream* os) {
@@ -49,10 +51,10 @@ TEST_P(Conv2dTest, MatchesNaiveReference) {
       randomValues(static_cast<std::size_t>(c.cout) * c.cin * c.k * c.k, 2), config.precision);
   const auto bias =
       c.bias ? roundToStorage(randomValues(c.cout, 3), config.precision) : std::vector<float>{};
-  ops::Conv2d conv(rt, {c.cin, c.cout, c.k, c.stride, c.act}, weight, bias, config);
+  ops::Conv2d conv(rt, {c.cin, c.cout, c.k, c.stride, c.act, c.narrow_input}, weight, bias, config);
   const Shape own = conv.outputShape(in_shape);
   EpilogueCheck check(rt, config, own, c.residual, c.channel_offset, c.out_channels);
-  DeviceTensor din = makeTensor(rt, in_shape, config, in);
+  DeviceTensor din = makeTensor(rt, in_shape, c.narrow_input ? narrowLayout(config) : config, in);
   if (check.imageRefuses()) {  // whole texels only: the op must refuse, not corrupt
     EXPECT_THROW(conv.enqueue(din, check.output(), check.epilogue()), InvalidArgument);
     return;
@@ -110,6 +112,26 @@ TEST(Conv2dErrors, RejectsBadDescriptionsAndArguments) {
   DeviceTensor other_layout(rt, {4, 6, 6}, other);
   EXPECT_THROW(conv.enqueue(other_layout, out), InvalidArgument);
   conv.enqueue(in, out);  // and the valid call still works
+  rt.finish();
+}
+
+// A narrow input has at most 4 channels, in blocks of 4 lanes: a conv built for one refuses
+// more channels, and (with a channel block above 4) an input in the config's own block.
+TEST(Conv2dErrors, NarrowInputIsCheckedAtBuildAndEnqueue) {
+  auto& rt = testRuntime();
+  KernelConfig config = rt.defaultConfig();
+  config.storage = Storage::kBuffer;
+  config.cb = 16;
+  EXPECT_THROW(ops::Conv2d(rt, {5, 8, 3, 1, Activation::kNone, true}, std::vector<float>(5 * 8 * 9),
+                           {}, config),
+               InvalidArgument);
+  ops::Conv2d conv(rt, {3, 8, 3, 1, Activation::kNone, true}, std::vector<float>(3 * 8 * 9), {},
+                   config);
+  DeviceTensor wide(rt, {3, 6, 6}, config);
+  DeviceTensor narrow(rt, {3, 6, 6}, narrowLayout(config));
+  DeviceTensor out(rt, {8, 6, 6}, config);
+  EXPECT_THROW(conv.enqueue(wide, out), InvalidArgument);
+  conv.enqueue(narrow, out);
   rt.finish();
 }
 

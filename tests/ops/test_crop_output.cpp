@@ -51,6 +51,7 @@ struct CropCase {
   int c;        // channels of the padded tensor
   int channel;  // the one cropped
   int extra_stride;
+  bool narrow = false;  // the network's disparity: blocks of 4 lanes whatever the cb
 };
 
 // Odd sizes and an exact multiple, the 1-channel disparity, a channel in a second block
@@ -61,6 +62,7 @@ const CropCase kCases[] = {
     {"1ch_64x96_exact", 64, 96, 1, 0, 0},
     {"5ch_channel4_33x47", 33, 47, 5, 4, 4},
     {"10ch_channel9_5x3_wide_stride", 5, 3, 10, 9, 8},
+    {"1ch_70x100_narrow", 70, 100, 1, 0, 0, true},
 };
 
 void PrintTo(const CropCase& c, std::ostream* os) {
@@ -70,7 +72,8 @@ void PrintTo(const CropCase& c, std::ostream* os) {
 class CropOutputTest : public ::testing::TestWithParam<std::tuple<KernelConfig, CropCase>> {};
 
 TEST_P(CropOutputTest, RecoversTheOriginalRegion) {
-  const auto& [config, c] = GetParam();
+  const auto& [op_config, c] = GetParam();
+  const KernelConfig config = c.narrow ? narrowLayout(op_config) : op_config;
   auto& rt = testRuntime();
   const ops::ImagePadding pad = ops::imagePadding(c.w, c.h);
   const Shape shape{c.c, pad.paddedHeight(c.h), pad.paddedWidth(c.w)};

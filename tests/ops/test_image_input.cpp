@@ -75,7 +75,8 @@ struct ImageCase {
   const char* name;
   int w, h;
   PixelFormat format;
-  int extra_stride;  // bytes past each row
+  int extra_stride;     // bytes past each row
+  bool narrow = false;  // the network's images: blocks of 4 lanes whatever the cb
 };
 
 // Odd sizes (70x100, 33x47), an exact multiple (64x96), an image smaller than its border
@@ -87,6 +88,7 @@ const ImageCase kCases[] = {
     {"bgra8_33x47_wide_stride", 33, 47, PixelFormat::kBGRA8, 13},
     {"gray8_70x100_wide_stride", 70, 100, PixelFormat::kGray8, 6},
     {"rgb8_5x3_wide_stride", 5, 3, PixelFormat::kRGB8, 1},
+    {"rgb8_70x100_narrow", 70, 100, PixelFormat::kRGB8, 0, true},
 };
 
 void PrintTo(const ImageCase& c, std::ostream* os) {
@@ -96,7 +98,8 @@ void PrintTo(const ImageCase& c, std::ostream* os) {
 class ImageInputTest : public ::testing::TestWithParam<std::tuple<KernelConfig, ImageCase>> {};
 
 TEST_P(ImageInputTest, MatchesNaiveReference) {
-  const auto& [config, c] = GetParam();
+  const auto& [op_config, c] = GetParam();
+  const KernelConfig config = c.narrow ? narrowLayout(op_config) : op_config;
   auto& rt = testRuntime();
   const TestImage img = makeImage(c.w, c.h, c.format, c.extra_stride, 21);
   ops::ImageInput op(rt, config);
