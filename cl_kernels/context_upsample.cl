@@ -18,11 +18,7 @@
 #if OUT_CB != CB && STORAGE_IMAGE
 #error "a narrow output is a buffer"
 #endif
-#if OUT_CB != CB
-#define WRITE_OUT(y, x, v) STORE_F32((v), out, blockIndex(0, (y), (x), out_h, out_w) * OUT_CB)
-#else
-#define WRITE_OUT(y, x, v) WRITE_CHANNEL0_F32(out, y, x, v)
-#endif
+#define WRITE_OUT(y, x, v) WRITE_CHANNEL0_CB_F32(out, OUT_CB, y, x, v)
 #define FACTOR 4
 #define TAPS 9
 #define LOGIT_CAP 65504.0f

@@ -55,7 +55,137 @@
 // weight: [cout/CB][(kd)][ky][kx][cin_pad][CB] (cin_pad = cin rounded up to CB, zeros beyond
 //         cin): rows (ob, (kd,) ky, kx) of cin_pad blocks.
 // bias:   [cout_pad]; residual: tensor of the output's shape (read only with HAS_RESIDUAL).
-#if OUT_DEPTH_LANES
+#if CONTEXT_UPSAMPLE
+// CONTEXT_UPSAMPLE 1 (planes, k4): BANet's upsampling head, the transposed conv to the 9
+// logits (spx.0) fused with the context upsampling that consumes them
+// (cl_kernels/context_upsample.cl), so the 9-channel full-resolution tensor never goes to
+// memory. A work-item computes the logits of TW output pixels of one row and column parity
+// as above, all LOGIT_BLOCKS output blocks at once, then per pixel: each logit rounded as a
+// store to the storage precision would round it (ROUND_TO_STORAGE), and from there in fp32
+// as context_upsample.cl (capped at ±LOGIT_CAP, max-subtracted softmax, the 3×3 coarse
+// neighbourhood of (oy/4, ox/4) with zeros outside, times 4), so it gives the unfused pair's
+// numbers. OUT_CB: the output's block (a narrow tensor's 4 lanes, or CB).
+// Host: host/ops/deconv_context_upsample.cpp. Test: tests/ops/test_deconv_context_upsample.cpp.
+// weight, bias: as the plane kernel's below (cout 9); disparity: 1×(out_h/4)×(out_w/4).
+// NDRange: (2 · ceil(in_w / TW), out_h).
+#define UP_TAPS 9
+#define UP_FACTOR 4
+#define LOGIT_CAP 65504.0f
+#define LOGIT_BLOCKS ((UP_TAPS + CB - 1) / CB)
+#if TW > 8 || TW % 2
+#error "the head's softmax takes the TW pixels (an even number) as lanes of a float8"
+#endif
+#ifndef OUT_CB
+#define OUT_CB CB
+#endif
+#if KSIZE != 4 || SLICES || OUT_DEPTH_LANES || (OUT_CB != CB && STORAGE_IMAGE)
+#error "the upsampling head is a k4 transposed conv of planes, a narrow output a buffer"
+#endif
+__kernel void conv_transpose2d_context_upsample(TENSOR_IN(in), int in_c, WEIGHTS(weight),
+                                                __global const FLT* bias,
+                                                TENSOR_IN(disparity), TENSOR_OUT(out)) {
+  const int px = (int)(get_global_id(0) % STRIDE);
+  const int mx0 = (int)(get_global_id(0) / STRIDE) * TW;
+  const int oy = (int)get_global_id(1);
+  if (mx0 >= in_w || oy >= out_h) return;
+  const int in_blocks = (in_c + CB - 1) / CB;
+  const int cin_pad = in_blocks * CB;
+  ACCV acc[LOGIT_BLOCKS][TW];
+#pragma unroll
+  for (int ob = 0; ob < LOGIT_BLOCKS; ++ob)
+#pragma unroll
+    for (int p = 0; p < TW; ++p) acc[ob][p] = (ACCV)(0);
+
+  for (int ky = (oy + PAD) % STRIDE; ky < KSIZE; ky += STRIDE) {
+    const int iy = (oy + PAD - ky) / STRIDE;
+    if (iy < 0 || iy >= in_h) continue;
+    for (int kx = (px + PAD) % STRIDE; kx < KSIZE; kx += STRIDE) {
+      const int dx = (px + PAD - kx) / STRIDE;  // input column of pixel p: mx0 + p + dx
+      int ix[TW];
+      ACC inside[TW];
+#pragma unroll
+      for (int p = 0; p < TW; ++p) {
+        const int x = mx0 + p + dx;
+        inside[p] = (x >= 0 && x < in_w) ? 1 : 0;
+        ix[p] = clamp(x, 0, in_w - 1);
+      }
+      for (int ib = 0; ib < in_blocks; ++ib) {
+        BLOCK_REF v[TW];
+#pragma unroll
+        for (int p = 0; p < TW; ++p) v[p] = FETCH_BLOCK(in, ib, iy, ix[p]);
+#pragma unroll
+        for (int l = 0; l < CB; ++l) {  // all lanes: padding lanes of input and weight are zero
+#pragma unroll
+          for (int ob = 0; ob < LOGIT_BLOCKS; ++ob) {
+            const ACCV wv = LOAD_WEIGHT(weight, cin_pad, (ob * KSIZE + ky) * KSIZE + kx, ib * CB + l);
+#pragma unroll
+            for (int p = 0; p < TW; ++p)
+              acc[ob][p] = MADV((ACCV)(FETCHED_LANE(v[p], l) * inside[p]), wv, acc[ob][p]);
+          }
+        }
+      }
+    }
+  }
+
+  // The softmax and the mix for the TW pixels at once, lane p of a float8 for pixel p (the
+  // lanes past TW zero), so each exp serves TW pixels. context_upsample.cl takes 8 pixels
+  // in a float8 too: the same vector exp, lane by lane the same bits (a float2 or scalar
+  // exp may round otherwise in its last place).
+  const int coarse_h = disparity_h, coarse_w = disparity_w;
+  const int cy = oy / UP_FACTOR;
+  // Pixel p lies in coarse column (mx0 + p) / 2 (ox / 4; mx0 is even): the TW pixels share
+  // a 3 × (TW/2 + 2) patch of the coarse map, read once (zeros outside the map).
+#define PATCH_W (TW / 2 + 2)
+  float patch[3][PATCH_W];
+  const int c0 = mx0 / 2 - 1;
+#pragma unroll
+  for (int r = 0; r < 3; ++r)
+#pragma unroll
+    for (int c = 0; c < PATCH_W; ++c) {
+      const int y = cy + r - 1, x = c0 + c;
+      const bool inside_map = y >= 0 && y < coarse_h && x >= 0 && x < coarse_w;
+      patch[r][c] = inside_map ? READ_CHANNEL_F32(disparity, 0, clamp(y, 0, coarse_h - 1),
+                                                  clamp(x, 0, coarse_w - 1))
+                               : 0.0f;
+    }
+  float logit[UP_TAPS][8], coarse[UP_TAPS][8];
+#pragma unroll
+  for (int k = 0; k < UP_TAPS; ++k)
+#pragma unroll
+    for (int p = TW; p < 8; ++p) logit[k][p] = coarse[k][p] = 0.0f;
+#pragma unroll
+  for (int p = 0; p < TW; ++p) {
+#pragma unroll
+    for (int ob = 0; ob < LOGIT_BLOCKS; ++ob) {
+      const ACCV stored = ROUND_TO_STORAGE(RNDV(acc[ob][p] + LOADV(bias, ob)));
+#pragma unroll
+      for (int l = 0; l < CB; ++l)
+        if (ob * CB + l < UP_TAPS)
+          logit[ob * CB + l][p] = clamp((float)laneOf(stored, l), -LOGIT_CAP, LOGIT_CAP);
+    }
+#pragma unroll
+    for (int k = 0; k < UP_TAPS; ++k) coarse[k][p] = patch[k / 3][p / 2 + k % 3];
+  }
+  float8 lmax = (float8)(-INFINITY);
+#pragma unroll
+  for (int k = 0; k < UP_TAPS; ++k) lmax = fmax(lmax, vload8(0, logit[k]));
+  float8 sum = (float8)(0), weighted = (float8)(0);
+#pragma unroll
+  for (int k = 0; k < UP_TAPS; ++k) {
+    const float8 e = exp(vload8(0, logit[k]) - lmax);
+    sum += e;
+    weighted = MAD_F32(e, vload8(0, coarse[k]), weighted);
+  }
+  float disp[8];
+  vstore8((float8)(UP_FACTOR)*weighted / sum, 0, disp);
+#pragma unroll
+  for (int p = 0; p < TW; ++p) {
+    const int mx = mx0 + p;
+    if (mx >= in_w) break;
+    WRITE_CHANNEL0_CB_F32(out, OUT_CB, oy, mx * STRIDE + px, disp[p]);
+  }
+}
+#elif OUT_DEPTH_LANES
 // weight: [tap (kd, ky, kx)][cin_pad] as rows of cin_pad / CB blocks; bias: [1, zeros].
 __kernel void conv_transpose2d(TENSOR_IN(in), int in_c, int in_d, WEIGHTS(weight),
                                __global const FLT* bias, TENSOR_IN(residual), TENSOR_OUT(out),

@@ -1,5 +1,7 @@
 #include "bench/banet_bench/layer_cost.h"
 
+#include <algorithm>
+
 #include "host/model/tensor_plan.h"
 
 namespace banet::bench {
@@ -33,7 +35,9 @@ LayerCost layerCost(const model::Graph& graph, const model::LayerSpec& layer, in
   LayerCost cost;
   for (const auto& in : layer.inputs) cost.bytes += bytes(in, graph.tensor(in).channels);
   if (!layer.residual.empty()) cost.bytes += bytes(layer.residual, layer.cout);
-  for (const auto& out : layer.outputs) cost.bytes += bytes(out, layer.cout);
+  // An output's own channels (the fused upsampling head computes 9 logits, writes one).
+  for (const auto& out : layer.outputs)
+    cost.bytes += bytes(out, std::min(layer.cout, graph.tensor(out).channels));
 
   const double out_pixels = layer.outputs.empty() ? 0 : pixels(layer.outputs[0]);
   const double in_pixels = layer.inputs.empty() ? 0 : pixels(layer.inputs[0]);
@@ -56,6 +60,7 @@ LayerCost layerCost(const model::Graph& graph, const model::LayerSpec& layer, in
       break;
     }
     case LayerKind::kDeconv:
+    case LayerKind::kDeconvUpsample:  // the deconv's; the softmax and mix are not MACs
       weights = static_cast<double>(layer.cin) * layer.cout * k2;
       cost.macs = weights * in_pixels;
       break;

@@ -34,6 +34,8 @@ const char* layerKindName(LayerKind kind) {
       return "conv3d";
     case LayerKind::kDeconv3d:
       return "deconv3d";
+    case LayerKind::kDeconvUpsample:
+      return "deconv_upsample";
   }
   return "unknown";
 }

@@ -31,6 +31,10 @@ enum class LayerKind {
   kNormalize,  // ops::L2Normalize: each pixel's vector over the channels to unit length
   kConv3d,     // ops::Conv3d: dense k×k×k, stride 1/2 (weight [cout][cin][k][k][k])
   kDeconv3d,   // ops::ConvTranspose3d: k4 s2 p1 (weight [cin][cout][4][4][4])
+  // ops::DeconvContextUpsample: a k4 kDeconv to the 9 logits fused with the kUpsample that
+  // reads them (graph_fusion.h); the layer's own fields are the deconv's, its inputs the
+  // deconv's features and the upsampling's coarse disparity, its output the upsampling's.
+  kDeconvUpsample,
 };
 
 const char* layerKindName(LayerKind kind);

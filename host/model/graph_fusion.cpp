@@ -87,4 +87,43 @@ int fuseExpansions(Graph& graph, ExpandFusion fusion, const std::set<std::string
   return static_cast<int>(removed.size());
 }
 
+int fuseUpsamplingHead(Graph& graph, const std::set<std::string>& keep) {
+  std::map<std::string, int> readers;
+  for (const LayerSpec& l : graph.layers) {
+    for (const auto& in : l.inputs) ++readers[in];
+    if (!l.residual.empty()) ++readers[l.residual];
+  }
+  std::set<std::string> outputs = {graph.output, graph.left_input, graph.right_input};
+  for (const auto& o : graph.optional_outputs) outputs.insert(o.tensor);
+  std::vector<LayerSpec> layers;
+  std::set<std::string> removed;
+  for (std::size_t i = 0; i < graph.layers.size(); ++i) {
+    const LayerSpec& d = graph.layers[i];
+    const LayerSpec* u = i + 1 < graph.layers.size() ? &graph.layers[i + 1] : nullptr;
+    const bool fusable = u != nullptr && d.kind == LayerKind::kDeconv &&
+                         u->kind == LayerKind::kUpsample && d.ksize == 4 && d.cout == 9 &&
+                         d.act == ops::Activation::kNone && d.residual.empty() &&
+                         d.out_offset == 0 && d.outputs.size() == 1 && u->inputs.size() == 2 &&
+                         u->inputs[1] == d.outputs[0] && readers[d.outputs[0]] == 1 &&
+                         keep.count(d.outputs[0]) == 0 && outputs.count(d.outputs[0]) == 0;
+    if (!fusable) {
+      layers.push_back(d);
+      continue;
+    }
+    LayerSpec fused = d;
+    fused.kind = LayerKind::kDeconvUpsample;
+    fused.inputs = {d.inputs.at(0), u->inputs[0]};
+    fused.outputs = u->outputs;
+    removed.insert(d.outputs[0]);
+    layers.push_back(std::move(fused));
+    ++i;  // the upsampling is part of the fused layer
+  }
+  graph.layers = std::move(layers);
+  auto& t = graph.tensors;
+  t.erase(std::remove_if(t.begin(), t.end(),
+                         [&](const TensorSpec& s) { return removed.count(s.name) != 0; }),
+          t.end());
+  return static_cast<int>(removed.size());
+}
+
 }  // namespace banet::model

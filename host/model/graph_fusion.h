@@ -32,4 +32,11 @@ bool expandFusionFromName(const std::string& name, ExpandFusion* fusion);
 // `keep` are never fused away. Returns how many pairs were fused.
 int fuseExpansions(Graph& graph, ExpandFusion fusion, const std::set<std::string>& keep);
 
+// Replaces the k4 kDeconv to the 9 upsampling logits and the kUpsample that reads them, when
+// nothing else reads the logits and `keep` does not name them, by one kDeconvUpsample layer
+// named as the deconv (ops::DeconvContextUpsample), and removes the logits from
+// graph.tensors: the 9-channel full-resolution tensor is never stored. Returns the number
+// of pairs fused (0 or 1 for BANet's graphs).
+int fuseUpsamplingHead(Graph& graph, const std::set<std::string>& keep);
+
 }  // namespace banet::model

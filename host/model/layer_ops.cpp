@@ -10,6 +10,7 @@
 #include "host/ops/conv_transpose2d.h"
 #include "host/ops/conv_transpose3d.h"
 #include "host/ops/correlation_volume.h"
+#include "host/ops/deconv_context_upsample.h"
 #include "host/ops/depthwise_conv.h"
 #include "host/ops/disparity_regression.h"
 #include "host/ops/elementwise.h"
@@ -30,6 +31,7 @@ TensorShape weightShape(const LayerSpec& l) {
     case LayerKind::kExpandDepthwise:  // its own weight is the depthwise conv's
       return {l.cout, 1, 3, 3};
     case LayerKind::kDeconv:
+    case LayerKind::kDeconvUpsample:
       return {l.cin, l.cout, l.ksize, l.ksize};
     case LayerKind::kCorrelation:
       return {1, l.cin, 1, 1};
@@ -54,7 +56,9 @@ Folded readFolded(const LayerSpec& l, const WeightStore& store) {
   Folded f{store.values(l.weight, shape), {}};
   if (!l.bias.empty()) f.bias = store.values(l.bias, {l.cout});
   if (!l.bn.empty()) {
-    const int axis = l.kind == LayerKind::kDeconv || l.kind == LayerKind::kDeconv3d ? 1 : 0;
+    const bool transposed = l.kind == LayerKind::kDeconv || l.kind == LayerKind::kDeconv3d ||
+                            l.kind == LayerKind::kDeconvUpsample;
+    const int axis = transposed ? 1 : 0;
     foldBatchNorm(f.weight, shape, axis, f.bias, readBatchNorm(store, l.bn, l.cout), l.bn);
   }
   return f;
@@ -217,6 +221,19 @@ class UpsampleLayer : public LayerOp {
   ops::ContextUpsample op_;
 };
 
+class DeconvUpsampleLayer : public LayerOp {
+ public:
+  template <typename... Args>
+  explicit DeconvUpsampleLayer(Args&&... args) : op_(std::forward<Args>(args)...) {}
+  void enqueue(const std::vector<const DeviceTensor*>& in, const std::vector<DeviceTensor*>& out,
+               const DeviceTensor*, int, const std::string& label) override {
+    op_.enqueue(*in[0], *in[1], *out[0], label);
+  }
+
+ private:
+  ops::DeconvContextUpsample op_;
+};
+
 }  // namespace
 
 std::map<std::string, TensorShape> expectedWeights(const Graph& graph) {
@@ -243,7 +260,7 @@ std::unique_ptr<LayerOp> makeLayerOp(runtime::Runtime& rt, const LayerSpec& l,
                                      const WeightStore& store, const KernelConfig& config,
                                      NarrowTensors narrow) {
   if ((narrow.input && l.kind != LayerKind::kConv) ||
-      (narrow.output && l.kind != LayerKind::kUpsample))
+      (narrow.output && l.kind != LayerKind::kUpsample && l.kind != LayerKind::kDeconvUpsample))
     throw std::logic_error("a " + std::string(layerKindName(l.kind)) + " layer (" + l.name +
                            ") cannot take a narrow tensor");
   switch (l.kind) {
@@ -309,6 +326,11 @@ std::unique_ptr<LayerOp> makeLayerOp(runtime::Runtime& rt, const LayerSpec& l,
     }
     case LayerKind::kUpsample:
       return std::make_unique<UpsampleLayer>(rt, config, narrow.output);
+    case LayerKind::kDeconvUpsample: {
+      const Folded f = readFolded(l, store);
+      return std::make_unique<DeconvUpsampleLayer>(
+          rt, ops::DeconvContextUpsampleDesc{l.cin, narrow.output}, f.weight, f.bias, config);
+    }
   }
   throw std::logic_error("unknown layer kind");
 }

@@ -33,8 +33,8 @@ void expectedWeights(const LayerSpec& layer, std::map<std::string, TensorShape>&
 std::map<std::string, TensorShape> expectedWeights(const Graph& graph);
 
 // Which of a layer's tensors are narrow (TensorSpec::narrow): its first input, its output.
-// A conv reads a narrow input (the images), the context upsampling writes a narrow output
-// (the disparity); makeLayerOp refuses them for other kinds (std::logic_error).
+// A conv reads a narrow input (the images), the context upsampling (fused or not) writes a
+// narrow output (the disparity); makeLayerOp refuses them for other kinds (std::logic_error).
 struct NarrowTensors {
   bool input = false;
   bool output = false;

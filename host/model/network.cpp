@@ -440,7 +440,10 @@ Network Network::load(runtime::Runtime& rt, const SafeTensors& weights, const Ke
                        (is_3d ? "BANet-3D" : "BANet-2D") + std::string(" (the file's ") +
                            (weights.metadata().count("model") ? "metadata says " : "keys say ") +
                            network + ")");
-  if (!options.keep_all_tensors) fuseExpansions(graph, options.expand_fusion, options.keep);
+  if (!options.keep_all_tensors) {
+    fuseExpansions(graph, options.expand_fusion, options.keep);
+    fuseUpsamplingHead(graph, options.keep);
+  }
   auto impl = std::make_unique<Impl>(rt, config, std::move(graph), options);
   impl->bind(store);
   for (const TensorEntry& t : weights.tensors())

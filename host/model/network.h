@@ -32,6 +32,8 @@ struct NetworkOptions {
   bool keep_all_tensors = false;
   // Inverted-residual expansions run fused into their depthwise conv (graph_fusion.h), the
   // expanded tensors never stored; none with keep_all_tensors, which keeps every tensor.
+  // The upsampling head (spx.0 and the context upsampling) always runs fused, its 9 logits
+  // never stored, unless they are kept (up_logits in `keep`, or keep_all_tensors).
   ExpandFusion expand_fusion = ExpandFusion::kAuto;
   // Tests: fill the tensor memory with NaN bytes when it is allocated (buffer storage),
   // except where the plan relies on zeros (TensorPlan::needs_zeroed_allocation), so a

@@ -101,8 +101,9 @@ TEST(Banet2dGraph, TensorElementsAreBlocksTimesPixels) {
 }
 
 // The images and the disparity, the full-resolution tensors of at most 4 channels, are held
-// narrow (4 lanes a pixel): at cb 16 the fused plan at 544×960 then needs 99 MB of fp32
-// tensors, not 134 (the two images and the disparity took a 33 MB block each).
+// narrow (4 lanes a pixel): at cb 16 the plan of Network's default fusion at 544×960 then
+// needs 84 MB of fp32 tensors, not 134 (the two images and the disparity took a 33 MB block
+// each; 99 MB with the upsampling head's 9 logits stored, 33 MB at full resolution).
 TEST(Banet2dGraph, FullResolutionImagesAndDisparityAreNarrow) {
   Graph g = buildBanet2dGraph(48);
   std::set<std::string> narrow;
@@ -110,13 +111,14 @@ TEST(Banet2dGraph, FullResolutionImagesAndDisparityAreNarrow) {
     if (t.narrow) narrow.insert(t.name);
   EXPECT_EQ(narrow, (std::set<std::string>{g.left_input, g.right_input, g.output}));
   fuseExpansions(g, ExpandFusion::kAuto, {});
+  fuseUpsamplingHead(g, {});
   const PlanRules across{16, true};
   const TensorPlan plan = planTensors(g, {}, false, across);
   expectValidPlan(g, plan, across, {});
   const double bytes = plannedBytes(g, plan, 544, 960, 16);
-  std::cout << "[plan] 544x960 f32_cb16 fusion auto: " << bytes / 1e6 << " MB\n";
-  // A regression guard on the plan, not a tolerance: 98.7 MB measured (2026-12-22).
-  EXPECT_LT(bytes, 100e6);
+  std::cout << "[plan] 544x960 f32_cb16 fusion auto, head fused: " << bytes / 1e6 << " MB\n";
+  // A regression guard on the plan, not a tolerance: 84.1 MB measured (2026-12-22).
+  EXPECT_LT(bytes, 85e6);
 }
 
 TEST(Banet2dGraph, TensorPlanSharesOnlyDisjointLifetimes) {

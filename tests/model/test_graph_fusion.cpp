@@ -103,6 +103,35 @@ TEST(GraphFusion, KeptTensorsAreNotFusedAway) {
   EXPECT_THROW((void)g.tensor("fnet.block1.0.conv_pw[right]"), std::out_of_range);
 }
 
+// The upsampling head: spx.0 (k4 deconv to 9 logits) and the context upsampling become one
+// layer named as the deconv, reading its features and the coarse disparity, writing the
+// disparity; the logits are gone, the weights read are the same. Not when they are kept.
+TEST(GraphFusion, UpsamplingHeadFusesSpx0AndTheContextUpsampling) {
+  for (const bool fuse_expansions : {false, true}) {
+    Graph g = buildBanet2dGraph(48);
+    if (fuse_expansions) fuseExpansions(g, ExpandFusion::kAuto, {});
+    const auto weights = expectedWeights(g);
+    const std::size_t layers = g.layers.size();
+    EXPECT_EQ(fuseUpsamplingHead(g, {}), 1);
+    EXPECT_EQ(g.layers.size(), layers - 1);
+    EXPECT_EQ(count(g, LayerKind::kUpsample), 0);
+    EXPECT_EQ(count(g, LayerKind::kDeconvUpsample), 1);
+    EXPECT_THROW((void)g.tensor("up_logits"), std::out_of_range);
+    const LayerSpec& head = g.layers.back();
+    EXPECT_EQ(head.kind, LayerKind::kDeconvUpsample);
+    EXPECT_EQ(head.name, "spx.0");
+    EXPECT_EQ(head.inputs, (std::vector<std::string>{"spx_2.concat", "d0"}));
+    EXPECT_EQ(head.outputs, (std::vector<std::string>{g.output}));
+    EXPECT_EQ(head.cout, 9);
+    EXPECT_EQ(expectedWeights(g), weights);
+    expectValidPass(g);
+    EXPECT_EQ(fuseUpsamplingHead(g, {}), 0);  // nothing left to fuse
+  }
+  Graph kept = buildBanet2dGraph(48);
+  EXPECT_EQ(fuseUpsamplingHead(kept, {"up_logits"}), 0);
+  EXPECT_NO_THROW((void)kept.tensor("up_logits"));
+}
+
 TEST(GraphFusion, NamesParseBack) {
   for (ExpandFusion f :
        {ExpandFusion::kNone, ExpandFusion::kAuto, ExpandFusion::kStrided, ExpandFusion::kAll}) {

@@ -71,6 +71,7 @@ set(BANET_OCLGRIND_FAMILIES
     "L2Normalize|Ops/L2Normalize*:L2Normalize*||uninit"
     "DisparityRegression|Ops/DisparityRegression*:DisparityRegression*|DisparityRegressionStability.*|uninit"
     "ContextUpsample|Ops/ContextUpsample*:ContextUpsample*||uninit"
+    "DeconvContextUpsample|Ops/DeconvContextUpsample*:DeconvContextUpsample*||uninit"
     "BilateralSplit|Ops/BilateralSplit*:BilateralSplit*||uninit"
     "Elementwise|Ops/Elementwise*:Elementwise*||uninit"
     "ResizeBilinear|Ops/ResizeBilinear*:ResizeBilinear*||uninit"

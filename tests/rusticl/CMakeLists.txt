@@ -29,7 +29,8 @@ set(_rusticl_env "${BANET_TEST_ENV}" "RUSTICL_ENABLE=llvmpipe"
 # (2-core Xeon, 2026-12-21, in scripts/test.sh's ctest -j2: about 3 minutes of the run).
 set(_ops Conv2d Conv3d PointwiseConv DepthwiseConv ExpandDepthwise ConvTranspose2d
          ConvTranspose3d CorrelationVolume L2Normalize
-         DisparityRegression ContextUpsample BilateralSplit Elementwise ResizeBilinear
+         DisparityRegression ContextUpsample DeconvContextUpsample BilateralSplit Elementwise
+         ResizeBilinear
          CropOutput ImageInput)
 # The operators in four of their ten kernel configurations: GPU launch sizes on float buffers
 # and on float images (the GPU-like driver's own), half buffers with CPU tiles (its half
