@@ -15,6 +15,15 @@
 #ifndef HAS_RESIDUAL
 #define HAS_RESIDUAL 0
 #endif
+// OUT_CB: the output's channel block, CB unless it is a narrow tensor (buffers: at most 4
+// channels in blocks of 4 lanes, host/runtime/kernel_config.h, narrowLayout), as the
+// network's upsampled confidence and attention maps; the host then passes offset 0.
+#ifndef OUT_CB
+#define OUT_CB CB
+#endif
+#if OUT_CB != CB && (STORAGE_IMAGE || HAS_RESIDUAL)
+#error "a narrow output is a buffer, without a residual"
+#endif
 
 // residual: tensor of channels×out_h×out_w (read only with HAS_RESIDUAL).
 __kernel void resize_bilinear(TENSOR_IN(in), TENSOR_IN(residual), TENSOR_OUT(out), int out_c_offset,
@@ -43,6 +52,12 @@ __kernel void resize_bilinear(TENSOR_IN(in), TENSOR_IN(residual), TENSOR_OUT(out
 #if HAS_RESIDUAL
     v = RNDV(v + READ_BLOCK(residual, b, oy, ox));
 #endif
+#if OUT_CB != CB
+#pragma unroll
+    for (int l = 0; l < OUT_CB; ++l)
+      if (l < channels) STORE(laneOf(v, l), out, blockIndex(0, oy, ox, out_h, out_w) * OUT_CB + l);
+#else
     storeBlock(v, TENSOR(out), b, channels, out_c_offset, oy, ox);
+#endif
   }
 }

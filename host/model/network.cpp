@@ -122,15 +122,15 @@ struct Network::Impl {
   };
 
   // An optional output (Graph::optional_outputs): its graph tensor, a 1-channel map at 1/4
-  // resolution, upsampled ×4 into `padded` (the padded input size) right after the layer
-  // that writes it, then cropped to the caller's size.
+  // resolution, upsampled ×4 into `padded` (the padded input size, a narrow tensor: 4 lanes
+  // a pixel) right after the layer that writes it, then cropped to the caller's size.
   struct OptionalMap {
     const Graph::OptionalOutput* spec;
     int tensor = -1;
     std::size_t writer = 0;  // the layer that writes it
     DeviceTensor padded;
     ops::CropOutput crop;
-    OptionalMap(runtime::Runtime& rt, const KernelConfig& cfg) : crop(rt, cfg) {}
+    OptionalMap(runtime::Runtime& rt, const KernelConfig& cfg) : crop(rt, narrowLayout(cfg)) {}
   };
 
   Impl(runtime::Runtime& runtime, const KernelConfig& cfg, Graph g, const NetworkOptions& options)
@@ -310,11 +310,12 @@ struct Network::Impl {
     const Shape& in = tensor(graph.left_input).shape();
     const Shape full{1, in.h, in.w};
     if (!upsample || upsample->desc().out_h != in.h || upsample->desc().out_w != in.w)
-      upsample.emplace(rt, ops::ResizeBilinearDesc{in.h, in.w}, config);
+      upsample.emplace(rt, ops::ResizeBilinearDesc{in.h, in.w, /*narrow_output=*/true}, config);
     bytes -= optional_bytes;
     optional_bytes = 0;
     for (OptionalMap& m : optional) {
-      if (wanted(m, want_confidence, want_attention)) ensureTensor(rt, m.padded, full, config);
+      if (wanted(m, want_confidence, want_attention))
+        ensureTensor(rt, m.padded, full, narrowLayout(config));
       optional_bytes += tensorBytesOf(m.padded, config);
     }
     bytes += optional_bytes;

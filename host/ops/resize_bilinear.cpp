@@ -7,15 +7,23 @@ constexpr int kTileWidth = 4;  // TW in cl_kernels/resize_bilinear.cl
 
 ResizeBilinear::ResizeBilinear(runtime::Runtime& rt, const ResizeBilinearDesc& desc,
                                const KernelConfig& config)
-    : rt_(rt), desc_(desc), config_(config) {
+    : rt_(rt),
+      desc_(desc),
+      config_(config),
+      out_layout_(desc.narrow_output ? narrowLayout(config) : config) {
   require(desc.out_h > 0 && desc.out_w > 0, "resize_bilinear",
           "output size must be positive, got " + std::to_string(desc.out_h) + "x" +
               std::to_string(desc.out_w));
   const int tw = tileWidth(rt.resolve(config), kTileWidth);
-  kernel_ =
-      rt.kernel("resize_bilinear", "resize_bilinear", config, {{"TW", tw}, {"HAS_RESIDUAL", 0}});
+  KernelDefines defines{{"TW", tw}, {"HAS_RESIDUAL", 0}};
+  if (out_layout_.cb != config.cb) {  // a narrow output takes no residual
+    defines.set("OUT_CB", out_layout_.cb);
+    kernel_ = rt.kernel("resize_bilinear", "resize_bilinear", config, defines);
+    return;
+  }
+  kernel_ = rt.kernel("resize_bilinear", "resize_bilinear", config, defines);
   with_residual_ =
-      rt.kernel("resize_bilinear", "resize_bilinear", config, {{"TW", tw}, {"HAS_RESIDUAL", 1}});
+      rt.kernel("resize_bilinear", "resize_bilinear", config, defines.set("HAS_RESIDUAL", 1));
 }
 
 Shape ResizeBilinear::outputShape(const Shape& in) const {
@@ -26,7 +34,14 @@ void ResizeBilinear::enqueue(const DeviceTensor& in, DeviceTensor& out, const Ep
                              const std::string& label) const {
   const std::string op = "resize_bilinear";
   const Shape own = outputShape(in.shape());
-  requireEpilogueArgs(op, in, in.shape().c, own, out, epi, config_);
+  requireTensor(in, op, "input", {in.shape().c, in.shape().h, in.shape().w}, config_);
+  requireOutput(out, epi, own, op, out_layout_, {&in, epi.residual});
+  if (desc_.narrow_output)
+    require(epi.residual == nullptr && epi.channel_offset == 0 && out.shape().c == own.c &&
+                own.c <= kNarrowBlock,
+            op,
+            "a narrow output of at most " + std::to_string(kNarrowBlock) +
+                " channels is written whole, without a residual");
   // PyTorch's scale for a given output size (no scale_factor): in / out, in float.
   const float scale_y = static_cast<float>(in.shape().h) / static_cast<float>(own.h);
   const float scale_x = static_cast<float>(in.shape().w) / static_cast<float>(own.w);

@@ -13,6 +13,10 @@ namespace banet::ops {
 struct ResizeBilinearDesc {
   int out_h = 0;
   int out_w = 0;
+  // The output is a narrow tensor (at most kNarrowBlock channels in blocks of that many
+  // lanes, host/runtime/kernel_config.h: narrowLayout), written whole at offset 0 without
+  // a residual: the network's full-resolution confidence and attention maps.
+  bool narrow_output = false;
 };
 
 class ResizeBilinear {
@@ -29,7 +33,8 @@ class ResizeBilinear {
   runtime::Runtime& rt_;
   ResizeBilinearDesc desc_;
   KernelConfig config_;
-  runtime::Kernel kernel_;  // without residual
+  KernelConfig out_layout_;  // the config's, or narrow (desc.narrow_output)
+  runtime::Kernel kernel_;   // without residual
   runtime::Kernel with_residual_;
 };
 

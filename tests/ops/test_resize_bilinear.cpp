@@ -16,8 +16,9 @@ struct ResizeCase {
   const char* name;
   int c, h, w, out_h, out_w;
   bool residual;
-  int channel_offset;  // where the op writes in a wider output
-  int out_channels;    // channels of that output (>= offset + c)
+  int channel_offset;          // where the op writes in a wider output
+  int out_channels;            // channels of that output (>= offset + c)
+  bool narrow_output = false;  // blocks of 4 lanes whatever the cb (the optional maps)
 };
 
 // ×2 and ×4 (the attention's F8, F16 → 1/4), non-integer factors, downscaling, mixed axes,
@@ -33,6 +34,8 @@ const ResizeCase kCases[] = {
     {"one_pixel", 2, 1, 1, 3, 2, false, 0, 2},
     {"up4_concat_offset", 6, 3, 3, 12, 12, false, 5, 20},
     {"up2_residual", 8, 4, 4, 8, 8, true, 0, 8},
+    {"up4_one_channel_narrow", 1, 3, 5, 12, 20, false, 0, 1, true},
+    {"up2_three_channels_narrow", 3, 4, 3, 8, 6, false, 0, 3, true},
 };
 
 void PrintTo(const ResizeCase& c, std::ostream* os) {
@@ -46,8 +49,19 @@ TEST_P(ResizeBilinearTest, MatchesTentReference) {
   auto& rt = testRuntime();
   const Shape in_shape{c.c, c.h, c.w};
   const auto in = roundToStorage(randomValues(in_shape.elements(), 21), config.precision);
-  ops::ResizeBilinear resize(rt, {c.out_h, c.out_w}, config);
+  ops::ResizeBilinear resize(rt, {c.out_h, c.out_w, c.narrow_output}, config);
   const Shape own = resize.outputShape(in_shape);
+  // See below for the bound.
+  const Tolerance tolerance = storageTolerance(config, {2e-5, 1e-5});
+  if (c.narrow_output) {  // written whole into a tensor of its own, 4 lanes a pixel
+    DeviceTensor din = makeTensor(rt, in_shape, config, in);
+    DeviceTensor out(rt, own, narrowLayout(config));
+    fillRawBytes(rt, out);  // garbage, so a pixel or lane the kernel skips would show
+    resize.enqueue(din, out);
+    const auto expected = ref::resizeBilinear(in, in_shape, c.out_h, c.out_w, {});
+    EXPECT_TRUE(allClose(download(rt, out), expected, own, tolerance));
+    return;
+  }
   EpilogueCheck check(rt, config, own, c.residual, c.channel_offset, c.out_channels);
   DeviceTensor din = makeTensor(rt, in_shape, config, in);
   if (check.imageRefuses()) {  // whole texels only: the op must refuse, not corrupt
@@ -64,7 +78,7 @@ TEST_P(ResizeBilinearTest, MatchesTentReference) {
   // float scale and src (|src| < 16 here) are off by ~ulp(16) = 2^-19 ≈ 2e-6, which moves λ
   // by that much and the result by at most twice it; 2e-5 covers both with margin while a
   // wrong neighbour or λ errs by ~0.1.
-  EXPECT_TRUE(allClose(got, expected, check.outputShape(), storageTolerance(config, {2e-5, 1e-5})));
+  EXPECT_TRUE(allClose(got, expected, check.outputShape(), tolerance));
 }
 
 std::string caseName(const ::testing::TestParamInfo<ResizeBilinearTest::ParamType>& info) {
@@ -138,6 +152,28 @@ TEST(ResizeBilinearErrors, RejectsBadDescriptionsAndArguments) {
   EXPECT_THROW(resize.enqueue(other_layout, out), InvalidArgument);
   DeviceTensor other_out(rt, {5, 6, 10}, other);
   EXPECT_THROW(resize.enqueue(in, other_out), InvalidArgument);
+  resize.enqueue(in, out);  // and the valid call still works
+  rt.finish();
+}
+
+// A narrow output (cb above 4) is written whole: at most 4 channels, no residual, no
+// offset, and in the narrow layout.
+TEST(ResizeBilinearErrors, NarrowOutputIsWrittenWhole) {
+  auto& rt = testRuntime();
+  KernelConfig config = rt.defaultConfig();
+  config.storage = Storage::kBuffer;
+  config.cb = 16;
+  const KernelConfig narrow = narrowLayout(config);
+  ops::ResizeBilinear resize(rt, {8, 8, true}, config);
+  DeviceTensor in(rt, {1, 4, 4}, config);
+  DeviceTensor five(rt, {5, 4, 4}, config);
+  DeviceTensor out(rt, {1, 8, 8}, narrow);
+  DeviceTensor out_five(rt, {5, 8, 8}, narrow);
+  DeviceTensor wide(rt, {1, 8, 8}, config);
+  DeviceTensor residual(rt, {1, 8, 8}, config);
+  EXPECT_THROW(resize.enqueue(in, wide), InvalidArgument);
+  EXPECT_THROW(resize.enqueue(five, out_five), InvalidArgument);
+  EXPECT_THROW(resize.enqueue(in, out, {&residual, 0}), InvalidArgument);
   resize.enqueue(in, out);  // and the valid call still works
   rt.finish();
 }
