@@ -52,6 +52,17 @@
 #define STRIDE 2
 #define PAD 1
 
+// Per pixel p < TW: the input column first + p clamped into the row, and a 0/1 factor for
+// the columns past its ends, so the reductions have no branch.
+inline void tapColumns(int first, int w, int ix[TW], ACC inside[TW]) {
+#pragma unroll
+  for (int p = 0; p < TW; ++p) {
+    const int x = first + p;
+    inside[p] = (x >= 0 && x < w) ? 1 : 0;
+    ix[p] = clamp(x, 0, w - 1);
+  }
+}
+
 // weight: [cout/CB][(kd)][ky][kx][cin_pad][CB] (cin_pad = cin rounded up to CB, zeros beyond
 //         cin): rows (ob, (kd,) ky, kx) of cin_pad blocks.
 // bias:   [cout_pad]; residual: tensor of the output's shape (read only with HAS_RESIDUAL).
@@ -103,12 +114,7 @@ __kernel void conv_transpose2d_context_upsample(TENSOR_IN(in), int in_c, WEIGHTS
       const int dx = (px + PAD - kx) / STRIDE;  // input column of pixel p: mx0 + p + dx
       int ix[TW];
       ACC inside[TW];
-#pragma unroll
-      for (int p = 0; p < TW; ++p) {
-        const int x = mx0 + p + dx;
-        inside[p] = (x >= 0 && x < in_w) ? 1 : 0;
-        ix[p] = clamp(x, 0, in_w - 1);
-      }
+      tapColumns(mx0 + dx, in_w, ix, inside);
       for (int ib = 0; ib < in_blocks; ++ib) {
         BLOCK_REF v[TW];
 #pragma unroll
@@ -288,16 +294,9 @@ __kernel void conv_transpose2d(TENSOR_IN(in), int in_c, int in_d, WEIGHTS(weight
       for (int kx = (px + PAD) % STRIDE; kx < KSIZE; kx += STRIDE) {
         const int dx = (px + PAD - kx) / STRIDE;  // input column of pixel p: mx0 + p + dx
         const int wrow = ((ob * TAPS_D + kd) * KSIZE + ky) * KSIZE + kx;
-        // Per pixel: a clamped source column and a 0/1 factor for the columns past the row
-        // ends, so the reduction below has no branch.
         int ix[TW];
         ACC inside[TW];
-#pragma unroll
-        for (int p = 0; p < TW; ++p) {
-          const int x = mx0 + p + dx;
-          inside[p] = (x >= 0 && x < in_w) ? 1 : 0;
-          ix[p] = clamp(x, 0, in_w - 1);
-        }
+        tapColumns(mx0 + dx, in_w, ix, inside);
         for (int ib = 0; ib < in_blocks; ++ib) {
           BLOCK_REF v[TW];
 #pragma unroll

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <vector>
 
 namespace banet::model {
 
@@ -45,10 +46,12 @@ bool chosen(ExpandFusion fusion, const LayerSpec& expansion, const LayerSpec& de
   return false;
 }
 
-}  // namespace
-
-int fuseExpansions(Graph& graph, ExpandFusion fusion, const std::set<std::string>& keep) {
-  if (fusion == ExpandFusion::kNone) return 0;
+// Replaces each pair of consecutive layers (a, b) where b reads a's one output, which no
+// other layer reads and which is neither kept nor a graph input or output, a has no
+// residual or channel offset, and fusable(a, b), by fuse(a, b); removes a's output from
+// graph.tensors. Returns how many pairs it fused.
+template <typename Fusable, typename Fuse>
+int fusePairs(Graph& graph, const std::set<std::string>& keep, Fusable fusable, Fuse fuse) {
   std::map<std::string, int> readers;  // layers reading a tensor, as input or residual
   for (const LayerSpec& l : graph.layers) {
     for (const auto& in : l.inputs) ++readers[in];
@@ -59,25 +62,19 @@ int fuseExpansions(Graph& graph, ExpandFusion fusion, const std::set<std::string
   std::vector<LayerSpec> layers;
   std::set<std::string> removed;
   for (std::size_t i = 0; i < graph.layers.size(); ++i) {
-    const LayerSpec& e = graph.layers[i];
-    const LayerSpec* d = i + 1 < graph.layers.size() ? &graph.layers[i + 1] : nullptr;
-    const bool fusable = d != nullptr && e.kind == LayerKind::kPointwise &&
-                         d->kind == LayerKind::kDepthwise && e.residual.empty() &&
-                         e.out_offset == 0 && e.outputs.size() == 1 && d->inputs.size() == 1 &&
-                         d->inputs[0] == e.outputs[0] && readers[e.outputs[0]] == 1 &&
-                         keep.count(e.outputs[0]) == 0 && outputs.count(e.outputs[0]) == 0;
-    if (!fusable || !chosen(fusion, e, *d)) {
-      layers.push_back(e);
+    const LayerSpec& a = graph.layers[i];
+    const LayerSpec* b = i + 1 < graph.layers.size() ? &graph.layers[i + 1] : nullptr;
+    const bool pair = b != nullptr && a.outputs.size() == 1 && a.residual.empty() &&
+                      a.out_offset == 0 && readers[a.outputs[0]] == 1 &&
+                      keep.count(a.outputs[0]) == 0 && outputs.count(a.outputs[0]) == 0 &&
+                      std::count(b->inputs.begin(), b->inputs.end(), a.outputs[0]) == 1;
+    if (!pair || !fusable(a, *b)) {
+      layers.push_back(a);
       continue;
     }
-    LayerSpec fused = *d;
-    fused.kind = LayerKind::kExpandDepthwise;
-    fused.inputs = e.inputs;
-    fused.cin = e.cin;
-    fused.fused_before = {e};
-    removed.insert(e.outputs[0]);
-    layers.push_back(std::move(fused));
-    ++i;  // the depthwise conv is part of the fused layer
+    removed.insert(a.outputs[0]);
+    layers.push_back(fuse(a, *b));
+    ++i;  // b is part of the fused layer
   }
   graph.layers = std::move(layers);
   auto& t = graph.tensors;
@@ -87,43 +84,41 @@ int fuseExpansions(Graph& graph, ExpandFusion fusion, const std::set<std::string
   return static_cast<int>(removed.size());
 }
 
+}  // namespace
+
+int fuseExpansions(Graph& graph, ExpandFusion fusion, const std::set<std::string>& keep) {
+  if (fusion == ExpandFusion::kNone) return 0;
+  return fusePairs(
+      graph, keep,
+      [&](const LayerSpec& e, const LayerSpec& d) {
+        return e.kind == LayerKind::kPointwise && d.kind == LayerKind::kDepthwise &&
+               d.inputs.size() == 1 && chosen(fusion, e, d);
+      },
+      [](const LayerSpec& e, const LayerSpec& d) {
+        LayerSpec fused = d;
+        fused.kind = LayerKind::kExpandDepthwise;
+        fused.inputs = e.inputs;
+        fused.cin = e.cin;
+        fused.fused_before = {e};
+        return fused;
+      });
+}
+
 int fuseUpsamplingHead(Graph& graph, const std::set<std::string>& keep) {
-  std::map<std::string, int> readers;
-  for (const LayerSpec& l : graph.layers) {
-    for (const auto& in : l.inputs) ++readers[in];
-    if (!l.residual.empty()) ++readers[l.residual];
-  }
-  std::set<std::string> outputs = {graph.output, graph.left_input, graph.right_input};
-  for (const auto& o : graph.optional_outputs) outputs.insert(o.tensor);
-  std::vector<LayerSpec> layers;
-  std::set<std::string> removed;
-  for (std::size_t i = 0; i < graph.layers.size(); ++i) {
-    const LayerSpec& d = graph.layers[i];
-    const LayerSpec* u = i + 1 < graph.layers.size() ? &graph.layers[i + 1] : nullptr;
-    const bool fusable = u != nullptr && d.kind == LayerKind::kDeconv &&
-                         u->kind == LayerKind::kUpsample && d.ksize == 4 && d.cout == 9 &&
-                         d.act == ops::Activation::kNone && d.residual.empty() &&
-                         d.out_offset == 0 && d.outputs.size() == 1 && u->inputs.size() == 2 &&
-                         u->inputs[1] == d.outputs[0] && readers[d.outputs[0]] == 1 &&
-                         keep.count(d.outputs[0]) == 0 && outputs.count(d.outputs[0]) == 0;
-    if (!fusable) {
-      layers.push_back(d);
-      continue;
-    }
-    LayerSpec fused = d;
-    fused.kind = LayerKind::kDeconvUpsample;
-    fused.inputs = {d.inputs.at(0), u->inputs[0]};
-    fused.outputs = u->outputs;
-    removed.insert(d.outputs[0]);
-    layers.push_back(std::move(fused));
-    ++i;  // the upsampling is part of the fused layer
-  }
-  graph.layers = std::move(layers);
-  auto& t = graph.tensors;
-  t.erase(std::remove_if(t.begin(), t.end(),
-                         [&](const TensorSpec& s) { return removed.count(s.name) != 0; }),
-          t.end());
-  return static_cast<int>(removed.size());
+  return fusePairs(
+      graph, keep,
+      [](const LayerSpec& d, const LayerSpec& u) {
+        return d.kind == LayerKind::kDeconv && u.kind == LayerKind::kUpsample && d.ksize == 4 &&
+               d.cout == 9 && d.act == ops::Activation::kNone && u.inputs.size() == 2 &&
+               u.inputs[1] == d.outputs[0];
+      },
+      [](const LayerSpec& d, const LayerSpec& u) {
+        LayerSpec fused = d;
+        fused.kind = LayerKind::kDeconvUpsample;
+        fused.inputs = {d.inputs.at(0), u.inputs[0]};
+        fused.outputs = u.outputs;
+        return fused;
+      });
 }
 
 }  // namespace banet::model
