@@ -1,5 +1,6 @@
 #include "host/model/network.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <fstream>
 #include <map>
@@ -118,7 +119,7 @@ struct Network::Impl {
     std::vector<int> inputs, outputs;
     int residual = -1;
     std::shared_ptr<LayerOp> op;
-    std::vector<int> zero_first;  // outputs this layer writes first whose bytes are zeroed
+    std::vector<int> first_writes;  // outputs no earlier layer writes
   };
 
   // An optional output (Graph::optional_outputs): its graph tensor, a 1-channel map at 1/4
@@ -144,8 +145,11 @@ struct Network::Impl {
       index[graph.tensors[i].name] = static_cast<int>(i);
     for (const auto& name : options.keep) tensorIndex(name);  // rejects unknown names
     poison_memory = options.poison_memory && cfg.storage != Storage::kImage;
+    life = tensorLifetimes(graph, options.keep, options.keep_all_tensors);
     plan = planTensors(graph, options.keep, options.keep_all_tensors,
                        PlanRules{cfg.cb, /*across_shapes=*/cfg.storage != Storage::kImage});
+    left_written = firstReader(graph, graph.left_input);
+    right_written = firstReader(graph, graph.right_input);
     // Each optional output is upsampled right after its writer, so the plan may reuse its
     // memory from the next layer on.
     for (const Graph::OptionalOutput& o : graph.optional_outputs) {
@@ -207,7 +211,7 @@ struct Network::Impl {
       for (const auto& out : l.outputs) {
         const int t = tensorIndex(out);
         b.outputs.push_back(t);
-        if (plan.zero_first[t] && !written[t]) b.zero_first.push_back(t);
+        if (!written[t]) b.first_writes.push_back(t);
         written[t] = true;
       }
       if (!l.residual.empty()) b.residual = tensorIndex(l.residual);
@@ -222,43 +226,96 @@ struct Network::Impl {
     }
   }
 
+  // The tensors at a padded size: in one arena of sub-buffers (buffer storage, where the
+  // arena fits one allocation), else one allocation per slot of the plan.
   void allocate(int padded_h, int padded_w) {
-    // Free the old size first; `slots` stays empty (reallocated next call) if this throws.
+    // Free the old size first; `views` stays empty (reallocated next call) if this throws.
     views.clear();
     slots.clear();
+    arena = runtime::Buffer();
+    left_input.useStaging({});
+    right_input.useStaging({});
+    crop.usePlane({});
     for (OptionalMap& m : optional) m.padded = DeviceTensor();
     bytes = optional_bytes = 0;
     const std::string size = std::to_string(padded_w) + "x" + std::to_string(padded_h);
-    requireFits(padded_h, padded_w, size);
-    std::vector<DeviceTensor> fresh;
+    const std::optional<ArenaPlan> arena_plan = arenaPlanAt(padded_h, padded_w);
+    requireFits(padded_h, padded_w, size, arena_plan);
     std::uint64_t total = 0;
     try {
-      for (int i : plan.slot_tensor) {
-        fresh.emplace_back(rt, tensorShape(i, padded_h, padded_w), layoutOf(graph.tensors[i]));
-        total += fresh.back().paddedElements() * config.storageBytes();
-      }
+      if (arena_plan)
+        total = allocateArena(*arena_plan, padded_h, padded_w);
+      else
+        total = allocateSlots(padded_h, padded_w);
     } catch (const ClError& e) {
+      views.clear();
+      slots.clear();
+      arena = runtime::Buffer();
       if (e.code() != CL_MEM_OBJECT_ALLOCATION_FAILURE && e.code() != CL_OUT_OF_RESOURCES &&
           e.code() != CL_OUT_OF_HOST_MEMORY)
         throw;
       throw OutOfMemory("Network: the device ran out of memory allocating the tensors for " + size +
-                        " (" + mib(total) + " of " + mib(plannedBytes(padded_h, padded_w)) +
-                        " allocated): " + e.what());
+                        " (" + mib(plannedBytes(padded_h, padded_w, arena_plan)) +
+                        " planned): " + e.what());
     } catch (const std::bad_alloc&) {
+      views.clear();
+      slots.clear();
+      arena = runtime::Buffer();
       throw OutOfMemory("Network: host memory ran out allocating the tensors for " + size);
     }
-    if (poison_memory)
-      for (std::size_t s = 0; s < fresh.size(); ++s)
-        if (!plan.needs_zeroed_allocation[s]) rt.fillBytes(fresh[s].memory(), 0xFF);  // NaN
-    // Every graph tensor as a view of its slot (the slot's largest tensor has its shape).
-    std::vector<DeviceTensor> fresh_views;
-    fresh_views.reserve(graph.tensors.size());
-    for (std::size_t i = 0; i < graph.tensors.size(); ++i)
-      fresh_views.push_back(fresh[plan.slot_of[i]].viewAs(
-          tensorShape(static_cast<int>(i), padded_h, padded_w), layoutOf(graph.tensors[i])));
-    slots = std::move(fresh);
-    views = std::move(fresh_views);
     bytes = total;
+  }
+
+  // The arena plan at a size, or none where the tensors take a slot each: image storage, or
+  // an arena past CL_DEVICE_MAX_MEM_ALLOC_SIZE (the slots may each fit).
+  std::optional<ArenaPlan> arenaPlanAt(int padded_h, int padded_w) const {
+    if (config.storage == Storage::kImage) return std::nullopt;
+    std::vector<std::uint64_t> tensor_bytes;
+    for (std::size_t i = 0; i < graph.tensors.size(); ++i)
+      tensor_bytes.push_back(tensorBytesAt(static_cast<int>(i), padded_h, padded_w));
+    // Sub-buffer origins at the device's alignment, and no finer than 256 bytes (whole cache
+    // lines and vector loads for every tensor).
+    const std::uint64_t alignment = std::max<std::uint64_t>(rt.device().base_addr_align_bytes, 256);
+    ArenaPlan p = planArena(graph, life, tensor_bytes, config.cb, padded_h, padded_w, alignment);
+    if (p.placement.bytes > rt.device().max_alloc_bytes) return std::nullopt;
+    return p;
+  }
+
+  std::uint64_t allocateArena(const ArenaPlan& p, int padded_h, int padded_w) {
+    arena = rt.allocate(p.placement.bytes);        // zero-filled
+    if (poison_memory) rt.fillBytes(arena, 0xFF);  // NaN where no tensor relies on zeros
+    const auto region = [&](std::size_t item) {
+      return rt.subBuffer(arena, p.placement.offset[item], p.items[item].bytes);
+    };
+    views.reserve(graph.tensors.size());
+    for (std::size_t i = 0; i < graph.tensors.size(); ++i) {
+      views.emplace_back(region(i), tensorShape(static_cast<int>(i), padded_h, padded_w),
+                         layoutOf(graph.tensors[i]));
+      if (poison_memory && p.needs_zeroed_bytes[i]) rt.fillZero(views.back().memory());
+    }
+    left_input.useStaging(region(p.stagingItem(true)));
+    right_input.useStaging(region(p.stagingItem(false)));
+    crop.usePlane(region(p.planeItem()));
+    zero_first = p.zero_first;
+    return p.placement.bytes;
+  }
+
+  std::uint64_t allocateSlots(int padded_h, int padded_w) {
+    std::uint64_t total = 0;
+    for (int i : plan.slot_tensor) {
+      slots.emplace_back(rt, tensorShape(i, padded_h, padded_w), layoutOf(graph.tensors[i]));
+      total += slots.back().paddedElements() * config.storageBytes();
+    }
+    if (poison_memory)
+      for (std::size_t s = 0; s < slots.size(); ++s)
+        if (!plan.needs_zeroed_allocation[s]) rt.fillBytes(slots[s].memory(), 0xFF);  // NaN
+    // Every graph tensor as a view of its slot (the slot's largest tensor has its shape).
+    views.reserve(graph.tensors.size());
+    for (std::size_t i = 0; i < graph.tensors.size(); ++i)
+      views.push_back(slots[plan.slot_of[i]].viewAs(
+          tensorShape(static_cast<int>(i), padded_h, padded_w), layoutOf(graph.tensors[i])));
+    zero_first = plan.zero_first;
+    return total;
   }
 
   Shape tensorShape(int tensor, int padded_h, int padded_w) const {
@@ -271,7 +328,9 @@ struct Network::Impl {
     return tensorElements(graph.tensors[tensor], config.cb, padded_h, padded_w) *
            config.storageBytes();
   }
-  std::uint64_t plannedBytes(int padded_h, int padded_w) const {
+  std::uint64_t plannedBytes(int padded_h, int padded_w,
+                             const std::optional<ArenaPlan>& arena_plan) const {
+    if (arena_plan) return arena_plan->placement.bytes;
     std::uint64_t total = 0;
     for (int i : plan.slot_tensor) total += tensorBytesAt(i, padded_h, padded_w);
     return total;
@@ -281,9 +340,10 @@ struct Network::Impl {
   // than 90% of its global memory in all (the rest for the weights, the driver and the
   // rest of the app), or one tensor past CL_DEVICE_MAX_MEM_ALLOC_SIZE. Allocating first
   // would take the process into the OOM killer or a driver abort instead (PoCL asserts).
-  void requireFits(int padded_h, int padded_w, const std::string& size) const {
+  void requireFits(int padded_h, int padded_w, const std::string& size,
+                   const std::optional<ArenaPlan>& arena_plan) const {
     const runtime::DeviceInfo& d = rt.device();
-    const std::uint64_t planned = plannedBytes(padded_h, padded_w);
+    const std::uint64_t planned = plannedBytes(padded_h, padded_w, arena_plan);
     std::uint64_t memory = d.global_mem_bytes;
     std::string whose = d.name;
     const std::uint64_t cgroup_limit = d.isCpu() ? cgroupMemoryLimit() : UINT64_MAX;
@@ -296,6 +356,7 @@ struct Network::Impl {
       throw OutOfMemory("Network: " + size + " needs " + mib(planned) + " of tensors, more than " +
                         mib(budget) + " (90% of the " + mib(memory) + " of " + whose +
                         "); use a smaller input (e.g. downscale it)");
+    if (arena_plan) return;  // one allocation, within the limit (arenaPlanAt)
     for (int i : plan.slot_tensor)
       if (tensorBytesAt(i, padded_h, padded_w) > d.max_alloc_bytes)
         throw OutOfMemory("Network: " + size + " needs a tensor (" + graph.tensors[i].name +
@@ -331,15 +392,20 @@ struct Network::Impl {
             "tensor '" + name +
                 "' shares memory with later tensors; name it in "
                 "NetworkOptions::keep to read it after compute()");
-    require(!slots.empty(), "no intermediates before the first compute()");
+    require(!views.empty(), "no intermediates before the first compute()");
     return tensor(i);
   }
 
-  void run(bool want_confidence, bool want_attention) {
+  // Enqueues the layers; `write_input(tensor)` enqueues a graph input's conversion, called
+  // just before the input's first reader (tensorLifetimes: its memory is free until then).
+  template <typename WriteInput>
+  void run(bool want_confidence, bool want_attention, WriteInput write_input) {
     std::vector<const DeviceTensor*> in;
     std::vector<DeviceTensor*> out;
     for (std::size_t l = 0; l < layers.size(); ++l) {
       const Bound& b = layers[l];
+      if (static_cast<int>(l) == left_written) write_input(tensorIndex(graph.left_input));
+      if (static_cast<int>(l) == right_written) write_input(tensorIndex(graph.right_input));
       in.clear();
       out.clear();
       for (int i : b.inputs) in.push_back(&tensor(i));
@@ -350,7 +416,8 @@ struct Network::Impl {
         if (m.writer == l && m.spec->on_request && !wanted(m, want_confidence, want_attention))
           for (std::size_t o = 0; o < b.outputs.size(); ++o)
             if (b.outputs[o] == m.tensor) out[o] = nullptr;
-      for (int i : b.zero_first) rt.fillZero(tensor(i).memory(), tensor(i).bytes());
+      for (int i : b.first_writes)
+        if (zero_first[i]) rt.fillZero(tensor(i).memory(), tensor(i).bytes());
       b.op->enqueue(in, out, b.residual >= 0 ? &tensor(b.residual) : nullptr, b.spec->out_offset,
                     b.spec->name);
       for (OptionalMap& m : optional)
@@ -366,7 +433,7 @@ struct Network::Impl {
   void prepare(int width, int height, bool want_confidence, bool want_attention) {
     const ops::ImagePadding pad = ops::imagePadding(width, height);
     const int ph = pad.paddedHeight(height), pw = pad.paddedWidth(width);
-    if (slots.empty() || tensor(graph.left_input).shape().h != ph ||
+    if (views.empty() || tensor(graph.left_input).shape().h != ph ||
         tensor(graph.left_input).shape().w != pw)
       allocate(ph, pw);
     prepareOptional(want_confidence, want_attention);
@@ -399,10 +466,14 @@ struct Network::Impl {
   Graph graph;
   std::map<std::string, int> index;
   std::vector<Bound> layers;
+  std::vector<Lifetime> life;               // per graph tensor (tensorLifetimes)
+  int left_written = 0, right_written = 0;  // the layers before which the inputs are written
   TensorPlan plan;
-  std::vector<DeviceTensor> slots;          // per plan slot, allocated for the current size
-  std::vector<DeviceTensor> views;          // per graph tensor, in its slot's memory
-  std::uint64_t bytes = 0;                  // of the slots and the optional outputs' tensors
+  runtime::Buffer arena;                    // buffer storage: every tensor a region of it
+  std::vector<DeviceTensor> slots;          // else per plan slot, allocated for the size
+  std::vector<DeviceTensor> views;          // per graph tensor, in the arena or its slot
+  std::vector<bool> zero_first;             // per graph tensor, at the current size
+  std::uint64_t bytes = 0;                  // of the arena or slots, and the optional maps
   std::uint64_t optional_bytes = 0;         // of the optional outputs' tensors
   std::uint64_t weight_values = 0;          // numbers in the model file
   ops::ImageInput left_input, right_input;  // one staging buffer each
@@ -485,10 +556,12 @@ void Network::submit(const ops::HostImage& left, const ops::HostImage& right,
   m.guarded(
       [&] {
         m.prepare(left.width, left.height, want_confidence, want_attention);
-        m.left_input.enqueue(left, frame.left_pixels, m.tensor(m.graph.left_input), "left_input");
-        m.right_input.enqueue(right, frame.right_pixels, m.tensor(m.graph.right_input),
-                              "right_input");
-        m.run(want_confidence, want_attention);
+        m.run(want_confidence, want_attention, [&](int input) {
+          if (m.graph.tensors[input].name == m.graph.left_input)
+            m.left_input.enqueue(left, frame.left_pixels, m.tensor(input), "left_input");
+          else
+            m.right_input.enqueue(right, frame.right_pixels, m.tensor(input), "right_input");
+        });
         m.crop.enqueue(m.tensor(m.graph.output), left.width, left.height, 0, "crop_output");
         for (Impl::OptionalMap& o : m.optional)
           if (m.wanted(o, want_confidence, want_attention))
@@ -525,9 +598,12 @@ void Network::enqueue(const ops::DeviceImage& left, const ops::DeviceImage& righ
   m.guarded(
       [&] {
         m.prepare(w, h, want_confidence, want_attention);
-        m.left_input.enqueue(left, m.tensor(m.graph.left_input), "left_input");
-        m.right_input.enqueue(right, m.tensor(m.graph.right_input), "right_input");
-        m.run(want_confidence, want_attention);
+        m.run(want_confidence, want_attention, [&](int input) {
+          if (m.graph.tensors[input].name == m.graph.left_input)
+            m.left_input.enqueue(left, m.tensor(input), "left_input");
+          else
+            m.right_input.enqueue(right, m.tensor(input), "right_input");
+        });
         m.crop.enqueueInto(m.tensor(m.graph.output), w, h, 0, outputs.disparity, "crop_output");
         if (want_confidence) {
           Impl::OptionalMap& o = m.optionalMap("confidence");

@@ -4,6 +4,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <stdexcept>
 
 #include "host/runtime/kernel_config.h"
 #include "host/tensor/volume.h"
@@ -46,37 +47,56 @@ std::uint64_t tensorElements(const TensorSpec& tensor, int cb, int padded_h, int
          static_cast<std::uint64_t>(padded_w / tensor.scale);
 }
 
-TensorPlan planTensors(const Graph& graph, const std::set<std::string>& keep, bool keep_all,
-                       const PlanRules& rules) {
+std::vector<Lifetime> tensorLifetimes(const Graph& graph, const std::set<std::string>& keep,
+                                      bool keep_all) {
   const int n = static_cast<int>(graph.tensors.size());
   std::map<std::string, int> index;
   for (int i = 0; i < n; ++i) index[graph.tensors[i].name] = i;
-
-  constexpr int kForever = std::numeric_limits<int>::max();
-  std::vector<int> first(n, kForever), last(n, -1);
-  first[index.at(graph.left_input)] = first[index.at(graph.right_input)] = -1;
+  constexpr int kUnwritten = std::numeric_limits<int>::max();
+  std::vector<Lifetime> life(n, Lifetime{kUnwritten, -1});
   for (int l = 0; l < static_cast<int>(graph.layers.size()); ++l) {
     const LayerSpec& layer = graph.layers[l];
-    for (const auto& out : layer.outputs) first[index.at(out)] = std::min(first[index.at(out)], l);
-    for (const auto& in : layer.inputs) last[index.at(in)] = l;
-    if (!layer.residual.empty()) last[index.at(layer.residual)] = l;
+    for (const auto& out : layer.outputs) {
+      Lifetime& t = life[index.at(out)];
+      t.first = std::min(t.first, l);
+    }
+    for (const auto& in : layer.inputs) life[index.at(in)].last = l;
+    if (!layer.residual.empty()) life[index.at(layer.residual)].last = l;
   }
+  for (const std::string* input : {&graph.left_input, &graph.right_input})
+    life[index.at(*input)].first = firstReader(graph, *input);
   // A tensor no layer reads (an optional output, which the executor reads right after its
   // writer) still lives through its writer: it must not share an input's memory.
-  for (int i = 0; i < n; ++i)
-    if (first[i] != kForever) last[i] = std::max(last[i], first[i]);
+  for (Lifetime& t : life)
+    if (t.first != kUnwritten) t.last = std::max(t.last, t.first);
+  for (int i = 0; i < n; ++i) {
+    const std::string& name = graph.tensors[i].name;
+    if (keep_all || keep.count(name) != 0) life[i] = Lifetime{-1, passEnd(graph)};
+    if (name == graph.output) life[i].last = passEnd(graph);
+  }
+  return life;
+}
+
+int firstReader(const Graph& graph, const std::string& tensor) {
+  for (int l = 0; l < static_cast<int>(graph.layers.size()); ++l) {
+    const LayerSpec& layer = graph.layers[l];
+    if (std::find(layer.inputs.begin(), layer.inputs.end(), tensor) != layer.inputs.end() ||
+        layer.residual == tensor)
+      return l;
+  }
+  throw std::logic_error("no layer reads the graph tensor " + tensor);
+}
+
+TensorPlan planTensors(const Graph& graph, const std::set<std::string>& keep, bool keep_all,
+                       const PlanRules& rules) {
+  const int n = static_cast<int>(graph.tensors.size());
+  const std::vector<Lifetime> life = tensorLifetimes(graph, keep, keep_all);
 
   TensorPlan plan;
   plan.slot_of.assign(n, -1);
   plan.kept.assign(n, false);
   plan.zero_first.assign(n, false);
-  for (int i = 0; i < n; ++i) {
-    const std::string& name = graph.tensors[i].name;
-    plan.kept[i] = keep_all || keep.count(name) != 0;
-    // The output is written last and read after the pass (the crop), so it lives to the end:
-    // it may share with tensors that died before it, and still holds the pass's result.
-    if (plan.kept[i] || name == graph.output) last[i] = kForever;
-  }
+  for (int i = 0; i < n; ++i) plan.kept[i] = keep_all || keep.count(graph.tensors[i].name) != 0;
 
   std::vector<double> size(n);
   for (int i = 0; i < n; ++i) size[i] = relativeSize(graph.tensors[i], rules.cb);
@@ -98,7 +118,7 @@ TensorPlan planTensors(const Graph& graph, const std::set<std::string>& keep, bo
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
     if (size[a] != size[b]) return size[a] > size[b];
-    return first[a] < first[b];
+    return life[a].first < life[b].first;
   });
   std::vector<std::vector<int>> members;  // per slot: its tensors
   for (int t : order) {
@@ -107,9 +127,8 @@ TensorPlan planTensors(const Graph& graph, const std::set<std::string>& keep, bo
       const int owner = plan.slot_tensor[s];
       if (plan.kept[owner]) continue;
       if (!sameShape(owner, t) && !rules.across_shapes) continue;
-      const bool disjoint = std::all_of(members[s].begin(), members[s].end(), [&](int m) {
-        return last[m] < first[t] || last[t] < first[m];
-      });
+      const bool disjoint = std::all_of(members[s].begin(), members[s].end(),
+                                        [&](int m) { return !life[m].overlaps(life[t]); });
       if (disjoint) slot = s;
     }
     if (slot < 0) {
@@ -129,6 +148,40 @@ TensorPlan planTensors(const Graph& graph, const std::set<std::string>& keep, bo
     plan.zero_first[t] =
         std::any_of(mates.begin(), mates.end(), [&](int m) { return !sameShape(m, t); });
     if (!plan.zero_first[t]) plan.needs_zeroed_allocation[plan.slot_of[t]] = true;
+  }
+  return plan;
+}
+
+ArenaPlan planArena(const Graph& graph, const std::vector<Lifetime>& life,
+                    const std::vector<std::uint64_t>& tensor_bytes, int cb, int padded_h,
+                    int padded_w, std::uint64_t alignment) {
+  const int n = static_cast<int>(graph.tensors.size());
+  ArenaPlan plan;
+  for (int i = 0; i < n; ++i) {
+    if (life[i].first > life[i].last)
+      throw std::logic_error("planArena: the graph tensor " + graph.tensors[i].name +
+                             " is never written");
+    plan.items.push_back(ArenaItem{tensor_bytes.at(i), life[i]});
+  }
+  const std::uint64_t pixel_plane = 4ull * static_cast<std::uint64_t>(padded_h) * padded_w;
+  for (const std::string* input : {&graph.left_input, &graph.right_input}) {
+    const int written = firstReader(graph, *input);
+    plan.items.push_back(ArenaItem{pixel_plane, Lifetime{written, written}});
+  }
+  plan.items.push_back(ArenaItem{pixel_plane, Lifetime{passEnd(graph), passEnd(graph)}});
+  plan.placement = placeInArena(plan.items, alignment);
+
+  plan.zero_first.assign(n, false);
+  plan.needs_zeroed_bytes.assign(n, false);
+  for (int t = 0; t < n; ++t) {
+    const TensorSpec& spec = graph.tensors[t];
+    const bool input = spec.name == graph.left_input || spec.name == graph.right_input;
+    if (storedChannels(spec) % blockOf(spec, cb) == 0 || input) continue;
+    bool shared = false;
+    for (int other = 0; other < static_cast<int>(plan.items.size()) && !shared; ++other)
+      shared = other != t && bytesOverlap(plan.items, plan.placement, t, other);
+    plan.zero_first[t] = shared;
+    plan.needs_zeroed_bytes[t] = !shared;
   }
   return plan;
 }

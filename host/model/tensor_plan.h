@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "host/model/arena_plan.h"
 #include "host/model/graph.h"
 
 namespace banet::model {
@@ -36,14 +37,48 @@ struct PlanRules {
   bool across_shapes = false;
 };
 
-// A tensor is live from the layer that first writes it (before the first layer for the
-// graph inputs) to the last layer that reads it, inclusive, so a layer's output never
-// shares a slot with one of its inputs or its residual; the graph output to the end. The
+// When each graph tensor is live, in layer indices, both inclusive: from the layer that
+// first writes it to the last that reads it (one nobody reads, an optional output, through
+// its writer), so a layer's output never shares memory with its inputs or its residual. A
+// graph input from its first reader, just before which the executor writes it. The output
+// to passEnd(graph) (after the last layer: the crop reads it), and the tensors named in
+// `keep` (every one with `keep_all`) from before the first layer to passEnd: read after
+// the pass, they share with nothing.
+std::vector<Lifetime> tensorLifetimes(const Graph& graph, const std::set<std::string>& keep,
+                                      bool keep_all);
+inline int passEnd(const Graph& graph) {
+  return static_cast<int>(graph.layers.size());
+}
+// The layer before which the executor writes a graph input: its first reader.
+int firstReader(const Graph& graph, const std::string& tensor);
+
+// Slots by tensorLifetimes: tensors share a slot only if their lifetimes are disjoint. The
 // tensors named in `keep` (every tensor when `keep_all`) are never shared.
 // Greedy by size (as TFLite's shared-object planner): the largest tensor first, each into
 // the first slot it may share whose tensors' lifetimes are all disjoint from its own.
 TensorPlan planTensors(const Graph& graph, const std::set<std::string>& keep, bool keep_all,
                        const PlanRules& rules = {});
+
+// The memory plan of buffer storage at one padded size: the graph tensors, the two images'
+// staging (their raw pixels, uploaded just before the conversion that reads them) and the
+// crop's dense plane (written after the last layer, then read back) in one arena.
+struct ArenaPlan {
+  // Per graph tensor (by index), then the left and the right staging, then the plane.
+  std::vector<ArenaItem> items;
+  ArenaPlacement placement;
+  // Per graph tensor with a partial channel block (whose padding lanes must read as zero and
+  // most writers leave as they are): zeroed before its first writer where another item
+  // uses its bytes too, else zero from the allocation (no one else writes them).
+  std::vector<bool> zero_first;
+  std::vector<bool> needs_zeroed_bytes;
+  std::size_t stagingItem(bool left) const { return items.size() - (left ? 3 : 2); }
+  std::size_t planeItem() const { return items.size() - 1; }
+};
+// `tensor_bytes`: per graph tensor, as allocated at the size; the staging and the plane
+// take 4 bytes a padded pixel (the most a pixel format has; the crop's fp32).
+ArenaPlan planArena(const Graph& graph, const std::vector<Lifetime>& life,
+                    const std::vector<std::uint64_t>& tensor_bytes, int cb, int padded_h,
+                    int padded_w, std::uint64_t alignment);
 
 // The channel block a tensor is held in with a config of channel block `cb`: cb, or for a
 // narrow tensor (TensorSpec::narrow) at most kNarrowBlock.

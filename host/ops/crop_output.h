@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <string>
+#include <utility>
 
 #include "host/ops/image_input.h"
 #include "host/ops/op_common.h"
@@ -38,6 +39,10 @@ class CropOutput {
   // wait.
   void enqueueInto(const DeviceTensor& padded, int width, int height, int channel,
                    const DevicePlane& dst, const std::string& label = "crop_output");
+
+  // The device buffer the crops go to from now on (a region of the network's arena),
+  // reused while big enough as the op's own would be; an empty one drops it.
+  void usePlane(runtime::Buffer plane) { plane_ = std::move(plane); }
 
   int width() const { return width_; }
   int height() const { return height_; }

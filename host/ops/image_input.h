@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "host/ops/op_common.h"
@@ -72,6 +73,10 @@ class ImageInput {
   // `pixels` untouched until the queue has passed the upload (a later command waited for).
   void enqueue(const HostImage& image, std::vector<unsigned char>& pixels, DeviceTensor& out,
                const std::string& label = "image_input");
+  // The device buffer the uploads go to from now on (a region of the network's arena,
+  // host/model/arena_plan.h), reused while big enough as the op's own would be; an empty
+  // one drops it, and the op allocates its own when next needed.
+  void useStaging(runtime::Buffer staging) { staging_ = std::move(staging); }
   // The same conversion straight from an application's device image: no host copy.
   void enqueue(const DeviceImage& image, DeviceTensor& out,
                const std::string& label = "image_input");

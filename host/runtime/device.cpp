@@ -55,6 +55,7 @@ DeviceInfo queryDevice(cl_platform_id p, cl_device_id d, int pi, int di) {
   info.max_clock_mhz = deviceValue<cl_uint>(d, CL_DEVICE_MAX_CLOCK_FREQUENCY);
   info.global_mem_bytes = deviceValue<cl_ulong>(d, CL_DEVICE_GLOBAL_MEM_SIZE);
   info.max_alloc_bytes = deviceValue<cl_ulong>(d, CL_DEVICE_MAX_MEM_ALLOC_SIZE);
+  info.base_addr_align_bytes = deviceValue<cl_uint>(d, CL_DEVICE_MEM_BASE_ADDR_ALIGN) / 8u;
   info.local_mem_bytes = deviceValue<cl_ulong>(d, CL_DEVICE_LOCAL_MEM_SIZE);
   info.max_work_group_size = deviceValue<size_t>(d, CL_DEVICE_MAX_WORK_GROUP_SIZE);
   info.image_support = deviceValue<cl_bool>(d, CL_DEVICE_IMAGE_SUPPORT) == CL_TRUE;

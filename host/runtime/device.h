@@ -26,6 +26,8 @@ struct DeviceInfo {
   cl_uint max_clock_mhz = 0;
   std::uint64_t global_mem_bytes = 0;
   std::uint64_t max_alloc_bytes = 0;
+  // CL_DEVICE_MEM_BASE_ADDR_ALIGN in bytes: a sub-buffer's origin must be a multiple of it.
+  std::uint64_t base_addr_align_bytes = 0;
   std::uint64_t local_mem_bytes = 0;
   std::size_t max_work_group_size = 0;
   bool image_support = false;

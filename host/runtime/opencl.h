@@ -32,6 +32,7 @@
   X(clReleaseCommandQueue)           \
   X(clFinish)                        \
   X(clCreateBuffer)                  \
+  X(clCreateSubBuffer)               \
   X(clCreateImage)                   \
   X(clReleaseMemObject)              \
   X(clCreateProgramWithSource)       \
@@ -104,6 +105,7 @@ std::string openClLibrary();
 #define clReleaseCommandQueue (::banet::opencl::entryPoints().clReleaseCommandQueue)
 #define clFinish (::banet::opencl::entryPoints().clFinish)
 #define clCreateBuffer (::banet::opencl::entryPoints().clCreateBuffer)
+#define clCreateSubBuffer (::banet::opencl::entryPoints().clCreateSubBuffer)
 #define clCreateImage (::banet::opencl::entryPoints().clCreateImage)
 #define clReleaseMemObject (::banet::opencl::entryPoints().clReleaseMemObject)
 #define clCreateProgramWithSource (::banet::opencl::entryPoints().clCreateProgramWithSource)

@@ -256,6 +256,21 @@ Buffer Runtime::allocate(std::size_t bytes) {
   return buffer;
 }
 
+Buffer Runtime::subBuffer(const Buffer& parent, std::size_t offset, std::size_t bytes) {
+  if (bytes == 0 || offset + bytes > parent.bytes() || offset + bytes < offset)
+    throw InvalidArgument("sub-buffer of " + std::to_string(bytes) + " bytes at " +
+                          std::to_string(offset) + " outside its buffer of " +
+                          std::to_string(parent.bytes()));
+  const cl_buffer_region region{offset, bytes};
+  cl_int err = CL_SUCCESS;
+  MemHandle mem(clCreateSubBuffer(parent.get(), CL_MEM_READ_WRITE, CL_BUFFER_CREATE_TYPE_REGION,
+                                  &region, &err));
+  if (err != CL_SUCCESS)
+    throw ClError(err, "clCreateSubBuffer(" + std::to_string(bytes) + " bytes at " +
+                           std::to_string(offset) + ")");
+  return Buffer(std::move(mem), bytes);
+}
+
 Buffer Runtime::upload(const void* src, std::size_t bytes) {
   if (src == nullptr) throw InvalidArgument("upload from a null host pointer");
   return createBuffer(bytes, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, src);

@@ -108,6 +108,10 @@ class Runtime {
   bool binaryCacheEnabled() const { return binary_cache_.enabled(); }
 
   Buffer allocate(std::size_t bytes);  // zero-filled
+  // `bytes` of `parent` from `offset` (a multiple of DeviceInfo::base_addr_align_bytes) as a
+  // buffer of its own: the memory plan's arena (host/model/arena_plan.h). Not an
+  // allocation: allocatedBytes() does not count it.
+  Buffer subBuffer(const Buffer& parent, std::size_t offset, std::size_t bytes);
   // A read-only buffer created holding a copy of `bytes` bytes of `src` (weights): one
   // call, where allocate + write would be three.
   Buffer upload(const void* src, std::size_t bytes);

@@ -24,6 +24,19 @@ DeviceTensor::DeviceTensor(runtime::Runtime& rt, Shape shape, const KernelConfig
         rt.allocate(paddedElements() * config.storageBytes()));
 }
 
+DeviceTensor::DeviceTensor(runtime::Buffer memory, Shape shape, const KernelConfig& config)
+    : shape_(shape), config_(config) {
+  if (shape.c <= 0 || shape.h <= 0 || shape.w <= 0)
+    throw InvalidArgument("tensor shape " + shape.str() + " has a non-positive dimension");
+  config.validate();
+  if (isImage()) throw InvalidArgument("a tensor in a buffer region needs buffer storage");
+  if (!memory || memory.bytes() < paddedElements() * config.storageBytes())
+    throw InvalidArgument("a tensor of " + shape.str() + " (" +
+                          std::to_string(paddedElements() * config.storageBytes()) +
+                          " bytes) in a region of " + std::to_string(memory.bytes()) + " bytes");
+  memory_ = std::make_shared<const runtime::Buffer>(std::move(memory));
+}
+
 DeviceTensor DeviceTensor::viewAs(Shape shape) const {
   return viewAs(shape, config_);
 }

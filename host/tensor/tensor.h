@@ -33,6 +33,10 @@ class DeviceTensor {
   DeviceTensor() = default;
   // Zero-filled tensor; throws InvalidArgument for a non-positive dimension.
   DeviceTensor(runtime::Runtime& rt, Shape shape, const KernelConfig& config);
+  // A tensor in `memory` (a region of the memory plan's arena, host/model/arena_plan.h),
+  // holding what the memory holds. Buffer storage only; throws InvalidArgument when the
+  // memory is smaller than the tensor.
+  DeviceTensor(runtime::Buffer memory, Shape shape, const KernelConfig& config);
   DeviceTensor(DeviceTensor&&) = default;
   DeviceTensor& operator=(DeviceTensor&&) = default;
   DeviceTensor(const DeviceTensor&) = delete;

@@ -279,9 +279,11 @@ BANET_API banet_status banet_create_from_memory(const void* data, size_t size,
 /* Disparity (and the optional outputs) of a rectified pair of one size. Blocks until the
    results are written. A size within 32 .. 32768 whose tensors do not fit the device
    (more than 90% of its global memory, on a CPU device also of the process's cgroup
-   memory.max, or one tensor past CL_DEVICE_MAX_MEM_ALLOC_SIZE; BANet-2D's tensors take about
-   85 MB at 960x544 in fp32, BANet-3D's about 210 MB) gets BANET_OUT_OF_MEMORY before anything is
-   allocated, and so does an allocation that fails; the context stays usable for a smaller pair. */
+   memory.max, or one tensor past CL_DEVICE_MAX_MEM_ALLOC_SIZE; with buffer storage a size is
+   one allocation, the tensors, the staging of the pixels and the disparity plane together:
+   BANet-2D's about 71 MB at 960x544 in fp32, BANet-3D's about 186 MB; the weights take 22 and
+   15 MB) gets BANET_OUT_OF_MEMORY before anything is allocated, and so does an allocation that
+   fails; the context stays usable for a smaller pair. */
 BANET_API banet_status banet_compute(banet_context* context, const banet_image* left,
                                      const banet_image* right, const banet_outputs* outputs);
 /* Asynchronous frames: the upload of one frame, the network on the one before and the

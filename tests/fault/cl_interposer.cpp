@@ -224,6 +224,14 @@ cl_mem clCreateBuffer(cl_context context, cl_mem_flags flags, size_t size, void*
                                size);
 }
 
+// A region of a buffer: its bytes are the parent's, so it is tracked as an object only.
+cl_mem clCreateSubBuffer(cl_mem buffer, cl_mem_flags flags, cl_buffer_create_type type,
+                         const void* info, cl_int* errcode_ret) {
+  BANET_NEXT(clCreateSubBuffer);
+  BANET_INJECT_OBJECT(clCreateSubBuffer, errcode_ret);
+  return cl_fault::track(next_clCreateSubBuffer(buffer, flags, type, info, errcode_ret));
+}
+
 cl_mem clCreateImage(cl_context context, cl_mem_flags flags, const cl_image_format* format,
                      const cl_image_desc* desc, void* host_ptr, cl_int* errcode_ret) {
   BANET_NEXT(clCreateImage);

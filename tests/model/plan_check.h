@@ -4,9 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "host/model/graph.h"
@@ -80,10 +82,14 @@ inline void expectValidPlan(const Graph& g, const TensorPlan& plan, const PlanRu
     }
     EXPECT_EQ(holder[s], t) << name << " was overwritten by " << g.tensors[holder[s]].name;
   };
-  use(g.left_input, true);
-  use(g.right_input, true);
-  for (const auto& l : g.layers) {
+  // The executor writes each graph input just before its first reader.
+  const int left_written = firstReader(g, g.left_input),
+            right_written = firstReader(g, g.right_input);
+  for (int li = 0; li < static_cast<int>(g.layers.size()); ++li) {
+    const LayerSpec& l = g.layers[li];
     SCOPED_TRACE(l.name);
+    if (li == left_written) use(g.left_input, true);
+    if (li == right_written) use(g.right_input, true);
     for (const auto& in : l.inputs) use(in, false);
     if (!l.residual.empty()) use(l.residual, false);
     for (const auto& out : l.outputs) {
@@ -105,6 +111,86 @@ inline void expectValidPlan(const Graph& g, const TensorPlan& plan, const PlanRu
   }
   for (const auto& name : keep) use(name, false);  // still there after the pass
   use(g.output, false);                            // the output too, the last written
+}
+
+// Replays a pass against an arena plan (planArena): a write takes the item's bytes, and a
+// read must find them written by no other item since the item's first write. The steps are
+// the executor's: before a graph input's first reader, its staging written and read by the
+// conversion that writes the input; each layer reads its inputs and residual, then writes
+// its outputs (never in their bytes: the ops reject aliasing); after the last layer the
+// crop reads the output into the plane, which is read back; kept tensors and the output
+// are read after the pass. A partial block (but an input's) is zeroed first exactly where
+// another item uses its bytes.
+inline void expectValidArena(const Graph& g, const ArenaPlan& plan, int cb,
+                             const std::set<std::string>& keep) {
+  std::map<std::string, int> index;
+  for (std::size_t i = 0; i < g.tensors.size(); ++i) index[g.tensors[i].name] = static_cast<int>(i);
+  const int items = static_cast<int>(plan.items.size());
+  ASSERT_EQ(items, static_cast<int>(g.tensors.size()) + 3);
+  const auto overlap = [&](int a, int b) { return bytesOverlap(plan.items, plan.placement, a, b); };
+  const auto name = [&](int item) {
+    if (item < static_cast<int>(g.tensors.size())) return g.tensors[item].name;
+    return std::string(item == static_cast<int>(plan.planeItem()) ? "the crop's plane"
+                                                                  : "a staging buffer");
+  };
+  std::vector<long> first_write(items, -1);
+  std::vector<std::pair<long, int>> writes;
+  long step = 0;
+  const auto write = [&](int item) {
+    ++step;
+    if (first_write[item] < 0) first_write[item] = step;
+    writes.emplace_back(step, item);
+  };
+  const auto read = [&](int item) {
+    ASSERT_GE(first_write[item], 0) << name(item) << " read before it is written";
+    for (const auto& [when, other] : writes)
+      if (when > first_write[item] && other != item && overlap(item, other))
+        ADD_FAILURE() << name(item) << " overwritten by " << name(other) << " before its read";
+  };
+  const int left = index.at(g.left_input), right = index.at(g.right_input);
+  for (int l = 0; l < static_cast<int>(g.layers.size()); ++l) {
+    const LayerSpec& layer = g.layers[l];
+    SCOPED_TRACE(layer.name);
+    for (const auto& [input, staging] : {std::pair<int, bool>{left, true}, {right, false}}) {
+      if (std::find(layer.inputs.begin(), layer.inputs.end(), g.tensors[input].name) ==
+              layer.inputs.end() ||
+          first_write[input] >= 0)
+        continue;
+      write(static_cast<int>(plan.stagingItem(staging)));
+      read(static_cast<int>(plan.stagingItem(staging)));
+      write(input);
+    }
+    for (const auto& in : layer.inputs) read(index.at(in));
+    if (!layer.residual.empty()) read(index.at(layer.residual));
+    for (const auto& out : layer.outputs) {
+      for (const auto& in : layer.inputs) EXPECT_FALSE(overlap(index.at(out), index.at(in))) << out;
+      write(index.at(out));
+    }
+  }
+  read(index.at(g.output));
+  write(static_cast<int>(plan.planeItem()));
+  read(static_cast<int>(plan.planeItem()));
+  for (const auto& k : keep) read(index.at(k));
+  read(index.at(g.output));
+
+  for (int t = 0; t < static_cast<int>(g.tensors.size()); ++t) {
+    const TensorSpec& spec = g.tensors[t];
+    const bool partial =
+        storedChannels(spec) % tensorBlock(spec, cb) != 0 && t != left && t != right;
+    bool shared = false;
+    for (int other = 0; other < items; ++other)
+      shared = shared || (other != t && overlap(t, other));
+    EXPECT_EQ(plan.zero_first.at(t), partial && shared) << spec.name;
+    EXPECT_EQ(plan.needs_zeroed_bytes.at(t), partial && !shared) << spec.name;
+  }
+}
+
+// Every graph tensor's bytes at a padded size with channel block cb, in fp32, as the
+// executor allocates them (tensorElements).
+inline std::vector<std::uint64_t> fp32TensorBytes(const Graph& g, int h, int w, int cb) {
+  std::vector<std::uint64_t> bytes;
+  for (const TensorSpec& t : g.tensors) bytes.push_back(4 * tensorElements(t, cb, h, w));
+  return bytes;
 }
 
 }  // namespace banet::model

@@ -282,5 +282,23 @@ TEST(Banet2dGoldenRepeat, RunsAreBitIdentical) {
   RecordProperty("forward_96x224_ms", std::to_string(ms));
 }
 
+// With buffer storage a size is one device allocation, the arena of the memory plan
+// (host/model/tensor_plan.h planArena): the tensors, the images' staging and the crop's
+// plane. A new size allocates exactly the bytes the network reports, and the same size
+// again allocates nothing.
+TEST(Banet2dGoldenRepeat, ASizeIsOneAllocationOfTheArena) {
+  runtime::Runtime& rt = test::testRuntime();
+  Network model = Network::load(rt, dataPath(kWeights), {Precision::kF32, 16});
+  const Pair big("75x209"), small("64x96");
+  for (const Pair* p : {&big, &small}) {
+    const std::uint64_t before = rt.allocatedBytes();
+    runDisparity(model, *p);
+    EXPECT_EQ(rt.allocatedBytes() - before, model.tensorBytes());
+    const std::uint64_t again = rt.allocatedBytes();
+    runDisparity(model, *p);
+    EXPECT_EQ(rt.allocatedBytes(), again);
+  }
+}
+
 }  // namespace
 }  // namespace banet::model

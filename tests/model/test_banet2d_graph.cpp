@@ -182,6 +182,42 @@ TEST(Banet2dGraph, FusedPlansAreValidAndSmaller) {
 
 // A partial block (9 channels in blocks of 8) may share another shape's memory only zeroed
 // first (its padding lanes would be that tensor's values); whole blocks share as they are.
+// Buffer storage holds a pass in one arena (planArena): every tensor, the two images'
+// staging and the crop's plane. At 544×960 in fp32 the arena is the most bytes live at one
+// layer (the right feature net's 144-channel expansion and depthwise output beside the
+// left's features): 70.5 MB at cb 16, where the slots took 84 MB of tensors and the staging
+// and the plane another 5.2 MB. Kept tensors share nothing and the plan stays valid.
+TEST(Banet2dGraph, ArenaHoldsAPassInTheMostBytesLiveAtOnce) {
+  Graph g = buildBanet2dGraph(48);
+  fuseExpansions(g, ExpandFusion::kAuto, {});
+  fuseUpsamplingHead(g, {});
+  for (int cb : {4, 8, 16}) {
+    SCOPED_TRACE("cb " + std::to_string(cb));
+    const ArenaPlan plan = planArena(g, tensorLifetimes(g, {}, false),
+                                     fp32TensorBytes(g, 544, 960, cb), cb, 544, 960, 256);
+    expectValidArena(g, plan, cb, {});
+    const double mb = plan.placement.bytes / 1e6, live = peakLiveBytes(plan.items) / 1e6;
+    const TensorPlan slots = planTensors(g, {}, false, PlanRules{cb, true});
+    std::cout << "[arena] 544x960 f32_cb" << cb << ": " << mb << " MB (most live at once " << live
+              << " MB; slots " << plannedBytes(g, slots, 544, 960, cb) / 1e6 << " MB of tensors)\n";
+    EXPECT_LT(mb, plannedBytes(g, slots, 544, 960, cb) / 1e6);
+    // A regression guard on the placement, not a tolerance: measured 70.5 MB at cb 16 and
+    // 8, its lower bound at cb 16 (2026-12-22).
+    if (cb == 16) {
+      EXPECT_LT(mb, 71.0);
+    }
+  }
+  const std::set<std::string> keep{"f4_left", "attn", "cv"};
+  const ArenaPlan kept =
+      planArena(g, tensorLifetimes(g, keep, false), fp32TensorBytes(g, 64, 96, 8), 8, 64, 96, 256);
+  expectValidArena(g, kept, 8, keep);
+  const ArenaPlan every =
+      planArena(g, tensorLifetimes(g, {}, true), fp32TensorBytes(g, 64, 96, 8), 8, 64, 96, 256);
+  std::uint64_t sum = 0;
+  for (const ArenaItem& item : every.items) sum += (item.bytes + 255) / 256 * 256;
+  EXPECT_EQ(every.placement.bytes, sum - 2 * 4 * 64 * 96);  // the stagings share, nothing else
+}
+
 TEST(Banet2dGraph, TensorPlanZeroesPartialBlocksThatShareAcrossShapes) {
   Graph g;
   g.left_input = "l";

@@ -91,6 +91,22 @@ TEST(Banet3dGraph, TensorPlanIsValidAndFitsTheBudget) {
     }
 }
 
+// The arena of buffer storage (planArena) replays validly and needs less than the slots.
+TEST(Banet3dGraph, ArenaIsValidAndSmallerThanTheSlots) {
+  const Graph g = buildBanet3dGraph(48);
+  for (int cb : {4, 8}) {
+    SCOPED_TRACE("cb " + std::to_string(cb));
+    const ArenaPlan plan = planArena(g, tensorLifetimes(g, {}, false),
+                                     fp32TensorBytes(g, 544, 960, cb), cb, 544, 960, 256);
+    expectValidArena(g, plan, cb, {});
+    const double slots =
+        plannedBytes(g, planTensors(g, {}, false, PlanRules{cb, true}), 544, 960, cb);
+    std::cout << "[arena 3d] 960x544 f32 cb" << cb << ": " << plan.placement.bytes / 1e6
+              << " MB (slots " << slots / 1e6 << " MB of tensors)\n";
+    EXPECT_LT(static_cast<double>(plan.placement.bytes), slots);
+  }
+}
+
 TEST(Banet3dGraph, VolumesHaveTheirDepthAtEachLevel) {
   const Graph g = buildBanet3dGraph(48);
   const struct {
