@@ -230,6 +230,32 @@ struct Network::Impl {
   // arena fits one allocation), else one allocation per slot of the plan.
   void allocate(int padded_h, int padded_w) {
     // Free the old size first; `views` stays empty (reallocated next call) if this throws.
+    releaseMemory();
+    const std::string size = std::to_string(padded_w) + "x" + std::to_string(padded_h);
+    const std::optional<ArenaPlan> arena_plan = arenaPlanAt(padded_h, padded_w);
+    requireFits(padded_h, padded_w, size, arena_plan);
+    try {
+      bytes = arena_plan ? allocateArena(*arena_plan, padded_h, padded_w)
+                         : allocateSlots(padded_h, padded_w);
+    } catch (...) {
+      releaseMemory();
+      try {
+        throw;
+      } catch (const ClError& e) {
+        if (e.code() != CL_MEM_OBJECT_ALLOCATION_FAILURE && e.code() != CL_OUT_OF_RESOURCES &&
+            e.code() != CL_OUT_OF_HOST_MEMORY)
+          throw;
+        throw OutOfMemory("Network: the device ran out of memory allocating the tensors for " +
+                          size + " (" + mib(plannedBytes(padded_h, padded_w, arena_plan)) +
+                          " planned): " + e.what());
+      } catch (const std::bad_alloc&) {
+        throw OutOfMemory("Network: host memory ran out allocating the tensors for " + size);
+      }
+    }
+  }
+
+  // Drops the tensors of the current size and the ops' regions of the arena.
+  void releaseMemory() {
     views.clear();
     slots.clear();
     arena = runtime::Buffer();
@@ -238,32 +264,6 @@ struct Network::Impl {
     crop.usePlane({});
     for (OptionalMap& m : optional) m.padded = DeviceTensor();
     bytes = optional_bytes = 0;
-    const std::string size = std::to_string(padded_w) + "x" + std::to_string(padded_h);
-    const std::optional<ArenaPlan> arena_plan = arenaPlanAt(padded_h, padded_w);
-    requireFits(padded_h, padded_w, size, arena_plan);
-    std::uint64_t total = 0;
-    try {
-      if (arena_plan)
-        total = allocateArena(*arena_plan, padded_h, padded_w);
-      else
-        total = allocateSlots(padded_h, padded_w);
-    } catch (const ClError& e) {
-      views.clear();
-      slots.clear();
-      arena = runtime::Buffer();
-      if (e.code() != CL_MEM_OBJECT_ALLOCATION_FAILURE && e.code() != CL_OUT_OF_RESOURCES &&
-          e.code() != CL_OUT_OF_HOST_MEMORY)
-        throw;
-      throw OutOfMemory("Network: the device ran out of memory allocating the tensors for " + size +
-                        " (" + mib(plannedBytes(padded_h, padded_w, arena_plan)) +
-                        " planned): " + e.what());
-    } catch (const std::bad_alloc&) {
-      views.clear();
-      slots.clear();
-      arena = runtime::Buffer();
-      throw OutOfMemory("Network: host memory ran out allocating the tensors for " + size);
-    }
-    bytes = total;
   }
 
   // The arena plan at a size, or none where the tensors take a slot each: image storage, or
