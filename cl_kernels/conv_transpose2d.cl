@@ -93,8 +93,8 @@ inline void tapColumns(int first, int w, int ix[TW], ACC inside[TW]) {
 #error "the upsampling head is a k4 transposed conv of planes, a narrow output a buffer"
 #endif
 __kernel void conv_transpose2d_context_upsample(TENSOR_IN(in), int in_c, WEIGHTS(weight),
-                                                __global const FLT* bias,
-                                                TENSOR_IN(disparity), TENSOR_OUT(out)) {
+                                                __global const FLT* bias, TENSOR_IN(disparity),
+                                                TENSOR_OUT(out)) {
   const int px = (int)(get_global_id(0) % STRIDE);
   const int mx0 = (int)(get_global_id(0) / STRIDE) * TW;
   const int oy = (int)get_global_id(1);
@@ -123,7 +123,8 @@ __kernel void conv_transpose2d_context_upsample(TENSOR_IN(in), int in_c, WEIGHTS
         for (int l = 0; l < CB; ++l) {  // all lanes: padding lanes of input and weight are zero
 #pragma unroll
           for (int ob = 0; ob < LOGIT_BLOCKS; ++ob) {
-            const ACCV wv = LOAD_WEIGHT(weight, cin_pad, (ob * KSIZE + ky) * KSIZE + kx, ib * CB + l);
+            const ACCV wv =
+                LOAD_WEIGHT(weight, cin_pad, (ob * KSIZE + ky) * KSIZE + kx, ib * CB + l);
 #pragma unroll
             for (int p = 0; p < TW; ++p)
               acc[ob][p] = MADV((ACCV)(FETCHED_LANE(v[p], l) * inside[p]), wv, acc[ob][p]);
