@@ -143,17 +143,20 @@ class ResizeLayer : public LayerOp {
   std::optional<ops::ResizeBilinear> op_;
 };
 
-class CorrelationLayer : public LayerOp {
+// An op of two inputs and one output, no residual or offset: the correlation, the context
+// upsampling, the fused upsampling head.
+template <typename Op>
+class TwoInputLayer : public LayerOp {
  public:
   template <typename... Args>
-  explicit CorrelationLayer(Args&&... args) : op_(std::forward<Args>(args)...) {}
+  explicit TwoInputLayer(Args&&... args) : op_(std::forward<Args>(args)...) {}
   void enqueue(const std::vector<const DeviceTensor*>& in, const std::vector<DeviceTensor*>& out,
                const DeviceTensor*, int, const std::string& label) override {
     op_.enqueue(*in[0], *in[1], *out[0], label);
   }
 
  private:
-  ops::CorrelationVolume op_;
+  Op op_;
 };
 
 // A volume's split scales every slice by the same A.
@@ -206,32 +209,6 @@ class RegressionLayer : public LayerOp {
 
  private:
   ops::DisparityRegression op_;
-};
-
-class UpsampleLayer : public LayerOp {
- public:
-  UpsampleLayer(runtime::Runtime& rt, const KernelConfig& config, bool narrow_output)
-      : op_(rt, config, narrow_output) {}
-  void enqueue(const std::vector<const DeviceTensor*>& in, const std::vector<DeviceTensor*>& out,
-               const DeviceTensor*, int, const std::string& label) override {
-    op_.enqueue(*in[0], *in[1], *out[0], label);
-  }
-
- private:
-  ops::ContextUpsample op_;
-};
-
-class DeconvUpsampleLayer : public LayerOp {
- public:
-  template <typename... Args>
-  explicit DeconvUpsampleLayer(Args&&... args) : op_(std::forward<Args>(args)...) {}
-  void enqueue(const std::vector<const DeviceTensor*>& in, const std::vector<DeviceTensor*>& out,
-               const DeviceTensor*, int, const std::string& label) override {
-    op_.enqueue(*in[0], *in[1], *out[0], label);
-  }
-
- private:
-  ops::DeconvContextUpsample op_;
 };
 
 }  // namespace
@@ -299,7 +276,7 @@ std::unique_ptr<LayerOp> makeLayerOp(runtime::Runtime& rt, const LayerSpec& l,
       const bool volume = l.out_depth > 1;
       const std::vector<float> mean =
           volume ? std::vector<float>(l.cin, 1.0f / l.cin) : store.values(l.weight, weightShape(l));
-      return std::make_unique<CorrelationLayer>(
+      return std::make_unique<TwoInputLayer<ops::CorrelationVolume>>(
           rt, ops::CorrelationVolumeDesc{l.cin, volume ? l.out_depth : l.cout}, mean, config);
     }
     case LayerKind::kResize:
@@ -325,10 +302,10 @@ std::unique_ptr<LayerOp> makeLayerOp(runtime::Runtime& rt, const LayerSpec& l,
           config);
     }
     case LayerKind::kUpsample:
-      return std::make_unique<UpsampleLayer>(rt, config, narrow.output);
+      return std::make_unique<TwoInputLayer<ops::ContextUpsample>>(rt, config, narrow.output);
     case LayerKind::kDeconvUpsample: {
       const Folded f = readFolded(l, store);
-      return std::make_unique<DeconvUpsampleLayer>(
+      return std::make_unique<TwoInputLayer<ops::DeconvContextUpsample>>(
           rt, ops::DeconvContextUpsampleDesc{l.cin, narrow.output}, f.weight, f.bias, config);
     }
   }
