@@ -466,8 +466,10 @@ struct Network::Impl {
   Graph graph;
   std::map<std::string, int> index;
   std::vector<Bound> layers;
-  std::vector<Lifetime> life;               // per graph tensor (tensorLifetimes)
-  int left_written = 0, right_written = 0;  // the layers before which the inputs are written
+  std::vector<Lifetime> life;  // per graph tensor (tensorLifetimes)
+  // The layers before which the inputs are written: their first readers (not life[].first,
+  // which for a kept input is before the pass).
+  int left_written = 0, right_written = 0;
   TensorPlan plan;
   runtime::Buffer arena;                    // buffer storage: every tensor a region of it
   std::vector<DeviceTensor> slots;          // else per plan slot, allocated for the size
