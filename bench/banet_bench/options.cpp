@@ -102,7 +102,8 @@ void defineOptions(CLI::App& app, BenchOptions& o) {
       "(for BANet-3D a buffer block of at most 8, its volumes' width)\n"
       "(as BANET_CONFIG: gpu, cpu, cb=4|8|16, storage=buffer|image,\n"
       "precision=fp32|fp16-storage|fp16|fp16-emulated,\n"
-      "muladd=fma|mad|auto, tiles=cpu|gpu|auto, comma-separated)");
+      "muladd=fma|mad|auto, tiles=cpu|gpu|auto,\n"
+      "conv3x3=direct|winograd|auto, comma-separated)");
   auto fusion = [&o](const std::string& v) {
     return model::expandFusionFromName(v, &o.fusion)
                ? std::string()

@@ -32,6 +32,16 @@ runtime::Buffer uploadTapWeights(runtime::Runtime& rt, const std::vector<float>&
                        cin_pad, config);
 }
 
+bool useWinograd(const Conv2dDesc& desc, const KernelConfig& config) {
+  const bool eligible =
+      desc.ksize == 3 && desc.stride == 1 && !desc.narrow_input && winogradSupports(config);
+  if (!eligible || config.conv3x3 == Conv3x3::kDirect) return false;
+  if (config.conv3x3 == Conv3x3::kWinograd) return true;
+  // GPU-class tiles keep the direct kernel until the transform is measured on a GPU.
+  return config.tiles == TileClass::kCpu && desc.cin >= kWinogradMinChannels &&
+         desc.cout >= kWinogradMinChannels;
+}
+
 std::vector<float> packConvWeight(const std::vector<float>& w, int cout, int cin, int k, int cb) {
   return packTapWeights(w, cout, cin, k * k, cb);
 }
@@ -55,6 +65,11 @@ Conv2d::Conv2d(runtime::Runtime& rt, const Conv2dDesc& desc, const std::vector<f
   require(!desc.narrow_input || desc.cin <= kNarrowBlock, op,
           "a narrow input has at most " + std::to_string(kNarrowBlock) + " channels, got " +
               std::to_string(desc.cin));
+  if (useWinograd(desc, rt.resolve(config))) {
+    winograd_ =
+        std::make_unique<Conv2dWinograd>(rt, desc.cin, desc.cout, desc.act, weight, bias, config);
+    return;
+  }
   weight_ =
       uploadTapWeights(rt, weight, desc.cout, desc.cin, desc.ksize * desc.ksize, false, config);
   bias_ = uploadValues(rt, biasOrZeros(bias, desc.cout, config.cb), config);
@@ -83,6 +98,10 @@ void Conv2d::enqueue(const DeviceTensor& in, DeviceTensor& out, const Epilogue& 
   const Shape own = outputShape(in.shape());
   requireTensor(in, op, "input", {desc_.cin, in.shape().h, in.shape().w}, inputLayout());
   requireOutput(out, epi, own, op, config_, {&in, epi.residual});
+  if (winograd_) {
+    winograd_->enqueue(in, out, epi, label);
+    return;
+  }
   const runtime::Kernel& k = kernel(epi.residual != nullptr);
   k.setArgs(in.arg(), in.shape().c, 1, weight_, bias_, residualArg(epi, in), out.arg(),
             epi.channel_offset, desc_.cout, 1);  // depths 1: a plane

@@ -1,10 +1,13 @@
 // Dense k×k convolution (k = 1, 3, 5; stride 1 or 2; zero padding k/2) with a fused
-// bias / residual / activation epilogue. Kernel: cl_kernels/conv2d.cl.
+// bias / residual / activation epilogue. Kernel: cl_kernels/conv2d.cl, or for 3×3 stride 1
+// where the config chooses it (useWinograd), cl_kernels/conv2d_winograd.cl.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "host/ops/activation.h"
+#include "host/ops/conv2d_winograd.h"
 #include "host/ops/op_common.h"
 
 namespace banet::ops {
@@ -27,6 +30,7 @@ class Conv2d {
          const std::vector<float>& bias, const KernelConfig& config);
 
   const Conv2dDesc& desc() const { return desc_; }
+  bool winograd() const { return winograd_ != nullptr; }
   Shape outputShape(const Shape& in) const;
   // Enqueues out[offset..] = act(conv(in) + bias + residual); does not wait.
   void enqueue(const DeviceTensor& in, DeviceTensor& out, const Epilogue& epi = {},
@@ -41,9 +45,16 @@ class Conv2d {
   KernelConfig config_;
   int tile_width_;
   EpilogueKernels kernels_{"conv2d", "conv2d"};
-  runtime::Buffer weight_;
+  runtime::Buffer weight_;  // the direct kernel's; empty when winograd_ serves the layer
   runtime::Buffer bias_;
+  std::unique_ptr<Conv2dWinograd> winograd_;
 };
+
+// Whether a conv of `desc` runs by Winograd F(2×2, 3×3) in `config` (resolved): 3×3 stride 1
+// from a full-block input, fp32 arithmetic; conv3x3=winograd forces it there, =direct never;
+// auto takes it with CPU-class tiles and at least kWinogradMinChannels in and out.
+bool useWinograd(const Conv2dDesc& desc, const KernelConfig& config);
+constexpr int kWinogradMinChannels = 16;
 
 // [cout][cin][taps] -> [cout/cb][taps][cin_pad][cb], zero padded: rows (output block, tap)
 // of cin_pad blocks, the taps in PyTorch's order (ky, kx; or kd, ky, kx for conv3d).

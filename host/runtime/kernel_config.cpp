@@ -29,6 +29,8 @@ std::string KernelConfig::name() const {
   if (muladd == MulAdd::kFma) n += "_fma";
   if (tiles == TileClass::kGpu) n += "_gpu";
   if (tiles == TileClass::kCpu) n += "_cpu";
+  if (conv3x3 == Conv3x3::kDirect) n += "_direct";
+  if (conv3x3 == Conv3x3::kWinograd) n += "_wino";
   return n;
 }
 
@@ -56,6 +58,10 @@ const char* tileClassName(TileClass t) {
   return t == TileClass::kGpu ? "gpu" : t == TileClass::kCpu ? "cpu" : "auto";
 }
 
+const char* conv3x3Name(Conv3x3 a) {
+  return a == Conv3x3::kDirect ? "direct" : a == Conv3x3::kWinograd ? "winograd" : "auto";
+}
+
 KernelConfig narrowLayout(const KernelConfig& config) {
   KernelConfig narrow = config;
   narrow.cb = std::min(config.cb, kNarrowBlock);
@@ -76,7 +82,8 @@ KernelConfig parseConfigSpec(const std::string& spec, KernelConfig c) {
       return InvalidArgument("config '" + spec + "': '" + item +
                              "' is not gpu, cpu, cb=4|8|16, storage=buffer|image, "
                              "precision=fp32|fp16-storage|fp16|fp16-emulated, "
-                             "muladd=fma|mad|auto or tiles=cpu|gpu|auto");
+                             "muladd=fma|mad|auto, tiles=cpu|gpu|auto or "
+                             "conv3x3=direct|winograd|auto");
     };
     if (item == "gpu") {
       c.cb = 4, c.storage = Storage::kImage, c.tiles = TileClass::kGpu;
@@ -98,6 +105,10 @@ KernelConfig parseConfigSpec(const std::string& spec, KernelConfig c) {
       c.tiles = value == "cpu"   ? TileClass::kCpu
                 : value == "gpu" ? TileClass::kGpu
                                  : TileClass::kAuto;
+    } else if (key == "conv3x3" && (value == "direct" || value == "winograd" || value == "auto")) {
+      c.conv3x3 = value == "direct"     ? Conv3x3::kDirect
+                  : value == "winograd" ? Conv3x3::kWinograd
+                                        : Conv3x3::kAuto;
     } else {
       throw bad();
     }

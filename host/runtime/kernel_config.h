@@ -30,6 +30,11 @@ enum class MulAdd { kAuto, kFma, kMad };
 // sizes from the device). kAuto: from the device (Runtime::resolve).
 enum class TileClass { kAuto, kCpu, kGpu };
 
+// The algorithm of the dense 3×3 stride-1 convolutions: direct (cl_kernels/conv2d.cl) or
+// Winograd F(2×2, 3×3) (cl_kernels/conv2d_winograd.cl, fp32 arithmetic only). kAuto: where
+// it was measured faster (ops::Conv2d, host/ops/conv2d.cpp).
+enum class Conv3x3 { kAuto, kDirect, kWinograd };
+
 struct KernelConfig {
   Precision precision = Precision::kF32;
   // Channel block: the innermost tensor dimension and the vector width of the kernels.
@@ -37,6 +42,7 @@ struct KernelConfig {
   Storage storage = Storage::kBuffer;
   MulAdd muladd = MulAdd::kAuto;
   TileClass tiles = TileClass::kAuto;
+  Conv3x3 conv3x3 = Conv3x3::kAuto;
   // kF16 on a device without cl_khr_fp16, for testing: fp32 arithmetic with every
   // multiply-add, epilogue and stored value rounded to half (cl_kernels/common.clh, RND).
   bool fp16_emulated = false;
@@ -52,7 +58,7 @@ struct KernelConfig {
     return precision == o.precision && cb == o.cb && storage == o.storage;
   }
   bool operator==(const KernelConfig& o) const {
-    return sameFormat(o) && muladd == o.muladd && tiles == o.tiles &&
+    return sameFormat(o) && muladd == o.muladd && tiles == o.tiles && conv3x3 == o.conv3x3 &&
            fp16_emulated == o.fp16_emulated;
   }
   bool operator!=(const KernelConfig& o) const { return !(*this == o); }
@@ -71,11 +77,13 @@ const char* precisionName(Precision p);  // "fp32", "fp16-storage", "fp16"
 const char* storageName(Storage s);      // "buffer", "image"
 const char* mulAddName(MulAdd m);        // "auto", "fma", "mad"
 const char* tileClassName(TileClass t);  // "auto", "cpu", "gpu"
+const char* conv3x3Name(Conv3x3 a);      // "auto", "direct", "winograd"
 
 // Applies a comma-separated override spec to `base`: presets "gpu" (cb=4, storage=image,
 // tiles=gpu) and "cpu" (cb=16, storage=buffer, tiles=cpu), and key=value pairs: cb=4|8|16,
 // storage=buffer|image, precision=fp32|fp16-storage|fp16|fp16-emulated, muladd=fma|mad|auto,
-// tiles=cpu|gpu|auto. Throws InvalidArgument naming the bad item. Empty: `base`.
+// tiles=cpu|gpu|auto, conv3x3=direct|winograd|auto. Throws InvalidArgument naming the bad
+// item. Empty: `base`.
 KernelConfig parseConfigSpec(const std::string& spec, KernelConfig base);
 
 // Per-op specialisation: values constant for a layer (kernel size, stride, activation, tile

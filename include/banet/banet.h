@@ -127,8 +127,11 @@ typedef struct banet_options {
   /* Overrides applied last, comma-separated: presets "gpu" (cb=4, storage=image,
      tiles=gpu) and "cpu" (cb=16, storage=buffer, tiles=cpu), and key=value pairs
      cb=4|8|16, storage=buffer|image, precision=fp32|fp16-storage|fp16|fp16-emulated,
-     muladd=fma|mad|auto, tiles=cpu|gpu|auto ("cb=4,storage=image,muladd=mad"). A bad
-     spec is BANET_INVALID_ARGUMENT. NULL or "": none. */
+     muladd=fma|mad|auto, tiles=cpu|gpu|auto ("cb=4,storage=image,muladd=mad"), and
+     conv3x3=direct|winograd|auto: the algorithm of the dense 3x3 stride-1 convolutions
+     (auto: Winograd F(2x2,3x3) in fp32 with CPU-class tiles, where it was measured
+     faster; direct elsewhere; winograd where it applies, fp32 only). A bad spec is
+     BANET_INVALID_ARGUMENT. NULL or "": none. */
   const char* config;
   int channel_block; /* 0 = auto (4 on GPU-class devices, 16 on CPUs, at most 8 for
                         BANet-3D, whose 8-channel volumes a block of 16 pads to twice their

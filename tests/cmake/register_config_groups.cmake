@@ -18,7 +18,7 @@ if(NOT rc EQUAL 0)
 endif()
 
 # KernelConfig::name() (host/runtime/kernel_config.cpp): precision, cb, then the options.
-set(config_regex "f(32|16s|16e|16)_cb[0-9]+(_img)?(_mad|_fma)?_(cpu|gpu)")
+set(config_regex "f(32|16s|16e|16)_cb[0-9]+(_img)?(_mad|_fma)?_(cpu|gpu)(_direct|_wino)?")
 string(REPLACE "\n" ";" lines "${listing}")
 set(groups)
 set(suite)

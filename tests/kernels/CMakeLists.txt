@@ -24,6 +24,11 @@ set(_volume_macros -DSLICES=1 -DKSIZE_D=3)
 set(_depth_lanes_macros ${_volume_macros} -DIN_DEPTH_LANES=1 -DOUT_DEPTH_LANES=1)
 foreach(_cl IN LISTS _banet_cl_files)
   get_filename_component(_family ${_cl} NAME_WE)
+  # Winograd is built in fp32 only (host/ops/conv2d_winograd.h says why; the kernel refuses
+  # half with #error): there is no fp16 program of it to check.
+  if(_family STREQUAL "conv2d_winograd")
+    continue()
+  endif()
   foreach(_storage buffer image)
     set(_image 0)
     if(_storage STREQUAL "image")

@@ -187,12 +187,20 @@ TEST_P(Banet2dGoldenLayouts, DisparityMatchesPyTorch) {
 }
 
 // Every fp32 configuration of test::allConfigs(): GPU-class tiles, image storage where the
-// device has images, mad() instead of fma(). All float32, so the same 1e-3 px.
+// device has images, mad() instead of fma(). All float32, so the same 1e-3 px. The dense
+// 3×3 convs run by Winograd with CPU-class tiles and directly with GPU-class ones (auto,
+// ops::useWinograd); two more configurations take the other algorithm: the CPU block of 8
+// direct and the GPU images by Winograd.
 std::vector<KernelConfig> fp32Configs() {
   std::vector<KernelConfig> out;
   for (const KernelConfig& c : test::allConfigs())
     if (c.precision == Precision::kF32 && !(c.cb == 8 && c.muladd == MulAdd::kAuto))
       out.push_back(c);
+  KernelConfig direct;
+  direct.cb = 8, direct.tiles = TileClass::kCpu, direct.conv3x3 = Conv3x3::kDirect;
+  out.push_back(direct);
+  if (test::testRuntime().device().image_support)
+    out.push_back(parseConfigSpec("gpu,conv3x3=winograd", KernelConfig{}));
   return out;
 }
 

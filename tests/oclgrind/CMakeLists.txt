@@ -60,7 +60,8 @@ set(_oclgrind_checks --build-options -cl-opt-disable --data-races --check-api)
 #    half vectors, and that shufflevector crashes the --uninitialized plugin (SIGSEGV in
 #    Uninitialized::instructionExecuted; `(float8)(a.lo, a.hi)` alone reproduces it).
 set(BANET_OCLGRIND_FAMILIES
-    "Conv2d|Ops/Conv2d*:Conv2d*||uninit"
+    "Conv2d|Ops/Conv2dTest*:Conv2dErrors*||uninit"
+    "Conv2dWinograd|Ops/Conv2dWinograd*:Conv2dWinograd*||uninit"
     "Conv3d|Ops/Conv3d*:Conv3d*||uninit"
     "PointwiseConv|Ops/PointwiseConv*:PointwiseConv*||uninit"
     "DepthwiseConv|Ops/DepthwiseConv*:DepthwiseConv*||uninit"
