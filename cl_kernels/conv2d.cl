@@ -162,3 +162,60 @@ __kernel void conv2d(TENSOR_IN(in), int in_c, int in_d, WEIGHTS(weight), __globa
     storeBlock(activate(v), TENSOR(out), ob, cout, out_c_offset, row, ox);
   }
 }
+
+// One output channel (the attention map's 5×5 conv): the lanes of a block are input
+// channels, so each tap multiplies whole input blocks by a weight block of input channels
+// and the lanes are summed once at the end. conv2d above would use one lane in CB.
+// Planes only (no SLICES), full-block inputs (IN_CB == CB): in the other programs of this
+// file it is left out.
+#if !SLICES && IN_CB == CB
+// weight: [k·k][cin_pad] (rows: taps, of cin_pad / CB blocks); bias: [CB] (lane 0 used).
+// Work-item: TW consecutive output pixels of a row. NDRange: (ceil(out_w / TW), out_h).
+__kernel void conv2d_one_out(TENSOR_IN(in), int in_c, WEIGHTS(weight), __global const FLT* bias,
+                             TENSOR_IN(residual), TENSOR_OUT(out), int out_c_offset) {
+  const int x0 = (int)get_global_id(0) * TW;
+  const int oy = (int)get_global_id(1);
+  if (x0 >= out_w || oy >= out_h) return;
+  const int in_blocks = (in_c + CB - 1) / CB;
+  ACCV acc[TW];
+#pragma unroll
+  for (int p = 0; p < TW; ++p) acc[p] = (ACCV)(0);
+#pragma unroll 1
+  for (int ky = 0; ky < KSIZE; ++ky) {
+    const int iy = oy * STRIDE - PAD + ky;
+    if (iy < 0 || iy >= in_h) continue;
+#pragma unroll
+    for (int kx = 0; kx < KSIZE; ++kx) {
+      int ix[TW];
+      ACC inside[TW];
+#pragma unroll
+      for (int p = 0; p < TW; ++p) {
+        const int x = (x0 + p) * STRIDE - PAD + kx;
+        inside[p] = (x >= 0 && x < in_w) ? 1 : 0;
+        ix[p] = clamp(x, 0, in_w - 1);
+      }
+      for (int ib = 0; ib < in_blocks; ++ib) {
+        const ACCV wv = LOAD_WEIGHT(weight, in_blocks, ky * KSIZE + kx, ib);
+#pragma unroll
+        for (int p = 0; p < TW; ++p)
+          acc[p] = MADV(READ_BLOCK(in, ib, iy, ix[p]) * inside[p], wv, acc[p]);
+      }
+    }
+  }
+  const ACC b = LOAD(bias, 0);
+#pragma unroll
+  for (int p = 0; p < TW; ++p) {
+    const int ox = x0 + p;
+    if (ox >= out_w) break;
+    ACC s = 0;  // the input channels' partial sums, lane by lane, in a fixed order
+#pragma unroll
+    for (int l = 0; l < CB; ++l) s = RND1(s + laneOf(acc[p], l));
+    ACCV v = (ACCV)(0);
+    v.s0 = RND1(s + b);
+#if HAS_RESIDUAL
+    v = RNDV(v + READ_BLOCK(residual, 0, oy, ox));
+#endif
+    storeBlock(activate(v), TENSOR(out), 0, 1, out_c_offset, oy, ox);
+  }
+}
+#endif

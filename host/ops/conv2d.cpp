@@ -42,6 +42,16 @@ bool useWinograd(const Conv2dDesc& desc, const KernelConfig& config) {
          desc.cout >= kWinogradMinChannels;
 }
 
+std::vector<float> packOneOutputWeight(const std::vector<float>& w, int cin, int k, int cb) {
+  const int cin_pad = ceilDiv(cin, cb) * cb;
+  const int taps = k * k;
+  std::vector<float> out(static_cast<std::size_t>(taps) * cin_pad, 0.0f);
+  for (int ic = 0; ic < cin; ++ic)
+    for (int t = 0; t < taps; ++t)
+      out[static_cast<std::size_t>(t) * cin_pad + ic] = w[static_cast<std::size_t>(ic) * taps + t];
+  return out;
+}
+
 std::vector<float> packConvWeight(const std::vector<float>& w, int cout, int cin, int k, int cb) {
   return packTapWeights(w, cout, cin, k * k, cb);
 }
@@ -70,8 +80,12 @@ Conv2d::Conv2d(runtime::Runtime& rt, const Conv2dDesc& desc, const std::vector<f
         std::make_unique<Conv2dWinograd>(rt, desc.cin, desc.cout, desc.act, weight, bias, config);
     return;
   }
-  weight_ =
-      uploadTapWeights(rt, weight, desc.cout, desc.cin, desc.ksize * desc.ksize, false, config);
+  if (oneOutput())
+    weight_ = uploadWeights(rt, packOneOutputWeight(weight, desc.cin, desc.ksize, config.cb),
+                            static_cast<std::size_t>(ceilDiv(desc.cin, config.cb)), config);
+  else
+    weight_ =
+        uploadTapWeights(rt, weight, desc.cout, desc.cin, desc.ksize * desc.ksize, false, config);
   bias_ = uploadValues(rt, biasOrZeros(bias, desc.cout, config.cb), config);
   (void)kernel(false);  // build errors surface at construction
 }
@@ -80,7 +94,8 @@ const runtime::Kernel& Conv2d::kernel(bool residual) const {
   KernelDefines defines{{"KSIZE", desc_.ksize}, {"STRIDE", desc_.stride}, {"TW", tile_width_}};
   const int in_cb = inputLayout().cb;
   if (in_cb != config_.cb) defines.set("IN_CB", in_cb);  // else IN_CB is CB: the same program
-  return kernels_.get(rt_, config_, desc_.act, defines, residual);
+  return (oneOutput() ? one_out_kernels_ : kernels_)
+      .get(rt_, config_, desc_.act, defines, residual);
 }
 
 KernelConfig Conv2d::inputLayout() const {
@@ -103,9 +118,16 @@ void Conv2d::enqueue(const DeviceTensor& in, DeviceTensor& out, const Epilogue& 
     return;
   }
   const runtime::Kernel& k = kernel(epi.residual != nullptr);
+  const std::size_t tiles = static_cast<std::size_t>(ceilDiv(own.w, tile_width_));
+  if (oneOutput()) {
+    k.setArgs(in.arg(), in.shape().c, weight_, bias_, residualArg(epi, in), out.arg(),
+              epi.channel_offset);
+    rt_.launch(k, runtime::Range(tiles, static_cast<std::size_t>(own.h), 1),
+               localSize3d(tiles, static_cast<std::size_t>(own.h)), label);
+    return;
+  }
   k.setArgs(in.arg(), in.shape().c, 1, weight_, bias_, residualArg(epi, in), out.arg(),
             epi.channel_offset, desc_.cout, 1);  // depths 1: a plane
-  const std::size_t tiles = static_cast<std::size_t>(ceilDiv(own.w, tile_width_));
   rt_.launch(k,
              runtime::Range(tiles, static_cast<std::size_t>(own.h),
                             static_cast<std::size_t>(ceilDiv(own.c, config_.cb))),

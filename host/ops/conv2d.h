@@ -39,12 +39,15 @@ class Conv2d {
  private:
   const runtime::Kernel& kernel(bool residual) const;
   KernelConfig inputLayout() const;  // the config's, or narrow (desc.narrow_input)
+  // One output channel from full blocks: conv2d_one_out, lanes over the input channels.
+  bool oneOutput() const { return desc_.cout == 1 && !desc_.narrow_input; }
 
   runtime::Runtime& rt_;
   Conv2dDesc desc_;
   KernelConfig config_;
   int tile_width_;
   EpilogueKernels kernels_{"conv2d", "conv2d"};
+  EpilogueKernels one_out_kernels_{"conv2d", "conv2d_one_out"};
   runtime::Buffer weight_;  // the direct kernel's; empty when winograd_ serves the layer
   runtime::Buffer bias_;
   std::unique_ptr<Conv2dWinograd> winograd_;
@@ -64,6 +67,9 @@ std::vector<float> packTapWeights(const std::vector<float>& w, int cout, int cin
 // a transposed conv (PyTorch's orders).
 runtime::Buffer uploadTapWeights(runtime::Runtime& rt, const std::vector<float>& w, int cout,
                                  int cin, int taps, bool transposed, const KernelConfig& config);
+// [1][cin][k][k] -> [k][k][cin_pad], zero padded: conv2d_one_out's rows (taps) of input
+// channel blocks (exposed for tests).
+std::vector<float> packOneOutputWeight(const std::vector<float>& w, int cin, int k, int cb);
 // [cout][cin][k][k] -> [cout/cb][k][k][cin_pad][cb], zero padded (exposed for tests).
 std::vector<float> packConvWeight(const std::vector<float>& w, int cout, int cin, int k, int cb);
 

@@ -34,6 +34,10 @@ const ConvCase kCases[] = {
     {"k3_odd_offset", 5, 6, 3, 2, 9, 9, true, Activation::kNone, true, 3, 13},
     {"k1_s2", 20, 12, 1, 2, 11, 6, true, Activation::kRelu, false, 0, 12},
     {"k3_s2_narrow_in", 3, 20, 3, 2, 15, 17, true, Activation::kRelu6, false, 0, 20, true},
+    // One output channel (conv2d_one_out: lanes over the input channels), a partial input
+    // block, stride 2 with a residual, and 1×1 into a wider output.
+    {"k3_s2_one_out_residual", 20, 1, 3, 2, 11, 10, true, Activation::kRelu, true, 0, 1},
+    {"k1_one_out_offset", 9, 1, 1, 1, 7, 5, true, Activation::kNone, false, 4, 8},
 };
 
 void PrintTo(const ConvCase& c, std::ostream* os) {
