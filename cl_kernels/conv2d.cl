@@ -119,32 +119,33 @@ __kernel void conv2d(TENSOR_IN(in), int in_c, int in_d, WEIGHTS(weight), __globa
         for (int p = 0; p < TW; ++p)
           acc[p] = MADV((ACCV)(READ_CHANNEL(in, id, in_row, ix[p]) * inside[p]), wv, acc[p]);
 #elif IN_CB != CB
-        for (int ib = 0; ib < in_blocks; ++ib) {
-          __global const FLT* v[TW];  // the IN_CB lanes of a narrow block
-#pragma unroll
-          for (int p = 0; p < TW; ++p)
-            v[p] = in + blockIndex(ib, in_row, ix[p], in_h, in_w) * IN_CB;
-#pragma unroll
-          for (int l = 0; l < IN_CB; ++l) {
-            const ACCV wv = LOAD_WEIGHT(weight, cin_pad, wrow, ib * IN_CB + l);
-#pragma unroll
-            for (int p = 0; p < TW; ++p)
-              acc[p] = MADV((ACCV)((ACC)LOAD(v[p], l) * inside[p]), wv, acc[p]);
-          }
-        }
+#define NARROW_BLOCKS(MASK)                                               \
+  for (int ib = 0; ib < in_blocks; ++ib) {                                \
+    __global const FLT* v[TW]; /* the IN_CB lanes of a narrow block */    \
+    _Pragma("unroll") for (int p = 0; p < TW; ++p) v[p] =                 \
+        in + blockIndex(ib, in_row, ix[p], in_h, in_w) * IN_CB;           \
+    _Pragma("unroll") for (int l = 0; l < IN_CB; ++l) {                   \
+      const ACCV wv = LOAD_WEIGHT(weight, cin_pad, wrow, ib * IN_CB + l); \
+      _Pragma("unroll") for (int p = 0; p < TW; ++p) acc[p] =             \
+          MADV((ACCV)(MASK((ACC)LOAD(v[p], l), p)), wv, acc[p]);          \
+    }                                                                     \
+  }
+        TAP_LOOP(NARROW_BLOCKS)
+#undef NARROW_BLOCKS
 #else
-        for (int ib = 0; ib < in_blocks; ++ib) {
-          BLOCK_REF v[TW];
-#pragma unroll
-          for (int p = 0; p < TW; ++p) v[p] = FETCH_BLOCK(in, ib, in_row, ix[p]);
-#pragma unroll
-          for (int l = 0; l < CB; ++l) {  // all lanes: padding lanes of input and weight are 0
-            const ACCV wv = LOAD_WEIGHT(weight, cin_pad, wrow, ib * CB + l);
-#pragma unroll
-            for (int p = 0; p < TW; ++p)
-              acc[p] = MADV((ACCV)(FETCHED_LANE(v[p], l) * inside[p]), wv, acc[p]);
-          }
-        }
+// All lanes: padding lanes of input and weight are 0.
+#define FULL_BLOCKS(MASK)                                                                     \
+  for (int ib = 0; ib < in_blocks; ++ib) {                                                    \
+    BLOCK_REF v[TW];                                                                          \
+    _Pragma("unroll") for (int p = 0; p < TW; ++p) v[p] = FETCH_BLOCK(in, ib, in_row, ix[p]); \
+    _Pragma("unroll") for (int l = 0; l < CB; ++l) {                                          \
+      const ACCV wv = LOAD_WEIGHT(weight, cin_pad, wrow, ib * CB + l);                        \
+      _Pragma("unroll") for (int p = 0; p < TW; ++p) acc[p] =                                 \
+          MADV((ACCV)(MASK(FETCHED_LANE(v[p], l), p)), wv, acc[p]);                           \
+    }                                                                                         \
+  }
+        TAP_LOOP(FULL_BLOCKS)
+#undef FULL_BLOCKS
 #endif
       }
     }

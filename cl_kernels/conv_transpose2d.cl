@@ -115,22 +115,21 @@ __kernel void conv_transpose2d_context_upsample(TENSOR_IN(in), int in_c, WEIGHTS
       int ix[TW];
       ACC inside[TW];
       tapColumns(mx0 + dx, in_w, ix, inside);
-      for (int ib = 0; ib < in_blocks; ++ib) {
-        BLOCK_REF v[TW];
-#pragma unroll
-        for (int p = 0; p < TW; ++p) v[p] = FETCH_BLOCK(in, ib, iy, ix[p]);
-#pragma unroll
-        for (int l = 0; l < CB; ++l) {  // all lanes: padding lanes of input and weight are zero
-#pragma unroll
-          for (int ob = 0; ob < LOGIT_BLOCKS; ++ob) {
-            const ACCV wv =
-                LOAD_WEIGHT(weight, cin_pad, (ob * KSIZE + ky) * KSIZE + kx, ib * CB + l);
-#pragma unroll
-            for (int p = 0; p < TW; ++p)
-              acc[ob][p] = MADV((ACCV)(FETCHED_LANE(v[p], l) * inside[p]), wv, acc[ob][p]);
-          }
-        }
-      }
+// All lanes: padding lanes of input and weight are zero.
+#define LOGIT_BLOCKS_OF(MASK)                                                                      \
+  for (int ib = 0; ib < in_blocks; ++ib) {                                                         \
+    BLOCK_REF v[TW];                                                                               \
+    _Pragma("unroll") for (int p = 0; p < TW; ++p) v[p] = FETCH_BLOCK(in, ib, iy, ix[p]);          \
+    _Pragma("unroll") for (int l = 0; l < CB; ++l) {                                               \
+      _Pragma("unroll") for (int ob = 0; ob < LOGIT_BLOCKS; ++ob) {                                \
+        const ACCV wv = LOAD_WEIGHT(weight, cin_pad, (ob * KSIZE + ky) * KSIZE + kx, ib * CB + l); \
+        _Pragma("unroll") for (int p = 0; p < TW; ++p) acc[ob][p] =                                \
+            MADV((ACCV)(MASK(FETCHED_LANE(v[p], l), p)), wv, acc[ob][p]);                          \
+      }                                                                                            \
+    }                                                                                              \
+  }
+      TAP_LOOP(LOGIT_BLOCKS_OF)
+#undef LOGIT_BLOCKS_OF
     }
   }
 
@@ -298,18 +297,19 @@ __kernel void conv_transpose2d(TENSOR_IN(in), int in_c, int in_d, WEIGHTS(weight
         int ix[TW];
         ACC inside[TW];
         tapColumns(mx0 + dx, in_w, ix, inside);
-        for (int ib = 0; ib < in_blocks; ++ib) {
-          BLOCK_REF v[TW];
-#pragma unroll
-          for (int p = 0; p < TW; ++p) v[p] = FETCH_BLOCK(in, ib, in_row, ix[p]);
-#pragma unroll
-          for (int l = 0; l < CB; ++l) {  // all lanes: padding lanes of input and weight are zero
-            const ACCV wv = LOAD_WEIGHT(weight, cin_pad, wrow, ib * CB + l);
-#pragma unroll
-            for (int p = 0; p < TW; ++p)
-              acc[p] = MADV((ACCV)(FETCHED_LANE(v[p], l) * inside[p]), wv, acc[p]);
-          }
-        }
+// All lanes: padding lanes of input and weight are zero.
+#define PLANE_BLOCKS(MASK)                                                                    \
+  for (int ib = 0; ib < in_blocks; ++ib) {                                                    \
+    BLOCK_REF v[TW];                                                                          \
+    _Pragma("unroll") for (int p = 0; p < TW; ++p) v[p] = FETCH_BLOCK(in, ib, in_row, ix[p]); \
+    _Pragma("unroll") for (int l = 0; l < CB; ++l) {                                          \
+      const ACCV wv = LOAD_WEIGHT(weight, cin_pad, wrow, ib * CB + l);                        \
+      _Pragma("unroll") for (int p = 0; p < TW; ++p) acc[p] =                                 \
+          MADV((ACCV)(MASK(FETCHED_LANE(v[p], l), p)), wv, acc[p]);                           \
+    }                                                                                         \
+  }
+        TAP_LOOP(PLANE_BLOCKS)
+#undef PLANE_BLOCKS
       }
     }
   }
