@@ -53,6 +53,17 @@
 #define PAD (KSIZE / 2)
 #define PAD_D (KSIZE_D / 2)
 
+// Tap column kx of TW output pixels from x0: per pixel a source column clamped into the row
+// and a 0/1 factor for the zero padding, so the reductions have no branch.
+inline void tapPixels(int x0, int kx, int w, int ix[TW], ACC inside[TW]) {
+#pragma unroll
+  for (int p = 0; p < TW; ++p) {
+    const int x = (x0 + p) * STRIDE - PAD + kx;
+    inside[p] = (x >= 0 && x < w) ? 1 : 0;
+    ix[p] = clamp(x, 0, w - 1);
+  }
+}
+
 // weight: [cout/CB][kd][ky][kx][cin_pad][CB] (cin_pad = cin rounded up to CB, zeros beyond
 //         cin): rows (ob, kd, ky, kx) of cin_pad blocks.
 // bias:   [cout_pad]; residual: tensor of the output's shape (read only with HAS_RESIDUAL).
@@ -102,16 +113,9 @@ __kernel void conv2d(TENSOR_IN(in), int in_c, int in_d, WEIGHTS(weight), __globa
 #endif
 #pragma unroll
       for (int kx = 0; kx < KSIZE; ++kx) {
-        // Per pixel: a clamped source column and a 0/1 factor for the zero padding, so the
-        // reduction below has no branch.
         int ix[TW];
         ACC inside[TW];
-#pragma unroll
-        for (int p = 0; p < TW; ++p) {
-          const int x = (x0 + p) * STRIDE - PAD + kx;
-          inside[p] = (x >= 0 && x < in_w) ? 1 : 0;
-          ix[p] = clamp(x, 0, in_w - 1);
-        }
+        tapPixels(x0, kx, in_w, ix, inside);
         const int wrow = ((ob * KSIZE_D + kd) * KSIZE + ky) * KSIZE + kx;
 #if IN_DEPTH_LANES
         const ACCV wv = LOAD_WEIGHT(weight, cin_pad, wrow, 0);
@@ -133,19 +137,7 @@ __kernel void conv2d(TENSOR_IN(in), int in_c, int in_d, WEIGHTS(weight), __globa
         TAP_LOOP(NARROW_BLOCKS)
 #undef NARROW_BLOCKS
 #else
-// All lanes: padding lanes of input and weight are 0.
-#define FULL_BLOCKS(MASK)                                                                     \
-  for (int ib = 0; ib < in_blocks; ++ib) {                                                    \
-    BLOCK_REF v[TW];                                                                          \
-    _Pragma("unroll") for (int p = 0; p < TW; ++p) v[p] = FETCH_BLOCK(in, ib, in_row, ix[p]); \
-    _Pragma("unroll") for (int l = 0; l < CB; ++l) {                                          \
-      const ACCV wv = LOAD_WEIGHT(weight, cin_pad, wrow, ib * CB + l);                        \
-      _Pragma("unroll") for (int p = 0; p < TW; ++p) acc[p] =                                 \
-          MADV((ACCV)(MASK(FETCHED_LANE(v[p], l), p)), wv, acc[p]);                           \
-    }                                                                                         \
-  }
-        TAP_LOOP(FULL_BLOCKS)
-#undef FULL_BLOCKS
+        TAP_LOOP(TAP_BLOCKS)
 #endif
       }
     }
@@ -189,12 +181,7 @@ __kernel void conv2d_one_out(TENSOR_IN(in), int in_c, WEIGHTS(weight), __global 
     for (int kx = 0; kx < KSIZE; ++kx) {
       int ix[TW];
       ACC inside[TW];
-#pragma unroll
-      for (int p = 0; p < TW; ++p) {
-        const int x = (x0 + p) * STRIDE - PAD + kx;
-        inside[p] = (x >= 0 && x < in_w) ? 1 : 0;
-        ix[p] = clamp(x, 0, in_w - 1);
-      }
+      tapPixels(x0, kx, in_w, ix, inside);
       for (int ib = 0; ib < in_blocks; ++ib) {
         const ACCV wv = LOAD_WEIGHT(weight, in_blocks, ky * KSIZE + kx, ib);
 #pragma unroll

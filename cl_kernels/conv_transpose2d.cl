@@ -297,19 +297,7 @@ __kernel void conv_transpose2d(TENSOR_IN(in), int in_c, int in_d, WEIGHTS(weight
         int ix[TW];
         ACC inside[TW];
         tapColumns(mx0 + dx, in_w, ix, inside);
-// All lanes: padding lanes of input and weight are zero.
-#define PLANE_BLOCKS(MASK)                                                                    \
-  for (int ib = 0; ib < in_blocks; ++ib) {                                                    \
-    BLOCK_REF v[TW];                                                                          \
-    _Pragma("unroll") for (int p = 0; p < TW; ++p) v[p] = FETCH_BLOCK(in, ib, in_row, ix[p]); \
-    _Pragma("unroll") for (int l = 0; l < CB; ++l) {                                          \
-      const ACCV wv = LOAD_WEIGHT(weight, cin_pad, wrow, ib * CB + l);                        \
-      _Pragma("unroll") for (int p = 0; p < TW; ++p) acc[p] =                                 \
-          MADV((ACCV)(MASK(FETCHED_LANE(v[p], l), p)), wv, acc[p]);                           \
-    }                                                                                         \
-  }
-        TAP_LOOP(PLANE_BLOCKS)
-#undef PLANE_BLOCKS
+        TAP_LOOP(TAP_BLOCKS)
       }
     }
   }
