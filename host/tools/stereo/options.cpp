@@ -155,7 +155,7 @@ void defineOptions(CLI::App& app, Options& o) {
   cli::addValue(app, "--config", "SPEC", config,
                 "overrides applied after the flags: gpu, cpu, or key=value\n"
                 "pairs, e.g. cb=4,storage=image,muladd=mad,tiles=gpu\n"
-                "(keys cb, storage, precision, muladd, tiles; docs/cli.md);\n"
+                "(keys cb, storage, precision, muladd, tiles, conv3x3; docs/cli.md);\n"
                 "env BANET_CONFIG may change the configuration too; the one\n"
                 "in use is printed at the start");
 
