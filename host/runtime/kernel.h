@@ -28,6 +28,10 @@ struct TensorArg {
 struct KernelLimits {
   std::size_t max_work_group = 1;
   std::size_t preferred_multiple = 1;
+  // reqd_work_group_size of a kernel that declares one (a local tile sized at build time:
+  // cl_kernels/depthwise_conv.cl, kernel depthwise_project), else zeros:
+  // CL_KERNEL_COMPILE_WORK_GROUP_SIZE.
+  std::size_t required_local[3] = {0, 0, 0};
 };
 
 class Kernel {

@@ -46,6 +46,12 @@ Range chooseLocalSize(const DeviceInfo& device, const Kernel& kernel, const Rang
                       const Range& cpu_local) {
   const std::size_t limit = std::max<std::size_t>(1, kernel.limits().max_work_group);
   Range local = cpu_local;
+  // A kernel that declares its work-group size (a local tile sized at build time) runs only
+  // with that size, on every device.
+  if (kernel.limits().required_local[0] != 0) {
+    for (std::size_t i = 0; i < local.dims; ++i) local.size[i] = kernel.limits().required_local[i];
+    return local;
+  }
   if (kernel.config().tiles != TileClass::kGpu) {
     // Keep the op's shape; halve the largest dimension until the kernel's limit holds.
     for (;;) {

@@ -20,7 +20,8 @@ std::size_t gpuGroupTarget(const DeviceInfo& device);
 // `cpu_local` (fixed per kernel, because PoCL compiles a kernel again for every new local
 // size), shrunk to the kernel's limit; GPU-class kernels get a group of about
 // gpuGroupTarget() work-items, widest along dimension 0 (neighbouring pixels), fitted to the
-// launch so small launches do not idle most of a group.
+// launch so small launches do not idle most of a group. A kernel with a
+// reqd_work_group_size gets exactly that.
 Range chooseLocalSize(const DeviceInfo& device, const Kernel& kernel, const Range& global,
                       const Range& cpu_local);
 

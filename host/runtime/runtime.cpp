@@ -233,6 +233,9 @@ Kernel Runtime::kernel(const std::string& family, const std::string& name,
     BANET_CL_CHECK(clGetKernelWorkGroupInfo(
         handle.get(), device_.device, CL_KERNEL_PREFERRED_WORK_GROUP_SIZE_MULTIPLE,
         sizeof(limits.preferred_multiple), &limits.preferred_multiple, nullptr));
+    BANET_CL_CHECK(
+        clGetKernelWorkGroupInfo(handle.get(), device_.device, CL_KERNEL_COMPILE_WORK_GROUP_SIZE,
+                                 sizeof(limits.required_local), limits.required_local, nullptr));
     it = kernels_.emplace(key, KernelEntry{std::move(handle), limits}).first;
   }
   return Kernel(it->second.handle.get(), name, variant, resolved, it->second.limits);
