@@ -10,7 +10,8 @@
 // position (ξ, ν) of Bᵀ d B combines four input values: rows tapA(ξ), tapB(ξ) and columns
 // tapA(ν), tapB(ν), with signs. The 16 positions are taken NP at a time (a pass), each pass
 // over the whole input: per input lane, OB·NP weight blocks and TT·NP broadcast values feed
-// OB·TT·NP multiply-adds (as pointwise_conv.cl), only OB·TT·NP accumulators are live (16
+// OB·TT·NP multiply-adds (as pointwise_conv.cl; the values through a private array, see
+// STORED_LANE_LOOP), only OB·TT·NP accumulators are live (16
 // blocks per tile would not fit a CPU's vector registers), and the input (a few rows, in
 // cache) is re-read per pass.
 // Work-item: OB output channel blocks (CB channels each) × TT horizontally adjacent 2×2
@@ -133,13 +134,18 @@ __kernel void conv2d_winograd(TENSOR_IN(in), int in_c, WEIGHTS(weight), __global
           v[t][k] = sa * fx[a] + sb * (fx[b] * sc[k]);
         }
 #endif
+      ACC lanes[TT * NP * CB];  // v, lane by lane (STORED_LANE_LOOP)
 #pragma unroll
+      for (int t = 0; t < TT; ++t)
+#pragma unroll
+        for (int k = 0; k < NP; ++k) BANET_CAT(vstore, CB)(v[t][k], t * NP + k, lanes);
+      STORED_LANE_LOOP
       for (int l = 0; l < CB; ++l) {  // all lanes: padding lanes of input and weight are 0
 #pragma unroll
         for (int k = 0; k < NP; ++k) {
           ACC x[TT];
 #pragma unroll
-          for (int t = 0; t < TT; ++t) x[t] = laneOf(v[t][k], l);
+          for (int t = 0; t < TT; ++t) x[t] = lanes[(t * NP + k) * CB + l];
 #pragma unroll
           for (int o = 0; o < OB; ++o) {
             const ACCV wv = LOAD_WEIGHT(weight, row_blocks, group * 16 + xi * 4 + nu0 + k,
