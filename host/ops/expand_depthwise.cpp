@@ -6,7 +6,16 @@
 namespace banet::ops {
 namespace {
 constexpr std::size_t kLocalTiles = 16;  // as the depthwise conv: one row's tiles per group
+
+// A work-item keeps SPAN = (TW - 1)·stride + 3 expansion accumulators. At stride 2 with
+// 16-lane blocks, TW 4 (SPAN 9: 18 AVX2 registers) spilled; TW 2 (SPAN 5) measured 0.70x
+// its time over the network's fused blocks (PoCL, 2-core AMD EPYC, 960x544; TW 3 and 1
+// slower; docs/fusion.md). Otherwise the depthwise conv's width.
+int expandTileWidth(const KernelConfig& resolved, int stride) {
+  if (stride == 2 && resolved.cb >= 16) return ops::tileWidth(resolved, 2);
+  return ops::tileWidth(resolved, DepthwiseConv3x3::kDefaultTileWidth);
 }
+}  // namespace
 
 ExpandDepthwise::ExpandDepthwise(runtime::Runtime& rt, const ExpandDepthwiseDesc& desc,
                                  const std::vector<float>& expand_weight,
@@ -17,9 +26,7 @@ ExpandDepthwise::ExpandDepthwise(runtime::Runtime& rt, const ExpandDepthwiseDesc
     : rt_(rt),
       desc_(desc),
       config_(config),
-      tile_width_(tile_width != 0
-                      ? tile_width
-                      : ops::tileWidth(rt.resolve(config), DepthwiseConv3x3::kDefaultTileWidth)) {
+      tile_width_(tile_width != 0 ? tile_width : expandTileWidth(rt.resolve(config), desc.stride)) {
   const std::string op = "expand_depthwise";
   require(desc.cin > 0 && desc.hidden > 0, op, "channel counts must be positive");
   require(desc.stride == 1 || desc.stride == 2, op,

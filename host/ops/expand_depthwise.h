@@ -23,7 +23,8 @@ class ExpandDepthwise {
  public:
   // expand_weight: PyTorch layout [hidden][cin][1][1]; depthwise_weight: [hidden][1][3][3];
   // biases: [hidden] or empty for none. tile_width: output pixels per work-item (TW, 1..16);
-  // 0 takes the depthwise conv's default.
+  // 0 takes the measured default (2 at stride 2 with 16-lane blocks, else the depthwise
+  // conv's).
   ExpandDepthwise(runtime::Runtime& rt, const ExpandDepthwiseDesc& desc,
                   const std::vector<float>& expand_weight, const std::vector<float>& expand_bias,
                   const std::vector<float>& depthwise_weight,
