@@ -59,6 +59,12 @@ LayerCost layerCost(const model::Graph& graph, const model::LayerSpec& layer, in
       cost.macs = expand * in_pixels + static_cast<double>(layer.cout) * 9 * out_pixels;
       break;
     }
+    case LayerKind::kDepthwiseProject: {  // the useful MACs: each depthwise pixel once
+      const double project = static_cast<double>(layer.cin) * layer.cout;
+      weights = project + static_cast<double>(layer.cin) * 9;
+      cost.macs = weights * out_pixels;
+      break;
+    }
     case LayerKind::kDeconv:
     case LayerKind::kDeconvUpsample:  // the deconv's; the softmax and mix are not MACs
       weights = static_cast<double>(layer.cin) * layer.cout * k2;

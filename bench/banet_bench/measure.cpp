@@ -86,6 +86,7 @@ Session startSession(const BenchOptions& options, std::pair<int, int> first_size
   const std::uint64_t before = s.rt->allocatedBytes();
   model::NetworkOptions net_options;
   net_options.expand_fusion = options.fusion;
+  net_options.fuse_projections = !options.no_project_fusion;
   s.net =
       std::make_unique<model::Network>(model::Network::load(*s.rt, weights, config, net_options));
   s.startup.load_ms = msSince(t0);

@@ -18,7 +18,8 @@ namespace {
 constexpr const char* kDescription =
     "usage: banet_bench [--model PATH] [--size WxH]... [--warmup N] [--runs N]\n"
     "                   [--json OUT.json] [--plot OUT.png] [--device SPEC] [--config SPEC]\n"
-    "                   [--fusion none|auto|strided|all] [--no-startup] [--peak-only]\n"
+    "                   [--fusion none|auto|strided|all] [--no-project-fusion]\n"
+    "                   [--no-startup] [--peak-only]\n"
     "                   [--stream N [--in-flight K]]\n\n"
     "Profiles one forward pass per size of the model file's network (BANet-2D or\n"
     "BANet-3D): whole-network wall time of compute()\n"
@@ -112,6 +113,9 @@ void defineOptions(CLI::App& app, BenchOptions& o) {
   cli::addValue(app, "--fusion", "none|auto|strided|all", fusion,
                 "which inverted-residual expansions run fused into their\n"
                 "depthwise conv (default auto: where measured faster;\ndocs/fusion.md)");
+  app.add_flag("--no-project-fusion", o.no_project_fusion,
+               "run each depthwise conv and its 1x1 projection as two launches\n"
+               "(default: one, the depthwise output never stored; docs/fusion.md)");
   app.add_flag("--no-startup", o.no_startup,
                "skip the cold start-up: keep POCL_CACHE_DIR as it is, no probe\n"
                "processes (start-up in the JSON is null)");

@@ -19,13 +19,14 @@ struct BenchOptions {
   std::string device;  // Runtime device spec; empty = BANET_DEVICE, then auto
   std::string config;  // RuntimeOptions::config; empty = BANET_CONFIG, then auto
   model::ExpandFusion fusion = model::NetworkOptions().expand_fusion;
-  bool startup_probe = false;     // internal: the second process of the warm start-up
-  std::string kernel_cache_dir;   // Runtime cache_dir (BANet-CL's program binary cache)
-  bool fresh_pocl_cache = false;  // internal (probe): start on an empty POCL_CACHE_DIR
-  bool peak_only = false;         // measure and print the device peaks, nothing else
-  bool no_startup = false;        // keep the caches as found, no cold start-up probes
-  int stream = 0;                 // > 0: frames/s sync vs async over this many frames only
-  int stream_in_flight = 2;       // the asynchronous run's banet_options.max_frames_in_flight
+  bool no_project_fusion = false;  // depthwise convs and projections as two launches each
+  bool startup_probe = false;      // internal: the second process of the warm start-up
+  std::string kernel_cache_dir;    // Runtime cache_dir (BANet-CL's program binary cache)
+  bool fresh_pocl_cache = false;   // internal (probe): start on an empty POCL_CACHE_DIR
+  bool peak_only = false;          // measure and print the device peaks, nothing else
+  bool no_startup = false;         // keep the caches as found, no cold start-up probes
+  int stream = 0;                  // > 0: frames/s sync vs async over this many frames only
+  int stream_in_flight = 2;        // the asynchronous run's banet_options.max_frames_in_flight
   bool help = false;
 };
 

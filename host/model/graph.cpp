@@ -36,6 +36,8 @@ const char* layerKindName(LayerKind kind) {
       return "deconv3d";
     case LayerKind::kDeconvUpsample:
       return "deconv_upsample";
+    case LayerKind::kDepthwiseProject:
+      return "depthwise_project";
   }
   return "unknown";
 }

@@ -35,6 +35,10 @@ enum class LayerKind {
   // reads them (graph_fusion.h); the layer's own fields are the deconv's, its inputs the
   // deconv's features and the upsampling's coarse disparity, its output the upsampling's.
   kDeconvUpsample,
+  // ops::DepthwiseProject: a kDepthwise conv fused into the kPointwise projection that reads
+  // it (graph_fusion.h); the layer's own fields are the projection's (cin: the depthwise
+  // conv's channels), `fused_before` holds the depthwise conv.
+  kDepthwiseProject,
 };
 
 const char* layerKindName(LayerKind kind);
@@ -83,7 +87,8 @@ struct LayerSpec {
   int out_depth = 1;  // slices of the output
   ops::Activation act = ops::Activation::kNone;
   // The layers fused in front of this one, in execution order (kExpandDepthwise: the
-  // expansion, whose output tensor no longer exists); empty for every other kind.
+  // expansion, kDepthwiseProject: the depthwise conv, whose output tensors no longer exist);
+  // empty for every other kind.
   std::vector<LayerSpec> fused_before;
 };
 

@@ -104,6 +104,24 @@ int fuseExpansions(Graph& graph, ExpandFusion fusion, const std::set<std::string
       });
 }
 
+int fuseProjections(Graph& graph, const std::set<std::string>& keep,
+                    const ProjectionChoice& chosen) {
+  return fusePairs(
+      graph, keep,
+      [&](const LayerSpec& d, const LayerSpec& p) {
+        return d.kind == LayerKind::kDepthwise && p.kind == LayerKind::kPointwise &&
+               d.inputs.size() == 1 && p.inputs.size() == 1 && d.depth == 1 && d.out_depth == 1 &&
+               p.depth == 1 && p.cin == d.cout && chosen(d, p);
+      },
+      [](const LayerSpec& d, const LayerSpec& p) {
+        LayerSpec fused = p;
+        fused.kind = LayerKind::kDepthwiseProject;
+        fused.inputs = d.inputs;
+        fused.fused_before = {d};
+        return fused;
+      });
+}
+
 int fuseUpsamplingHead(Graph& graph, const std::set<std::string>& keep) {
   return fusePairs(
       graph, keep,

@@ -1,6 +1,7 @@
 // Rewrites of a Graph that change how a pass runs, never what it computes.
 #pragma once
 
+#include <functional>
 #include <set>
 #include <string>
 
@@ -31,6 +32,20 @@ bool expandFusionFromName(const std::string& name, ExpandFusion* fusion);
 // the depthwise conv, and removes the expanded tensor from graph.tensors. Tensors named in
 // `keep` are never fused away. Returns how many pairs were fused.
 int fuseExpansions(Graph& graph, ExpandFusion fusion, const std::set<std::string>& keep);
+
+// Which depthwise conv + projection pairs fuseProjections fuses: the caller's rule (the
+// network's is ops::depthwiseProjectPays, which asks the device).
+using ProjectionChoice =
+    std::function<bool(const LayerSpec& depthwise, const LayerSpec& projection)>;
+
+// Replaces each kDepthwise conv whose output only the next layer reads, a kPointwise
+// projection (no residual or channel offset on the depthwise conv; 2-D tensors), that
+// `chosen` accepts by one kDepthwiseProject layer named as the projection
+// (ops::DepthwiseProject), and removes the depthwise output from graph.tensors. Run after
+// fuseExpansions: a depthwise conv already fused with its expansion stays as it is. Tensors
+// named in `keep` are never fused away. Returns how many pairs were fused.
+int fuseProjections(Graph& graph, const std::set<std::string>& keep,
+                    const ProjectionChoice& chosen);
 
 // Replaces the k4 kDeconv to the 9 upsampling logits and the kUpsample that reads them, when
 // nothing else reads the logits and `keep` does not name them, by one kDeconvUpsample layer

@@ -12,6 +12,7 @@
 #include "host/ops/correlation_volume.h"
 #include "host/ops/deconv_context_upsample.h"
 #include "host/ops/depthwise_conv.h"
+#include "host/ops/depthwise_project.h"
 #include "host/ops/disparity_regression.h"
 #include "host/ops/elementwise.h"
 #include "host/ops/expand_depthwise.h"
@@ -26,6 +27,7 @@ TensorShape weightShape(const LayerSpec& l) {
   switch (l.kind) {
     case LayerKind::kConv:
     case LayerKind::kPointwise:
+    case LayerKind::kDepthwiseProject:  // its own weight is the projection's
       return {l.cout, l.cin, l.ksize, l.ksize};
     case LayerKind::kDepthwise:
     case LayerKind::kExpandDepthwise:  // its own weight is the depthwise conv's
@@ -264,6 +266,14 @@ std::unique_ptr<LayerOp> makeLayerOp(runtime::Runtime& rt, const LayerSpec& l,
       return std::make_unique<EpilogueLayer<ops::ExpandDepthwise>>(
           rt, ops::ExpandDepthwiseDesc{e.cin, l.cout, l.stride, e.act, l.act}, fe.weight, fe.bias,
           fd.weight, fd.bias, config);
+    }
+    case LayerKind::kDepthwiseProject: {
+      const LayerSpec& d = l.fused_before.at(0);
+      const Folded fd = readFolded(d, store);
+      const Folded fp = readFolded(l, store);
+      return std::make_unique<EpilogueLayer<ops::DepthwiseProject>>(
+          rt, ops::DepthwiseProjectDesc{l.cin, l.cout, d.stride, d.act, l.act}, fd.weight, fd.bias,
+          fp.weight, fp.bias, config);
     }
     case LayerKind::kDeconv: {
       const Folded f = readFolded(l, store);

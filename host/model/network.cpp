@@ -14,6 +14,7 @@
 #include "host/model/tensor_plan.h"
 #include "host/model/weight_store.h"
 #include "host/ops/crop_output.h"
+#include "host/ops/depthwise_project.h"
 #include "host/ops/resize_bilinear.h"
 #include "host/tensor/volume.h"
 
@@ -516,6 +517,12 @@ Network Network::load(runtime::Runtime& rt, const SafeTensors& weights, const Ke
                            network + ")");
   if (!options.keep_all_tensors) {
     fuseExpansions(graph, options.expand_fusion, options.keep);
+    if (options.fuse_projections) {
+      const KernelConfig resolved = rt.resolve(config);
+      fuseProjections(graph, options.keep, [&](const LayerSpec& d, const LayerSpec& p) {
+        return ops::depthwiseProjectPays(rt, resolved, d.cout, p.cout);
+      });
+    }
     fuseUpsamplingHead(graph, options.keep);
   }
   auto impl = std::make_unique<Impl>(rt, config, std::move(graph), options);

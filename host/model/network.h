@@ -35,6 +35,10 @@ struct NetworkOptions {
   // The upsampling head (spx.0 and the context upsampling) always runs fused, its 9 logits
   // never stored, unless they are kept (up_logits in `keep`, or keep_all_tensors).
   ExpandFusion expand_fusion = ExpandFusion::kAuto;
+  // Depthwise convs run fused into the 1×1 projection that reads them where
+  // ops::depthwiseProjectPays says so (graph_fusion.h, fuseProjections), their outputs never
+  // stored; not with keep_all_tensors.
+  bool fuse_projections = true;
   // Tests: fill the tensor memory with NaN bytes when it is allocated (buffer storage),
   // except where the plan relies on zeros (TensorPlan::needs_zeroed_allocation), so a
   // kernel that reads what no layer wrote, or padding lanes the plan failed to zero,

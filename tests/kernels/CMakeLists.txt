@@ -15,9 +15,11 @@ set(_fp16_macros -DFLT=half -DFLT_IS_HALF=1 -DACC=half -DACC_IS_HALF=1 -DFP16_EM
                  -DCB=4 -DUSE_FMA=1 -DGPU_TILES=1)
 # One value per specialisation macro any family needs (KSIZE 3, stride 2, sigmoid with a
 # residual: the branchiest epilogue; D = 48 as BANet-2D; the GPU tile widths; ReLU6
-# expansions as the inverted-residual blocks have).
+# expansions and depthwise convs as the inverted-residual blocks have; a local tile of 16
+# work-items over 3 hidden blocks).
 set(_spec_macros -DKSIZE=3 -DSTRIDE=2 -DACT=3 -DHAS_RESIDUAL=1 -DHAS_CONFIDENCE=1
-                 -DDISPARITIES=48 -DTW=2 -DOB=1 -DTB=2 -DEXPAND_ACT=2)
+                 -DDISPARITIES=48 -DTW=2 -DOB=1 -DTB=2 -DEXPAND_ACT=2 -DDW_ACT=2
+                 -DHIDDEN_BLOCKS=3 -DLOCAL_TILES=16)
 # The volume forms: taps and strides in depth; and with a one-channel volume's depth in the
 # channel lanes (conv2d reads one, conv_transpose2d writes one).
 set(_volume_macros -DSLICES=1 -DKSIZE_D=3)

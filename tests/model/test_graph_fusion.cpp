@@ -1,4 +1,5 @@
-// Tests of the expansion fusion (host/model/graph_fusion.cpp) on the BANet-2D layer list,
+// Tests of the expansion and projection fusions (host/model/graph_fusion.cpp) on the BANet-2D
+// layer list,
 // without a device: which pairs it fuses, that the fused graph reads the same weights and
 // is still a valid pass (its memory plan: Banet2dGraph.FusedPlansAreValidAndSmaller). That the
 // fused network computes the same bits: Banet2dGoldenRepeat.RunsAreBitIdentical (unfused with
@@ -130,6 +131,55 @@ TEST(GraphFusion, UpsamplingHeadFusesSpx0AndTheContextUpsampling) {
   Graph kept = buildBanet2dGraph(48);
   EXPECT_EQ(fuseUpsamplingHead(kept, {"up_logits"}), 0);
   EXPECT_NO_THROW((void)kept.tensor("up_logits"));
+}
+
+// Depthwise conv + projection: after the expansions (auto), each remaining depthwise conv is
+// followed by its block's projection, and the caller's rule picks which pairs fuse. The fused
+// layer is named as the projection, reads the depthwise conv's input, and carries the
+// depthwise conv; the weights read are the same.
+TEST(GraphFusion, ProjectionsFuseTheChosenDepthwiseConvs) {
+  Graph plain = buildBanet2dGraph(48);
+  fuseExpansions(plain, ExpandFusion::kAuto, {});
+  const auto weights = expectedWeights(plain);
+  const int depthwise = count(plain, LayerKind::kDepthwise);
+  // Per image block0, block1.1, block2.1-2, block3.3.1-3, block3.4.0-2, block4.0-2 (13);
+  // per aggregation branch conv0.0-3, conv2.0-5, conv3, conv4.0-7, redir1, redir2 (21).
+  EXPECT_EQ(depthwise, 2 * 13 + 2 * 21);
+  Graph all = plain;
+  EXPECT_EQ(fuseProjections(all, {}, [](const LayerSpec&, const LayerSpec&) { return true; }),
+            depthwise);
+  EXPECT_EQ(count(all, LayerKind::kDepthwise), 0);
+  EXPECT_EQ(count(all, LayerKind::kDepthwiseProject), depthwise);
+  EXPECT_EQ(count(all, LayerKind::kExpandDepthwise), count(plain, LayerKind::kExpandDepthwise));
+  EXPECT_EQ(all.tensors.size(), plain.tensors.size() - depthwise);
+  for (const auto& l : all.layers) {
+    if (l.kind != LayerKind::kDepthwiseProject) continue;
+    SCOPED_TRACE(l.name);
+    ASSERT_EQ(l.fused_before.size(), 1u);
+    const LayerSpec& d = l.fused_before[0];
+    EXPECT_EQ(d.kind, LayerKind::kDepthwise);
+    EXPECT_EQ(l.cin, d.cout);
+    EXPECT_EQ(l.inputs, d.inputs);
+    EXPECT_EQ(d.act, ops::Activation::kRelu6);
+    EXPECT_THROW((void)all.tensor(d.outputs[0]), std::out_of_range);
+  }
+  expectValidPass(all);
+  EXPECT_EQ(expectedWeights(all), weights);
+
+  // The network's CPU rule at 16-lane blocks: projections to at most 32 channels (one group
+  // of two output blocks): per image block0, block1.1, block2.1-2; per branch conv0.0-3, redir1.
+  Graph narrow = plain;
+  EXPECT_EQ(fuseProjections(narrow, {},
+                            [](const LayerSpec&, const LayerSpec& p) { return p.cout <= 32; }),
+            2 * 4 + 2 * 5);
+  expectValidPass(narrow);
+  EXPECT_EQ(expectedWeights(narrow), weights);
+
+  Graph kept = plain;
+  EXPECT_EQ(fuseProjections(kept, {"fnet.block1.1.conv_dw[left]"},
+                            [](const LayerSpec&, const LayerSpec&) { return true; }),
+            depthwise - 1);
+  EXPECT_NO_THROW((void)kept.tensor("fnet.block1.1.conv_dw[left]"));
 }
 
 TEST(GraphFusion, NamesParseBack) {

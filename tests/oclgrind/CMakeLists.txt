@@ -66,6 +66,7 @@ set(BANET_OCLGRIND_FAMILIES
     "PointwiseConv|Ops/PointwiseConv*:PointwiseConv*||uninit"
     "DepthwiseConv|Ops/DepthwiseConv*:DepthwiseConv*||uninit"
     "ExpandDepthwise|Ops/ExpandDepthwise*:ExpandDepthwise*||uninit"
+    "DepthwiseProject|Ops/DepthwiseProject*:DepthwiseProject*||uninit"
     "ConvTranspose2d|Ops/ConvTranspose2d*:ConvTranspose2d*||uninit"
     "ConvTranspose3d|Ops/ConvTranspose3d*:ConvTranspose3d*||uninit"
     "CorrelationVolume|Ops/CorrelationVolume*:CorrelationVolume*||no-uninit"
