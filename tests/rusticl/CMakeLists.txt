@@ -27,7 +27,7 @@ set(_rusticl_env "${BANET_TEST_ENV}" "RUSTICL_ENABLE=llvmpipe"
 # forwards; what they leave out is device-independent or covered by a group here.
 # The operator groups run every case. With cold caches the label took 362 s of test time
 # (2-core Xeon, 2026-12-21, in scripts/test.sh's ctest -j2: about 3 minutes of the run).
-set(_ops Conv2d Conv3d PointwiseConv DepthwiseConv ExpandDepthwise ConvTranspose2d
+set(_ops Conv2d Conv3d PointwiseConv DepthwiseConv DepthwiseProject ExpandDepthwise ConvTranspose2d
          ConvTranspose3d CorrelationVolume L2Normalize
          DisparityRegression ContextUpsample DeconvContextUpsample BilateralSplit Elementwise
          ResizeBilinear
