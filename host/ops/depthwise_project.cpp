@@ -20,7 +20,9 @@ DepthwiseProjectTile defaultDepthwiseProjectTile(const KernelConfig& resolved) {
 
 std::size_t depthwiseProjectLocalBytes(const KernelConfig& resolved, DepthwiseProjectTile tile,
                                        int hidden) {
-  const std::size_t acc_bytes = resolved.precision == Precision::kF16 ? 2 : 4;
+  // ACC is half only with native fp16 arithmetic; emulated fp16 computes in float.
+  const std::size_t acc_bytes =
+      resolved.precision == Precision::kF16 && !resolved.fp16_emulated ? 2 : 4;
   return static_cast<std::size_t>(kLocalTiles) * tile.width * ceilDiv(hidden, resolved.cb) *
          resolved.cb * acc_bytes;
 }
