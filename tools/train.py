@@ -309,7 +309,7 @@ def train(args: argparse.Namespace) -> int:
     print(f'{len(train_pairs)} training pairs, '
           f'{len(test_pairs) if test_pairs else 0} held-out pairs; device {device}, '
           f'{torch.get_num_threads()} threads, batch {args.batch}, crop {args.crop[0]}x'
-          f'{args.crop[1]}', file=sys.stderr)
+          f'{args.crop[1]}, autocast {args.amp}', file=sys.stderr)
 
     log_path = os.path.join(args.run, 'log.csv')
     eval_path = os.path.join(args.run, 'eval.csv')
@@ -351,8 +351,13 @@ def train(args: argparse.Namespace) -> int:
         left = left.to(device).contiguous(memory_format=memory_format)
         right = right.to(device).contiguous(memory_format=memory_format)
         gt = gt.to(device)
-        disp, inter = model(left, right, return_intermediates=True)
-        loss = stereo_loss(disp, inter['d0'], gt)
+        # bf16 autocast (--amp bf16): the convolutions in bfloat16, what autocast keeps in
+        # float (softmax, the regression's sums) in float, and the loss on float outputs.
+        with torch.autocast(device_type=device.type, dtype=torch.bfloat16,
+                            enabled=args.amp == 'bf16'):
+            disp, inter = model(left, right, return_intermediates=True)
+        disp, d0 = disp.float(), inter['d0'].float()
+        loss = stereo_loss(disp, d0, gt)
         if not torch.isfinite(loss):
             raise SystemExit(f'error: loss is {loss.item()} at step {step}; '
                              'the last checkpoint is intact')
@@ -410,6 +415,10 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap.add_argument('--seed', type=int, default=0)
     ap.add_argument('--device', choices=['auto', 'cpu', 'cuda'], default='auto')
     ap.add_argument('--threads', type=int, default=0, help='CPU threads (0: PyTorch default)')
+    ap.add_argument('--amp', choices=['off', 'bf16'], default='off',
+                    help='bf16 autocast of the forward pass (GPUs with bf16: Ampere and later; '
+                         'on a CPU without AVX512-BF16/AMX it is much slower, see '
+                         'tools/step_speed.py); evaluation stays in float32')
     ap.add_argument('--print-every', type=int, default=10)
     ap.add_argument('--checkpoint-every', type=int, default=50)
     ap.add_argument('--eval-every', type=int, default=250)
