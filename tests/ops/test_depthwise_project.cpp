@@ -168,12 +168,7 @@ TEST_P(DepthwiseProjectTest, EqualsTheTwoUnfusedOpsBitForBit) {
   depthwise.enqueue(din, between);
   project.enqueue(between, unfused, epi);
   fused.enqueue(din, out, epi);
-  const auto a = download(rt, out);
-  const auto b = download(rt, unfused);
-  ASSERT_EQ(a.size(), b.size());
-  std::size_t differing = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) differing += a[i] != b[i];
-  EXPECT_EQ(differing, 0u) << "of " << a.size() << " values";
+  EXPECT_TRUE(bitIdentical(download(rt, out), download(rt, unfused)));
 }
 
 std::string caseName(const ::testing::TestParamInfo<DepthwiseProjectTest::ParamType>& info) {

@@ -179,6 +179,17 @@ std::vector<float> EpilogueCheck::expected(const std::vector<float>& ref) const 
   return ::testing::AssertionFailure() << os.str();
 }
 
+::testing::AssertionResult bitIdentical(const std::vector<float>& actual,
+                                        const std::vector<float>& expected) {
+  if (actual.size() != expected.size())
+    return ::testing::AssertionFailure()
+           << actual.size() << " values against " << expected.size() << " expected";
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i < actual.size(); ++i) differing += actual[i] != expected[i];
+  if (differing == 0) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << differing << " of " << actual.size() << " values differ";
+}
+
 Tolerance storageTolerance(const KernelConfig& config, Tolerance fp32) {
   if (config.precision == Precision::kF32) return fp32;
   // Storage rounding of a half: 2^-11 relative when rounded to nearest (vstore_half_rte);

@@ -102,6 +102,11 @@ struct Tolerance {
                                     const std::vector<float>& expected, const Shape& shape,
                                     Tolerance tol);
 
+// Every value of `actual` equals `expected` bit for bit (NaNs count as differing); the
+// message gives how many of how many differ. For fused ops against the launches they fuse.
+::testing::AssertionResult bitIdentical(const std::vector<float>& actual,
+                                        const std::vector<float>& expected);
+
 // The arithmetic part of a kernel's error does not depend on storage; fp16 storage adds
 // rounding of the stored result: half has an 11-bit significand, so 2^-11 relative.
 Tolerance storageTolerance(const KernelConfig& config, Tolerance fp32);
