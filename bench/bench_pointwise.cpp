@@ -164,7 +164,8 @@ void benchPointwise(banet::runtime::Runtime& rt, const Options& o, const KernelC
     banet::ops::PointwiseConv pw(rt, {cin, cout, Activation::kRelu6}, weight, bias, config, tile);
     const Timing t = measure(rt, o.runs, [&] { pw.enqueue(in, out); });
     const PointwiseTile& used = pw.tile();
-    const PointwiseTile def = banet::ops::defaultPointwiseTile(rt.resolve(config));
+    const PointwiseTile def =
+        banet::ops::defaultPointwiseTile(rt.resolve(config), rt.device().native_float_width, cout);
     const bool is_default = used.width == def.width && used.out_blocks == def.out_blocks;
     report(config, layer,
            "PointwiseConv TW" + std::to_string(used.width) + " OB" +

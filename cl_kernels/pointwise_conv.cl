@@ -20,6 +20,23 @@
 #define HAS_RESIDUAL 0
 #endif
 
+// The tile's multiply-adds over all input blocks; FETCH is pixel p's block reference.
+#define POINTWISE_MACS(FETCH)                                                         \
+  for (int ib = 0; ib < in_blocks; ++ib) {                                            \
+    BLOCK_REF v[TW];                                                                  \
+    _Pragma("unroll") for (int p = 0; p < TW; ++p) v[p] = FETCH;                      \
+    /* all lanes: padding lanes of input and weight are zero */                       \
+    _Pragma("unroll") for (int l = 0; l < CB; ++l) {                                  \
+      ACC lane[TW];                                                                   \
+      _Pragma("unroll") for (int p = 0; p < TW; ++p) lane[p] = FETCHED_LANE(v[p], l); \
+      _Pragma("unroll") for (int o = 0; o < OB; ++o) {                                \
+        const ACCV wv = LOAD_WEIGHT(weight, row_blocks, group, (ib * CB + l) * OB + o); \
+        _Pragma("unroll") for (int p = 0; p < TW; ++p) acc[o][p] =                    \
+            MADV((ACCV)(lane[p]), wv, acc[o][p]);                                     \
+      }                                                                               \
+    }                                                                                 \
+  }
+
 // weight: [groups][cin_pad][OB][CB], groups = ceil(ceil(cout / CB) / OB), cin_pad = cin rounded
 //         up to CB; zeros beyond cin and cout, so a group's blocks lie side by side per channel;
 //         rows (group) of cin_pad·OB blocks.
@@ -50,22 +67,16 @@ __kernel void pointwise_conv(TENSOR_IN(in), int in_c, WEIGHTS(weight), __global 
     for (int p = 0; p < TW; ++p) acc[o][p] = (ACCV)(0);
 
   const int row_blocks = in_blocks * CB * OB;  // a row: one group's weights
-  for (int ib = 0; ib < in_blocks; ++ib) {
-    BLOCK_REF v[TW];
-#pragma unroll
-    for (int p = 0; p < TW; ++p) v[p] = FETCH_BLOCK(in, ib, py[p], px[p]);
-#pragma unroll
-    for (int l = 0; l < CB; ++l) {  // all lanes: padding lanes of input and weight are zero
-      ACC lane[TW];
-#pragma unroll
-      for (int p = 0; p < TW; ++p) lane[p] = FETCHED_LANE(v[p], l);
-#pragma unroll
-      for (int o = 0; o < OB; ++o) {
-        const ACCV wv = LOAD_WEIGHT(weight, row_blocks, group, (ib * CB + l) * OB + o);
-#pragma unroll
-        for (int p = 0; p < TW; ++p) acc[o][p] = MADV((ACCV)(lane[p]), wv, acc[o][p]);
-      }
-    }
+#if BLOCK_REF_IS_POINTER
+  // A whole tile of buffer pixels is consecutive in its block's plane: one pointer and
+  // constant offsets. TW pointers of their own took TW general registers, which spilled
+  // from 8 pixels on (PoCL, AVX-512: tiles of 16 accumulators need 8 or more).
+  if (p0 + TW <= hw) {
+    POINTWISE_MACS(in + ((size_t)ib * in_h * in_w + p0 + p) * CB)
+  } else
+#endif
+  {
+    POINTWISE_MACS(FETCH_BLOCK(in, ib, py[p], px[p]))
   }
 
 #pragma unroll

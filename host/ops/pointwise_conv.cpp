@@ -5,13 +5,24 @@ namespace {
 constexpr std::size_t kLocalTiles = 16;  // work-items per work-group along the pixels
 }
 
-PointwiseTile defaultPointwiseTile(const KernelConfig& resolved) {
+PointwiseTile defaultPointwiseTile(const KernelConfig& resolved, cl_uint native_float_width,
+                                   int cout) {
   if (resolved.tiles == TileClass::kGpu) return {2, 1};
   const int cb = resolved.cb;
-  // Measured with bench_pointwise on a 2-core AVX2 CPU (PoCL). cb 4/8: 4 pixels x 2 blocks,
-  // 8 accumulators + 2 weights + 1 broadcast of 16 ymm registers; 2x4 is as fast but wastes
-  // more blocks when cout/cb is not a multiple of 4. cb 16: a float16 takes two registers,
-  // so 4 x 1 (2x2 and 6x1 measure the same).
+  // Measured with bench_pointwise (PoCL, cb 16, 96x128 and 120x160; docs/performance.md
+  // section 12). AVX-512 (native width 16): a float16 fills one of 32 registers, so 4 x 1
+  // keeps only 4 multiply-add chains in flight, too few for the FMA latency; 6 x 2 (12
+  // accumulators) ran 1.5-1.9x faster on a Zen 5, 8 x 1 nearly as fast where the block
+  // count is odd. Both need the kernel's one-pointer whole tiles, or the pixels' pointers
+  // spill.
+  if (cb >= 16 && native_float_width >= 16) {
+    if (ceilDiv(cout, cb) % 2 == 0) return {6, 2};
+    return {8, 1};
+  }
+  // AVX2: cb 4/8: 4 pixels x 2 blocks, 8 accumulators + 2 weights + 1 broadcast of 16 ymm
+  // registers; 2x4 is as fast but wastes more blocks when cout/cb is not a multiple of 4.
+  // cb 16: a float16 takes two registers, so 4 x 1 (2x2, 5x1 and 6x1 measure the same or
+  // slower).
   if (cb >= 16) return {4, 1};
   return {4, 2};
 }
@@ -38,7 +49,8 @@ PointwiseConv::PointwiseConv(runtime::Runtime& rt, const PointwiseConvDesc& desc
     : rt_(rt), desc_(desc), config_(config), tile_(tile) {
   const std::string op = "pointwise_conv";
   require(desc.cin > 0 && desc.cout > 0, op, "channel counts must be positive");
-  if (tile_.width == 0 && tile_.out_blocks == 0) tile_ = defaultPointwiseTile(rt.resolve(config));
+  if (tile_.width == 0 && tile_.out_blocks == 0)
+    tile_ = defaultPointwiseTile(rt.resolve(config), rt.device().native_float_width, desc.cout);
   require(tile_.width >= 1 && tile_.width <= 16 && tile_.out_blocks >= 1 && tile_.out_blocks <= 4,
           op,
           "tile must be 1..16 pixels x 1..4 blocks, got " + std::to_string(tile_.width) + "x" +

@@ -21,9 +21,11 @@ struct PointwiseTile {
   int out_blocks = 0;  // OB, 1..4
 };
 
-// The tile measured fastest for a channel block (see bench/bench_pointwise.cpp) on CPUs;
-// GPU-class configs take 2 pixels × 1 block (many work-items, few registers each).
-PointwiseTile defaultPointwiseTile(const KernelConfig& resolved);
+// The tile measured fastest (see bench/bench_pointwise.cpp) on CPUs for a channel block, the
+// device's CL_DEVICE_NATIVE_VECTOR_WIDTH_FLOAT (its SIMD registers) and cout; GPU-class
+// configs take 2 pixels × 1 block (many work-items, few registers each).
+PointwiseTile defaultPointwiseTile(const KernelConfig& resolved, cl_uint native_float_width,
+                                   int cout);
 
 class PointwiseConv {
  public:

@@ -37,6 +37,10 @@ const PointwiseCase kCases[] = {
     {"tile5x3_wide", 70, 52, 5, 9, true, Activation::kRelu6, true, 0, 52, {5, 3}},
     {"whole_tiles", 24, 16, 4, 8, false, Activation::kNone, false, 0, 16, {}},
     {"tile1x1", 9, 17, 3, 5, false, Activation::kRelu, false, 2, 21, {1, 1}},
+    // The AVX-512 defaults (defaultPointwiseTile): whole tiles through one pointer, then a
+    // partial one (63 = 10 x 6 + 3 and 55 = 6 x 8 + 7 pixels).
+    {"tile6x2", 40, 64, 7, 9, true, Activation::kRelu6, true, 0, 64, {6, 2}},
+    {"tile8x1", 33, 48, 5, 11, true, Activation::kNone, false, 5, 56, {8, 1}},
 };
 
 void PrintTo(const PointwiseCase& c, std::ostream* os) {
@@ -82,6 +86,27 @@ INSTANTIATE_TEST_SUITE_P(Ops, PointwiseConvTest,
                          ::testing::Combine(::testing::ValuesIn(allConfigs()),
                                             ::testing::ValuesIn(kCases)),
                          caseName);
+
+TEST(PointwiseConvTile, FollowsTheDevicesRegisters) {
+  KernelConfig cpu16;
+  cpu16.cb = 16;
+  cpu16.tiles = TileClass::kCpu;
+  KernelConfig cpu8 = cpu16;
+  cpu8.cb = 8;
+  KernelConfig gpu = cpu16;
+  gpu.tiles = TileClass::kGpu;
+  auto tile = [](const KernelConfig& c, cl_uint width, int cout) {
+    const ops::PointwiseTile t = ops::defaultPointwiseTile(c, width, cout);
+    return std::to_string(t.width) + "x" + std::to_string(t.out_blocks);
+  };
+  EXPECT_EQ(tile(cpu16, 8, 64), "4x1");  // AVX2: a float16 is two of 16 registers
+  EXPECT_EQ(tile(cpu8, 8, 64), "4x2");
+  EXPECT_EQ(tile(cpu16, 16, 64), "6x2");  // AVX-512: 12 chains, 4 blocks in 2 groups
+  EXPECT_EQ(tile(cpu16, 16, 48), "8x1");  // 3 blocks: no group of 2 half empty
+  EXPECT_EQ(tile(cpu16, 16, 17), "6x2");  // 2 blocks (17 channels round up)
+  EXPECT_EQ(tile(cpu8, 16, 64), "4x2");
+  EXPECT_EQ(tile(gpu, 16, 64), "2x1");
+}
 
 TEST(PointwiseConvErrors, RejectsBadDescriptionsAndArguments) {
   auto& rt = testRuntime();
