@@ -10,8 +10,6 @@ import json
 import statistics
 import time
 
-import numpy as np
-
 
 def timed(fn, warmup, runs):
     for _ in range(warmup):
@@ -32,8 +30,9 @@ def main() -> None:
     ap.add_argument('--runs', type=int, default=3)
     a = ap.parse_args()
     results, notes = {}, {}
-    try:
+    try:  # numpy too: Debian's python3-opencv brings python3-numpy, a bare python3 has neither
         import cv2
+        import numpy as np
     except ImportError:
         print(json.dumps({'results': {}, 'notes': {
             'opencv': 'no cv2 in /usr/bin/python3 (apt-get install python3-opencv)'}}))
