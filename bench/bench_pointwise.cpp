@@ -1,5 +1,6 @@
-// bench_pointwise: times ops::PointwiseConv (per tile) against ops::Conv2d with k = 1, and
-// ops::DepthwiseConv3x3 (per tile width), by profiling events; prints ms and GFLOP/s.
+// bench_pointwise: times ops::PointwiseConv (per tile) against ops::Conv2d with k = 1,
+// ops::DepthwiseConv3x3 (per tile width) and ops::Conv2dWinograd (per tile and transform
+// size), by profiling events; prints ms and GFLOP/s.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "host/ops/conv2d.h"
+#include "host/ops/conv2d_winograd.h"
 #include "host/ops/depthwise_conv.h"
 #include "host/ops/pointwise_conv.h"
 
@@ -24,6 +26,7 @@ using banet::KernelConfig;
 using banet::Shape;
 using banet::ops::Activation;
 using banet::ops::PointwiseTile;
+using banet::ops::WinogradTile;
 
 struct Options {
   int runs = 20;
@@ -31,21 +34,27 @@ struct Options {
   std::vector<int> cbs{8, 16};
   std::vector<PointwiseTile> tiles{{4, 2}, {4, 1}, {2, 4}, {2, 2}, {6, 1}};
   std::vector<int> dw_tiles{4, 8};
+  std::vector<WinogradTile> wino_tiles{{0, 0, 0, 0}, {2, 2, 1, 2}, {1, 3, 2, 4}, {1, 2, 3, 4}};
   bool fp16 = false;
-  bool pointwise = true, conv2d = true, depthwise = true;  // --ops
+  bool pointwise = true, conv2d = true, depthwise = true, winograd = false;  // --ops
 };
 
 void printHelp() {
   std::printf(
       "usage: bench_pointwise [--runs N] [--size HxW] [--cb 8,16] [--tiles 4x2,8x1] [--fp16]\n"
-      "                       [--dw-tiles 4,8] [--ops pw,conv2d,dw]\n"
+      "                       [--dw-tiles 4,8] [--wino-tiles 2x2x1x2,1x3x2x4]\n"
+      "                       [--ops pw,conv2d,dw,wino]\n"
       "Times 1x1 convs 64->128 and 128->64 and 128-channel depthwise 3x3 (stride 1 and 2)\n"
       "at HxW (default 120x160) by profiling events: median and minimum of N runs (default\n"
       "20) after two warm-ups, in ms and GFLOP/s. Runs ops::PointwiseConv with each tile\n"
       "(TWxOB = pixels x output blocks per work-item, default 4x2,4x1,2x4,2x2,6x1; 0x0 = the\n"
       "op's default, which is marked *), ops::Conv2d with k=1, and ops::DepthwiseConv3x3 with\n"
       "each --dw-tiles width (default 4,8). --cb: channel blocks (4, 8, 16; default 8,16).\n"
-      "--fp16: fp16 storage instead of fp32. --ops: any of pw (PointwiseConv), conv2d, dw.\n"
+      "--fp16: fp16 storage instead of fp32. --ops: any of pw (PointwiseConv), conv2d, dw\n"
+      "(default those three), wino: ops::Conv2dWinograd 3x3 64->64 and 96->48 (GFLOP/s as\n"
+      "the direct conv's work) with each --wino-tiles OBxTTxNPxWM (output blocks x tiles x\n"
+      "positions at a time x output tile side 2 or 4; default 0x0x0x0 (the op's default,\n"
+      "marked *),2x2x1x2,1x3x2x4,1x2x3x4).\n"
       "Device: env BANET_DEVICE (see banet_devices --help).\n");
 }
 
@@ -72,14 +81,26 @@ std::pair<int, int> parsePair(const std::string& s) {
 }
 
 std::string parseOp(const std::string& s) {
-  if (s != "pw" && s != "conv2d" && s != "dw")
-    throw std::invalid_argument("--ops takes pw, conv2d, dw; got '" + s + "'");
+  if (s != "pw" && s != "conv2d" && s != "dw" && s != "wino")
+    throw std::invalid_argument("--ops takes pw, conv2d, dw, wino; got '" + s + "'");
   return s;
 }
 
 PointwiseTile parseTile(const std::string& s) {
   const auto [tw, ob] = parsePair(s);
   return {tw, ob};
+}
+
+WinogradTile parseWinogradTile(const std::string& s) {
+  const std::vector<int> v = parseList<int>(
+      [&] {
+        std::string t = s;
+        std::replace(t.begin(), t.end(), 'x', ',');
+        return t;
+      }(),
+      parseInt);
+  if (v.size() != 4) throw std::invalid_argument("expected OBxTTxNPxWM, got '" + s + "'");
+  return {v[0], v[1], v[2], v[3]};
 }
 
 Options parseArgs(int argc, char** argv) {
@@ -100,12 +121,15 @@ Options parseArgs(int argc, char** argv) {
       o.tiles = parseList<PointwiseTile>(value(), parseTile);
     } else if (arg == "--dw-tiles") {
       o.dw_tiles = parseList<int>(value(), parseInt);
+    } else if (arg == "--wino-tiles") {
+      o.wino_tiles = parseList<WinogradTile>(value(), parseWinogradTile);
     } else if (arg == "--ops") {
-      o.pointwise = o.conv2d = o.depthwise = false;
+      o.pointwise = o.conv2d = o.depthwise = o.winograd = false;
       for (const std::string& op : parseList<std::string>(value(), parseOp)) {
         o.pointwise |= op == "pw";
         o.conv2d |= op == "conv2d";
         o.depthwise |= op == "dw";
+        o.winograd |= op == "wino";
       }
     } else if (arg == "--fp16") {
       o.fp16 = true;
@@ -199,6 +223,31 @@ void benchDepthwise(banet::runtime::Runtime& rt, const Options& o, const KernelC
   }
 }
 
+void benchWinograd(banet::runtime::Runtime& rt, const Options& o, const KernelConfig& config,
+                   int cin, int cout) {
+  const Shape in_shape{cin, o.h, o.w};
+  DeviceTensor in(rt, in_shape, config);
+  banet::upload(rt, randomValues(in_shape.elements(), 1), in);
+  DeviceTensor out(rt, {cout, o.h, o.w}, config);
+  const auto weight = randomValues(static_cast<std::size_t>(cout) * cin * 9, 2);
+  const auto bias = randomValues(cout, 3);
+  const double flops = 2.0 * 9 * cin * cout * o.h * o.w;
+  const std::string layer = "3x3 " + std::to_string(cin) + "->" + std::to_string(cout) + " " +
+                            std::to_string(o.h) + "x" + std::to_string(o.w);
+  const WinogradTile def = banet::ops::winogradTile(cout, rt.resolve(config));
+  for (const WinogradTile& asked : o.wino_tiles) {
+    const WinogradTile tile = asked.output_blocks == 0 ? def : asked;
+    banet::ops::Conv2dWinograd conv(rt, cin, cout, Activation::kRelu6, weight, bias, config, tile);
+    const bool is_default = tile.output_blocks == def.output_blocks && tile.tiles == def.tiles &&
+                            tile.positions == def.positions && tile.size == def.size;
+    report(config, layer,
+           "Winograd F" + std::to_string(tile.size) + " " + std::to_string(tile.output_blocks) +
+               "x" + std::to_string(tile.tiles) + "x" + std::to_string(tile.positions) +
+               (is_default ? " *" : ""),
+           measure(rt, o.runs, [&] { conv.enqueue(in, out, {}, "winograd"); }), flops);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -224,6 +273,10 @@ int main(int argc, char** argv) {
       if (o.depthwise) {
         benchDepthwise(rt, o, config, 128, 1);
         benchDepthwise(rt, o, config, 128, 2);
+      }
+      if (o.winograd) {
+        benchWinograd(rt, o, config, 64, 64);
+        benchWinograd(rt, o, config, 96, 48);
       }
     }
     return 0;

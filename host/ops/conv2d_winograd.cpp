@@ -4,29 +4,47 @@
 
 namespace banet::ops {
 namespace {
-// G of F(2×2, 3×3): U = G g Gᵀ.
-constexpr double kG[4][3] = {{1, 0, 0}, {0.5, 0.5, 0.5}, {0.5, -0.5, 0.5}, {0, 0, 1}};
+// G of F(2×2, 3×3) and of F(4×4, 3×3) (points 0, ±1, ±2): U = G g Gᵀ.
+constexpr double kG2[4][3] = {{1, 0, 0}, {0.5, 0.5, 0.5}, {0.5, -0.5, 0.5}, {0, 0, 1}};
+constexpr double kG4[6][3] = {{1.0 / 4, 0, 0},
+                              {-1.0 / 6, -1.0 / 6, -1.0 / 6},
+                              {-1.0 / 6, 1.0 / 6, -1.0 / 6},
+                              {1.0 / 24, 1.0 / 12, 1.0 / 6},
+                              {1.0 / 24, -1.0 / 12, 1.0 / 6},
+                              {0, 0, 1}};
+
+double gOf(int size, int row, int col) {
+  return size == 4 ? kG4[row][col] : kG2[row][col];
+}
+
+bool positionsFit(const WinogradTile& t) {
+  if (t.size == 2) return t.positions == 1 || t.positions == 2 || t.positions == 4;
+  return t.size == 4 && t.positions >= 1 && t.positions <= 6 && 36 % t.positions == 0;
+}
 }  // namespace
 
 std::vector<float> packWinogradWeight(const std::vector<float>& w, int cout, int cin, int cb,
-                                      int ob) {
+                                      int ob, int size) {
+  const int side = size + 2, positions = side * side;
   const int cin_pad = ceilDiv(cin, cb) * cb;
   const int groups = ceilDiv(ceilDiv(cout, cb), ob);
-  std::vector<float> out(static_cast<std::size_t>(groups) * 16 * cin_pad * ob * cb, 0.0f);
+  std::vector<float> out(static_cast<std::size_t>(groups) * positions * cin_pad * ob * cb, 0.0f);
   for (int oc = 0; oc < cout; ++oc)
     for (int ic = 0; ic < cin; ++ic) {
       const float* g = &w[(static_cast<std::size_t>(oc) * cin + ic) * 9];
-      std::array<std::array<double, 3>, 4> gg{};  // G g
-      for (int i = 0; i < 4; ++i)
+      std::array<std::array<double, 3>, 6> gg{};  // G g
+      for (int i = 0; i < side; ++i)
         for (int k = 0; k < 3; ++k)
-          for (int j = 0; j < 3; ++j) gg[i][k] += kG[i][j] * g[j * 3 + k];
-      for (int xi = 0; xi < 4; ++xi)
-        for (int nu = 0; nu < 4; ++nu) {
+          for (int j = 0; j < 3; ++j) gg[i][k] += gOf(size, i, j) * g[j * 3 + k];
+      for (int xi = 0; xi < side; ++xi)
+        for (int nu = 0; nu < side; ++nu) {
           double u = 0;  // (G g Gᵀ)[xi][nu]
-          for (int k = 0; k < 3; ++k) u += gg[xi][k] * kG[nu][k];
+          for (int k = 0; k < 3; ++k) u += gg[xi][k] * gOf(size, nu, k);
           const int block = oc / cb;
           const std::size_t dst =
-              (((static_cast<std::size_t>(block / ob) * 16 + xi * 4 + nu) * cin_pad + ic) * ob +
+              (((static_cast<std::size_t>(block / ob) * positions + xi * side + nu) * cin_pad +
+                ic) *
+                   ob +
                block % ob) *
                   cb +
               oc % cb;
@@ -37,13 +55,19 @@ std::vector<float> packWinogradWeight(const std::vector<float>& w, int cout, int
 }
 
 WinogradTile winogradTile(int cout, const KernelConfig& resolved) {
-  // Measured per layer on PoCL (2-core AMD EPYC, AVX2, cb 16, BANet-2D at 960x544;
-  // docs/performance.md): 2 blocks × 2 tiles a position at a time is 1.2–1.3× faster than
-  // 1 × 1 with 4 positions a pass where the output has an even number of blocks; on an odd
-  // number the second block of the last group is wasted work, and 1 × 1 × 4 is faster.
-  // GPU-class: one tile and block per work-item, so a layer has many work-items.
+  // Measured per layer on PoCL (2-core AMD EPYC, AVX2; bench_pointwise --ops wino and
+  // BANet-2D at 960x544, docs/performance.md sections 10 and 12). GPU-class: one tile and
+  // block per work-item, so a layer has many work-items.
   if (resolved.tiles == TileClass::kGpu) return {1, 1, 4};
-  if (ceilDiv(cout, resolved.cb) % 2 == 0) return {2, 2, 1};
+  const bool even_blocks = ceilDiv(cout, resolved.cb) % 2 == 0;
+  // cb 16: F(4×4) at 1.2–1.6× F(2×2)'s rate from 17×30 to 136×240 pixels, 2 blocks × 2
+  // tiles a position at a time on an even number of blocks, 1 block × 3 tiles × 2
+  // positions on an odd one (no wasted block).
+  if (resolved.cb >= 16) return even_blocks ? WinogradTile{2, 2, 1, 4} : WinogradTile{1, 3, 2, 4};
+  // Narrower blocks, F(2×2): 2 blocks × 2 tiles a position at a time is 1.2–1.3× faster than
+  // 1 × 1 with 4 positions a pass on an even number of blocks; on an odd number the second
+  // block of the last group is wasted work, and 1 × 1 × 4 is faster.
+  if (even_blocks) return {2, 2, 1};
   return {1, 1, 4};
 }
 
@@ -63,23 +87,28 @@ Conv2dWinograd::Conv2dWinograd(runtime::Runtime& rt, int cin, int cout, Activati
   const std::string op = "conv2d (Winograd)";
   require(winogradSupports(config), op, "needs fp32, got config " + config.name());
   require(tile_.output_blocks >= 1 && tile_.output_blocks <= 4 && tile_.tiles >= 1 &&
-              tile_.tiles <= 4 &&
-              (tile_.positions == 1 || tile_.positions == 2 || tile_.positions == 4),
-          op, "tile must be 1-4 blocks x 1-4 tiles x 1, 2 or 4 positions");
+              tile_.tiles <= 4 && positionsFit(tile_),
+          op,
+          "tile must be 1-4 blocks x 1-4 tiles of side 2 (1, 2 or 4 positions at a time) or 4 "
+          "(1, 2, 3, 4 or 6)");
   requireWeightCount(op, weight.size(), static_cast<std::size_t>(cout) * cin * 9,
                      "cout x cin x 3 x 3");
   requireBiasCount(op, bias.size(), cout);
   const std::size_t row_blocks =
       static_cast<std::size_t>(ceilDiv(cin, config.cb)) * config.cb * tile_.output_blocks;
-  weight_ = uploadWeights(rt, packWinogradWeight(weight, cout, cin, config.cb, tile_.output_blocks),
-                          row_blocks, config);
+  weight_ = uploadWeights(
+      rt, packWinogradWeight(weight, cout, cin, config.cb, tile_.output_blocks, tile_.size),
+      row_blocks, config);
   bias_ = uploadValues(rt, biasOrZeros(bias, cout, config.cb), config);
   (void)kernel(false);  // build errors surface at construction
 }
 
 const runtime::Kernel& Conv2dWinograd::kernel(bool residual) const {
   return kernels_.get(rt_, config_, act_,
-                      {{"NP", tile_.positions}, {"OB", tile_.output_blocks}, {"TT", tile_.tiles}},
+                      {{"NP", tile_.positions},
+                       {"OB", tile_.output_blocks},
+                       {"TT", tile_.tiles},
+                       {"WM", tile_.size}},
                       residual);
 }
 
@@ -90,10 +119,10 @@ void Conv2dWinograd::enqueue(const DeviceTensor& in, DeviceTensor& out, const Ep
   const runtime::Kernel& k = kernel(epi.residual != nullptr);
   k.setArgs(in.arg(), in.shape().c, weight_, bias_, residualArg(epi, in), out.arg(),
             epi.channel_offset, cout_);
-  const std::size_t tiles_w = static_cast<std::size_t>(ceilDiv(in.shape().w, 2));
+  const std::size_t tiles_w = static_cast<std::size_t>(ceilDiv(in.shape().w, tile_.size));
   const std::size_t items_w =
       static_cast<std::size_t>(ceilDiv(static_cast<int>(tiles_w), tile_.tiles));
-  const std::size_t tiles_h = static_cast<std::size_t>(ceilDiv(in.shape().h, 2));
+  const std::size_t tiles_h = static_cast<std::size_t>(ceilDiv(in.shape().h, tile_.size));
   rt_.launch(k,
              runtime::Range(items_w, tiles_h,
                             static_cast<std::size_t>(

@@ -1,9 +1,9 @@
-// Dense 3×3 stride-1 convolution (zero padding 1) by Winograd F(2×2, 3×3), with conv2d's
-// fused bias / residual / activation epilogue: 2.25× fewer multiply-adds than the direct
-// kernel. Kernel: cl_kernels/conv2d_winograd.cl. ops::Conv2d chooses it (conv2d.cpp,
-// useWinograd). fp32 only: with fp16 storage the transformed weights U = G g Gᵀ are rounded
-// to half, an error the (half) weights of the direct kernel do not have (measured 5.3e-3
-// on 16 input channels where the direct kernel's bound is 3.9e-4).
+// Dense 3×3 stride-1 convolution (zero padding 1) by Winograd F(2×2, 3×3) or F(4×4, 3×3),
+// with conv2d's fused bias / residual / activation epilogue: 2.25× (4×) fewer multiply-adds
+// than the direct kernel. Kernel: cl_kernels/conv2d_winograd.cl. ops::Conv2d chooses it
+// (conv2d.cpp, useWinograd). fp32 only: with fp16 storage the transformed weights U = G g Gᵀ are
+// rounded to half, an error the (half) weights of the direct kernel do not have (measured 5.3e-3 on
+// 16 input channels where the direct kernel's bound is 3.9e-4).
 #pragma once
 
 #include <optional>
@@ -14,12 +14,13 @@
 
 namespace banet::ops {
 
-// A work-item's share (cl_kernels/conv2d_winograd.cl): OB output blocks × TT adjacent 2×2
-// tiles, NP of the 16 transform positions per pass over the input.
+// A work-item's share (cl_kernels/conv2d_winograd.cl): OB output blocks × TT adjacent
+// size×size tiles, NP of the transform positions ((size + 2)², 16 or 36) at a time.
 struct WinogradTile {
   int output_blocks = 1;
   int tiles = 1;
   int positions = 4;
+  int size = 2;  // WM, the output tile side: F(2×2, 3×3) or F(4×4, 3×3)
 };
 // The tile for `cout` output channels in a resolved config, as measured (the .cpp says where).
 WinogradTile winogradTile(int cout, const KernelConfig& resolved);
@@ -54,11 +55,11 @@ class Conv2dWinograd {
   runtime::Buffer bias_;
 };
 
-// [cout][cin][3][3] -> U = G g Gᵀ (4×4 per channel pair, computed in double), packed as
-// cl_kernels/conv2d_winograd.cl reads it with `ob` output blocks per work-item:
-// [groups][16 (ξ·4 + ν)][cin_pad][ob][cb], zero padded (exposed for tests).
+// [cout][cin][3][3] -> U = G g Gᵀ ((size + 2)² per channel pair, computed in double), packed
+// as cl_kernels/conv2d_winograd.cl reads it with `ob` output blocks per work-item:
+// [groups][positions (ξ·(size + 2) + ν)][cin_pad][ob][cb], zero padded (exposed for tests).
 std::vector<float> packWinogradWeight(const std::vector<float>& w, int cout, int cin, int cb,
-                                      int ob);
+                                      int ob, int size = 2);
 
 // True where the config can run the kernel: fp32 storage and arithmetic.
 bool winogradSupports(const KernelConfig& config);

@@ -50,6 +50,7 @@ void expectMatchesDirect(const KernelConfig& config, const WinogradCase& c,
   const auto weight = randomValues(static_cast<std::size_t>(c.cout) * c.cin * 9, 2);
   const auto bias = c.bias ? randomValues(c.cout, 3) : std::vector<float>{};
   ops::Conv2dWinograd conv(rt, c.cin, c.cout, c.act, weight, bias, config, tile);
+  const int size = conv.tile().size;
   const Shape own{c.cout, c.h, c.w};
   EpilogueCheck check(rt, config, own, c.residual, c.channel_offset, c.out_channels);
   DeviceTensor din = makeTensor(rt, in_shape, config, in);
@@ -66,7 +67,11 @@ void expectMatchesDirect(const KernelConfig& config, const WinogradCase& c,
   // and |G g Gᵀ| <= 2.25·max|g|, so the rounded intermediates are up to 9 times larger, and
   // Aᵀ (.) A sums 9 of the 16 products of a tile. A wrong tap, sign or position errs by ~0.1.
   const double n = static_cast<double>(c.cin) * 9;
-  EXPECT_TRUE(allClose(got, expected, check.outputShape(), {8e-6 * n, 1e-5}));
+  // F(4×4) rounds larger intermediates still (|Bᵀ d B| <= 100·max|d|, Aᵀ's rows weigh up to
+  // 19), but its products' G factors are small (|G g Gᵀ| <= max|g|): measured here at most
+  // 4.7e-7·n, so the same bound holds with a margin of 17.
+  EXPECT_TRUE(allClose(got, expected, check.outputShape(), {8e-6 * n, 1e-5}))
+      << "F(" << size << "x" << size << ", 3x3)";
 }
 
 std::vector<KernelConfig> winogradConfigs() {
@@ -94,8 +99,11 @@ INSTANTIATE_TEST_SUITE_P(Ops, Conv2dWinogradTest,
 
 // Every work-item tile the kernel is built in, not only those winogradTile picks today:
 // several blocks (with a partial last group), several tiles (sharing input columns), and
-// 1, 2 or 4 positions a pass, on the CPU default block and a narrower one.
-const WinogradTile kTiles[] = {{1, 1, 4}, {2, 2, 1}, {1, 2, 2}, {2, 1, 2}, {3, 3, 1}, {1, 4, 4}};
+// 1, 2 or 4 positions a pass, on the CPU default block and a narrower one; F(4×4) with
+// one position at a time, a whole row of six, and 3 blocks × 3 tiles × 4 (cb 16 runs its
+// defaults, 2 × 2 × 1 and 1 × 3 × 2, in Conv2dWinogradTest).
+const WinogradTile kTiles[] = {{1, 1, 4}, {2, 2, 1},    {1, 2, 2},    {2, 1, 2},   {3, 3, 1},
+                               {1, 4, 4}, {2, 2, 1, 4}, {1, 1, 6, 4}, {3, 3, 4, 4}};
 
 KernelConfig cpuConfig(int cb) {
   KernelConfig config;
@@ -120,33 +128,47 @@ INSTANTIATE_TEST_SUITE_P(Ops, Conv2dWinogradTileTest,
                            return std::string(std::get<2>(info.param).name) + "_ob" +
                                   std::to_string(t.output_blocks) + "_tt" +
                                   std::to_string(t.tiles) + "_np" + std::to_string(t.positions) +
-                                  "_" + std::get<0>(info.param).name();
+                                  (t.size == 2 ? "" : "_f" + std::to_string(t.size)) + "_" +
+                                  std::get<0>(info.param).name();
                          });
 
 // U = G g Gᵀ for a kernel that is 1 at one tap: the outer product of G's columns, placed at
-// (group, position, input channel, block in group, lane).
+// (group, position, input channel, block in group, lane), for F(2×2) and F(4×4).
 TEST(Conv2dWinogradWeights, TransformAndPlacementOfOneTap) {
-  const double g[4][3] = {{1, 0, 0}, {0.5, 0.5, 0.5}, {0.5, -0.5, 0.5}, {0, 0, 1}};
+  const double g2[6][3] = {{1, 0, 0}, {0.5, 0.5, 0.5}, {0.5, -0.5, 0.5}, {0, 0, 1}};
+  const double g4[6][3] = {{1.0 / 4, 0, 0},
+                           {-1.0 / 6, -1.0 / 6, -1.0 / 6},
+                           {-1.0 / 6, 1.0 / 6, -1.0 / 6},
+                           {1.0 / 24, 1.0 / 12, 1.0 / 6},
+                           {1.0 / 24, -1.0 / 12, 1.0 / 6},
+                           {0, 0, 1}};
   const int cout = 20, cin = 3, cb = 8, ob = 2;  // 3 blocks: groups of 2, the last partial
   const int oc = 17, ic = 2, ky = 0, kx = 1;
   std::vector<float> w(static_cast<std::size_t>(cout) * cin * 9, 0.0f);
   w[(static_cast<std::size_t>(oc) * cin + ic) * 9 + ky * 3 + kx] = 1.0f;
-  const auto u = ops::packWinogradWeight(w, cout, cin, cb, ob);
-  const int cin_pad = 8, groups = 2;
-  ASSERT_EQ(u.size(), static_cast<std::size_t>(groups) * 16 * cin_pad * ob * cb);
-  std::size_t nonzero = 0;
-  for (float v : u) nonzero += v != 0.0f;
-  EXPECT_EQ(nonzero, 6u);  // G's column ky = 0 has 3 non-zeros, column kx = 1 has 2
-  for (int xi = 0; xi < 4; ++xi)
-    for (int nu = 0; nu < 4; ++nu) {
-      const int block = oc / cb;
-      const std::size_t at =
-          (((static_cast<std::size_t>(block / ob) * 16 + xi * 4 + nu) * cin_pad + ic) * ob +
-           block % ob) *
-              cb +
-          oc % cb;
-      EXPECT_FLOAT_EQ(u[at], static_cast<float>(g[xi][ky] * g[nu][kx])) << xi << "," << nu;
-    }
+  for (int size : {2, 4}) {
+    const auto& g = size == 2 ? g2 : g4;
+    const int side = size + 2, positions = side * side;
+    const auto u = ops::packWinogradWeight(w, cout, cin, cb, ob, size);
+    const int cin_pad = 8, groups = 2;
+    ASSERT_EQ(u.size(), static_cast<std::size_t>(groups) * positions * cin_pad * ob * cb);
+    std::size_t nonzero = 0;
+    for (float v : u) nonzero += v != 0.0f;
+    // G's column ky = 0 and column kx = 1 have 3 and 2 non-zeros (F(2×2)), 5 and 4 (F(4×4))
+    EXPECT_EQ(nonzero, size == 2 ? 6u : 20u);
+    for (int xi = 0; xi < side; ++xi)
+      for (int nu = 0; nu < side; ++nu) {
+        const int block = oc / cb;
+        const std::size_t at =
+            (((static_cast<std::size_t>(block / ob) * positions + xi * side + nu) * cin_pad + ic) *
+                 ob +
+             block % ob) *
+                cb +
+            oc % cb;
+        EXPECT_FLOAT_EQ(u[at], static_cast<float>(g[xi][ky] * g[nu][kx]))
+            << "F" << size << " " << xi << "," << nu;
+      }
+  }
 }
 
 TEST(Conv2dWinogradChoice, DirectWinogradOrAutoByConfigAndShape) {
@@ -185,6 +207,12 @@ TEST(Conv2dWinogradErrors, RejectsBadConfigsTilesAndArguments) {
   config.storage = Storage::kBuffer;
   EXPECT_THROW(
       ops::Conv2dWinograd(rt, 4, 8, Activation::kNone, w, {}, config, WinogradTile{1, 1, 3}),
+      InvalidArgument);
+  EXPECT_THROW(  // 36 positions are not taken 5 at a time, nor is 3 an output tile side
+      ops::Conv2dWinograd(rt, 4, 8, Activation::kNone, w, {}, config, WinogradTile{1, 1, 5, 4}),
+      InvalidArgument);
+  EXPECT_THROW(
+      ops::Conv2dWinograd(rt, 4, 8, Activation::kNone, w, {}, config, WinogradTile{1, 1, 1, 3}),
       InvalidArgument);
   EXPECT_THROW(ops::Conv2dWinograd(rt, 4, 8, Activation::kNone, std::vector<float>(5), {}, config),
                InvalidArgument);
