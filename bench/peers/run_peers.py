@@ -12,7 +12,11 @@ to 1e-3 px by its golden tests).
 
     bench/peers/run_peers.py [--install] [--bench build/bin/banet_bench]
         [--model tests/data/banet2d_fixture_weights.safetensors] [--size WxH ...]
-        [--warmup 1] [--runs 3] [--json out.json]
+        [--warmup 1] [--runs 3] [--rounds 1] [--json out.json]
+
+With --rounds N, BANet-CL, ONNX Runtime and OpenVINO are timed in turn N times per size (a
+shared machine's speed drifts over minutes; timed one after the other, a slow minute falls
+on one peer only), and each round's ratio is printed beside the medians over the rounds.
 
 Run it with the tools/ venv (.venv/bin/python: torch, timm, safetensors). --install adds
 onnx, onnxruntime and openvino to that interpreter from PyPI and python3-opencv from Debian (OpenCV
@@ -70,7 +74,8 @@ def install() -> None:
 def banet_cl(bench: str, model: str, sizes, warmup: int, runs: int):
     with tempfile.TemporaryDirectory() as d:
         out = os.path.join(d, 'bench.json')
-        cmd = [bench, '--model', model, '--warmup', str(warmup), '--runs', str(runs), '--json', out]
+        cmd = [bench, '--model', model, '--warmup', str(warmup), '--runs', str(runs), '--no-startup',
+               '--json', out]
         for s in sizes:
             cmd += ['--size', s]
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
@@ -124,8 +129,9 @@ def max_abs(a, reference) -> float:
     return float(np.max(np.abs(a - b))) if a.size == b.size else float('nan')
 
 
-def openvino_peers(onnx_path: str, left, right, reference, warmup: int, runs: int, notes, size):
-    """OpenVINO's CPU plugin on the ONNX export: fp32, and bf16 where the CPU computes it.
+def openvino_requests(onnx_path: str, notes, size):
+    """OpenVINO's CPU plugin on the ONNX export: an infer request per precision, fp32 and
+    bf16 where the CPU computes it.
 
     Latency hint, threads = cores, the precision forced by INFERENCE_PRECISION_HINT (the
     plugin would otherwise pick bf16 on AMX/AVX512-BF16 CPUs on its own)."""
@@ -146,12 +152,7 @@ def openvino_peers(onnx_path: str, left, right, reference, warmup: int, runs: in
             compiled = core.compile_model(onnx_path, 'CPU', {
                 'PERFORMANCE_HINT': 'LATENCY', 'INFERENCE_PRECISION_HINT': precision,
                 'INFERENCE_NUM_THREADS': os.cpu_count() or 1})
-            request = compiled.create_infer_request()
-            feed = {'left': left, 'right': right}
-            print(f'{size}: OpenVINO {precision}...', file=sys.stderr)
-            out[precision] = timed(lambda: request.infer(feed), warmup, runs)
-            out[precision]['max_abs_vs_pytorch_px'] = max_abs(
-                request.infer(feed)[compiled.output(0)], reference)
+            out[precision] = (compiled.create_infer_request(), compiled.output(0))
         except Exception as e:  # noqa: BLE001 - report any plugin failure
             notes[f'openvino_cpu_{precision}_{size}'] = str(e).splitlines()[0]
     return out
@@ -166,6 +167,15 @@ def export_onnx(net, l, r, path: str) -> None:
         torch.onnx.export(net, (l, r), path, **kwargs)
 
 
+def merge_rounds(samples):
+    """One peer's timings over the rounds: the median of its round medians, the lowest
+    time, and each round's median."""
+    return {'median_ms': statistics.median(t['median_ms'] for t in samples),
+            'min_ms': min(t['min_ms'] for t in samples),
+            'max_ms': max(t['max_ms'] for t in samples),
+            'round_medians_ms': [t['median_ms'] for t in samples]}
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     ap.add_argument('--install', action='store_true')
@@ -174,19 +184,20 @@ def main() -> int:
     ap.add_argument('--size', action='append')
     ap.add_argument('--warmup', type=int, default=1)
     ap.add_argument('--runs', type=int, default=3)
+    ap.add_argument('--rounds', type=int, default=1,
+                    help='time BANet-CL, ONNX Runtime and OpenVINO in turn this many times per '
+                         'size, so a machine whose speed drifts slows each alike; prints each '
+                         "round's ratios (PyTorch and OpenCV: once)")
     ap.add_argument('--json')
     ap.add_argument('--onnx-dir', help='keep the ONNX exports here (default: a temporary dir)')
     args = ap.parse_args()
     sizes = args.size or DEFAULT_SIZES
+    rounds = max(1, args.rounds)
     if args.install:
         install()
 
     results = {s: {} for s in sizes}
     notes = {}
-    print('BANet-CL (banet_bench)...', file=sys.stderr)
-    for s, r in banet_cl(args.bench, args.model, sizes, args.warmup, args.runs).items():
-        results[s]['banet_cl'] = r
-
     import torch
     net = load_torch_model(args.model)
     with tempfile.TemporaryDirectory() as tmp:
@@ -207,6 +218,10 @@ def main() -> int:
             except Exception as e:  # noqa: BLE001 - report any exporter failure
                 notes[f'onnx_export_{s}'] = f'export failed: {e}'
                 onnx_path = None
+            # The peers timed in turn, round after round: name -> (what it says, a timing).
+            runners = {'banet_cl': ('BANet-CL (banet_bench)', lambda: banet_cl(
+                args.bench, args.model, [s], args.warmup, args.runs)[s])}
+            diffs = {}
             if onnx_path:
                 try:
                     import onnxruntime as ort
@@ -214,19 +229,29 @@ def main() -> int:
                     so.intra_op_num_threads = os.cpu_count() or 1
                     sess = ort.InferenceSession(onnx_path, so, providers=['CPUExecutionProvider'])
                     feed = {'left': l.numpy(), 'right': r.numpy()}
-                    print(f'{s}: ONNX Runtime...', file=sys.stderr)
-                    results[s]['onnxruntime_cpu'] = timed(lambda: sess.run(None, feed),
-                                                          args.warmup, args.runs)
-                    results[s]['onnxruntime_cpu']['max_abs_vs_pytorch_px'] = max_abs(
-                        sess.run(None, feed)[0], reference)
+                    diffs['onnxruntime_cpu'] = max_abs(sess.run(None, feed)[0], reference)
+                    runners['onnxruntime_cpu'] = ('ONNX Runtime', lambda: timed(
+                        lambda: sess.run(None, feed), args.warmup, args.runs))
                 except ImportError:
                     notes['onnxruntime_cpu'] = 'onnxruntime not installed (run with --install)'
                 except Exception as e:  # noqa: BLE001
                     notes[f'onnxruntime_cpu_{s}'] = str(e).splitlines()[0]
-            if onnx_path:
-                for precision, res in openvino_peers(onnx_path, l.numpy(), r.numpy(), reference,
-                                                     args.warmup, args.runs, notes, s).items():
-                    results[s][f'openvino_cpu_{precision}'] = res
+                ov_feed = {'left': l.numpy(), 'right': r.numpy()}
+                for precision, (request, output) in openvino_requests(onnx_path, notes, s).items():
+                    name = f'openvino_cpu_{precision}'
+                    diffs[name] = max_abs(request.infer(ov_feed)[output], reference)
+                    runners[name] = (f'OpenVINO {precision}', lambda request=request: timed(
+                        lambda: request.infer(ov_feed), args.warmup, args.runs))
+            samples = {name: [] for name in runners}
+            for k in range(rounds):
+                for name, (label, run) in runners.items():
+                    print(f'{s}: {label}' + (f', round {k + 1} of {rounds}' if rounds > 1 else '')
+                          + '...', file=sys.stderr)
+                    samples[name].append(run())
+            for name, timings in samples.items():
+                results[s][name] = merge_rounds(timings)
+                if name in diffs:
+                    results[s][name]['max_abs_vs_pytorch_px'] = diffs[name]
             # The OpenCV peers run in the system Python (Debian's python3-opencv).
             cmd = ['/usr/bin/python3', str(Path(__file__).with_name('cv_peers.py')), '--size', s,
                    '--warmup', str(args.warmup), '--runs', str(args.runs)]
@@ -246,16 +271,26 @@ def main() -> int:
           f'{"max |d - PyTorch| px":>22s}')
     for s in sizes:
         base = results[s]['banet_cl']['median_ms']
-        for peer, r in results[s].items():
+        for peer in ['banet_cl'] + [p for p in results[s] if p != 'banet_cl']:
+            r = results[s][peer]
             diff = r.get('max_abs_vs_pytorch_px')
             diff_text = f'{diff:22.2e}' if diff is not None else f'{"":22s}'
             print(f'{s:10s} {peer:22s} {r["median_ms"]:10.1f} {r["min_ms"]:10.1f} '
                   f'{r["median_ms"] / base:11.2f}x {diff_text}')
+    if rounds > 1:
+        print(f'per round, peer median / BANet-CL median ({rounds} rounds, in turn):')
+        for s in sizes:
+            ours = results[s]['banet_cl']['round_medians_ms']
+            for peer, r in results[s].items():
+                if peer != 'banet_cl' and 'round_medians_ms' in r:
+                    ratios = [t / b for t, b in zip(r['round_medians_ms'], ours)]
+                    print(f'{s:10s} {peer:22s} ' + ' '.join(f'{x:5.2f}' for x in ratios) +
+                          f'   median {statistics.median(ratios):.2f}')
     for k, v in notes.items():
         print(f'note: {k}: {v}')
     if args.json:
-        json.dump({'sizes': sizes, 'results': results, 'notes': notes}, open(args.json, 'w'),
-                  indent=2)
+        json.dump({'sizes': sizes, 'rounds': rounds, 'results': results, 'notes': notes},
+                  open(args.json, 'w'), indent=2)
     return 0
 
 
