@@ -53,9 +53,10 @@ class Conv2d {
   std::unique_ptr<Conv2dWinograd> winograd_;
 };
 
-// Whether a conv of `desc` runs by Winograd F(2×2, 3×3) in `config` (resolved): 3×3 stride 1
-// from a full-block input, fp32 arithmetic; conv3x3=winograd forces it there, =direct never;
-// auto takes it with CPU-class tiles and at least kWinogradMinChannels in and out.
+// Whether a conv of `desc` runs by Winograd (ops::winogradTile picks F(2×2) or F(4×4)) in `config`
+// (resolved): 3×3 stride 1 from a full-block input, fp32 arithmetic; conv3x3=winograd forces it
+// there, =direct never; auto takes it with CPU-class tiles and at least kWinogradMinChannels in and
+// out.
 bool useWinograd(const Conv2dDesc& desc, const KernelConfig& config);
 constexpr int kWinogradMinChannels = 16;
 

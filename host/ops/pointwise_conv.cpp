@@ -9,12 +9,13 @@ PointwiseTile defaultPointwiseTile(const KernelConfig& resolved, cl_uint native_
                                    int cout) {
   if (resolved.tiles == TileClass::kGpu) return {2, 1};
   const int cb = resolved.cb;
-  // Measured with bench_pointwise (PoCL, cb 16, 96x128 and 120x160; docs/performance.md
-  // section 12). AVX-512 (native width 16): a float16 fills one of 32 registers, so 4 x 1
-  // keeps only 4 multiply-add chains in flight, too few for the FMA latency; 6 x 2 (12
-  // accumulators) ran 1.5-1.9x faster on a Zen 5, 8 x 1 nearly as fast where the block
-  // count is odd. Both need the kernel's one-pointer whole tiles, or the pixels' pointers
-  // spill.
+  // Measured with bench_pointwise (PoCL, cb 16; docs/performance.md section 12). AVX-512
+  // (native width 16): a float16 fills one of 32 registers, so 4 x 1 keeps only 4
+  // multiply-add chains in flight, too few for the FMA latency; on a Zen 5 at 96x128, 6 x 2
+  // (12 accumulators) ran at 225-290 GFLOP/s where 4 x 1 ran at 124-190. It needs the
+  // kernel's one-pointer whole tiles, or the pixels' pointers spill. An odd block count
+  // (4 of BANet-2D's 141 pointwise launches) takes 8 x 1, slower than 6 x 2 on the even
+  // shapes measured but with no block computed in vain.
   if (cb >= 16 && native_float_width >= 16) {
     if (ceilDiv(cout, cb) % 2 == 0) return {6, 2};
     return {8, 1};

@@ -31,8 +31,8 @@ enum class MulAdd { kAuto, kFma, kMad };
 enum class TileClass { kAuto, kCpu, kGpu };
 
 // The algorithm of the dense 3×3 stride-1 convolutions: direct (cl_kernels/conv2d.cl) or
-// Winograd F(2×2, 3×3) (cl_kernels/conv2d_winograd.cl, fp32 arithmetic only). kAuto: where
-// it was measured faster (ops::Conv2d, host/ops/conv2d.cpp).
+// Winograd F(2×2, 3×3) or F(4×4, 3×3) (cl_kernels/conv2d_winograd.cl, fp32 arithmetic
+// only). kAuto: where it was measured faster (ops::Conv2d, host/ops/conv2d.cpp).
 enum class Conv3x3 { kAuto, kDirect, kWinograd };
 
 struct KernelConfig {

@@ -129,8 +129,9 @@ typedef struct banet_options {
      cb=4|8|16, storage=buffer|image, precision=fp32|fp16-storage|fp16|fp16-emulated,
      muladd=fma|mad|auto, tiles=cpu|gpu|auto ("cb=4,storage=image,muladd=mad"), and
      conv3x3=direct|winograd|auto: the algorithm of the dense 3x3 stride-1 convolutions
-     (auto: Winograd F(2x2,3x3) in fp32 with CPU-class tiles, where it was measured
-     faster; direct elsewhere; winograd where it applies, fp32 only). A bad spec is
+     (auto: Winograd F(4x4,3x3) with cb 16, F(2x2,3x3) with narrower blocks, in fp32 with
+     CPU-class tiles, where it was measured faster; direct elsewhere; winograd where it
+     applies, fp32 only). A bad spec is
      BANET_INVALID_ARGUMENT. NULL or "": none. */
   const char* config;
   int channel_block; /* 0 = auto (4 on GPU-class devices, 16 on CPUs, at most 8 for
