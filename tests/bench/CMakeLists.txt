@@ -61,3 +61,16 @@ banet_tool_test(BenchOptions.MissingValueIsUsage LABEL bench RC 2 COMMAND ${_ben
   OUTPUT "banet_bench: --runs needs a value")
 banet_tool_test(BenchOptions.BadRunsIsUsage LABEL bench RC 2 COMMAND ${_bench} --runs 0
   OUTPUT "banet_bench: --runs needs an integer >= 1 \\(got '0'\\)")
+# bench_pointwise (the per-operator tile bench): each op family once at a tiny size, a
+# Winograd F(4x4) tile among them, and a tile the op refuses.
+add_test(NAME BenchSmoke.pointwise_bench_runs_each_op
+  COMMAND bench_pointwise --cb 16 --size 12x10 --runs 1 --ops pw,dw,wino --tiles 4x1
+          --dw-tiles 2 --wino-tiles 0x0x0x0,1x1x6x4)
+set_tests_properties(BenchSmoke.pointwise_bench_runs_each_op PROPERTIES
+  ENVIRONMENT "${BANET_TEST_ENV}" LABELS bench TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "PointwiseConv TW4 OB1.*DepthwiseConv3x3 TW2.*Winograd F4 [0-9x]+ \\*.*Winograd F4 1x1x6 ")
+add_test(NAME BenchSmoke.pointwise_bench_rejects_a_bad_tile
+  COMMAND bench_pointwise --cb 16 --size 12x10 --runs 1 --ops wino --wino-tiles 1x1x5x4)
+set_tests_properties(BenchSmoke.pointwise_bench_rejects_a_bad_tile PROPERTIES
+  ENVIRONMENT "${BANET_TEST_ENV}" LABELS bench TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "bench_pointwise: .*tile must be")
