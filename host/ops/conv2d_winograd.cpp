@@ -25,6 +25,8 @@ bool positionsFit(const WinogradTile& t) {
 
 std::vector<float> packWinogradWeight(const std::vector<float>& w, int cout, int cin, int cb,
                                       int ob, int size) {
+  require(size == 2 || size == 4, "conv2d (Winograd)",
+          "output tile side must be 2 or 4, got " + std::to_string(size));
   const int side = size + 2, positions = side * side;
   const int cin_pad = ceilDiv(cin, cb) * cb;
   const int groups = ceilDiv(ceilDiv(cout, cb), ob);
@@ -60,7 +62,7 @@ WinogradTile winogradTile(int cout, const KernelConfig& resolved) {
   // block per work-item, so a layer has many work-items.
   if (resolved.tiles == TileClass::kGpu) return {1, 1, 4};
   const bool even_blocks = ceilDiv(cout, resolved.cb) % 2 == 0;
-  // cb 16: F(4×4) at 1.2–1.6× F(2×2)'s rate from 17×30 to 136×240 pixels, 2 blocks × 2
+  // cb 16: F(4×4) at 1.2–1.7× F(2×2)'s rate from 17×30 to 136×240 pixels, 2 blocks × 2
   // tiles a position at a time on an even number of blocks, 1 block × 3 tiles × 2
   // positions on an odd one (no wasted block).
   if (resolved.cb >= 16) return even_blocks ? WinogradTile{2, 2, 1, 4} : WinogradTile{1, 3, 2, 4};

@@ -169,6 +169,7 @@ TEST(Conv2dWinogradWeights, TransformAndPlacementOfOneTap) {
             << "F" << size << " " << xi << "," << nu;
       }
   }
+  EXPECT_THROW(ops::packWinogradWeight(w, cout, cin, cb, ob, 3), InvalidArgument);
 }
 
 TEST(Conv2dWinogradChoice, DirectWinogradOrAutoByConfigAndShape) {
