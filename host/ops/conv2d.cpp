@@ -109,14 +109,14 @@ Shape Conv2d::outputShape(const Shape& in) const {
 
 void Conv2d::enqueue(const DeviceTensor& in, DeviceTensor& out, const Epilogue& epi,
                      const std::string& label) const {
+  if (winograd_) {  // it checks the arguments as below (never a narrow input)
+    winograd_->enqueue(in, out, epi, label);
+    return;
+  }
   const std::string op = "conv2d";
   const Shape own = outputShape(in.shape());
   requireTensor(in, op, "input", {desc_.cin, in.shape().h, in.shape().w}, inputLayout());
   requireOutput(out, epi, own, op, config_, {&in, epi.residual});
-  if (winograd_) {
-    winograd_->enqueue(in, out, epi, label);
-    return;
-  }
   const runtime::Kernel& k = kernel(epi.residual != nullptr);
   const std::size_t tiles = static_cast<std::size_t>(ceilDiv(own.w, tile_width_));
   if (oneOutput()) {
