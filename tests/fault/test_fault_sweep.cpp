@@ -22,6 +22,7 @@
 #include <CL/cl_ext.h>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -225,6 +226,19 @@ bool checkCompute(const Outcome& o, const Outcome& reference, const std::string&
   return true;
 }
 
+// FNV-1a over the entry points' names in call order (not the sites: return addresses
+// differ between builds). Slices of an `all` sweep run by different binaries fail the
+// same calls when their fingerprints and call counts agree (docs/reliability.md).
+std::uint64_t callSequenceFingerprint(const std::vector<cl_fault::Call>& calls) {
+  std::uint64_t hash = 1469598103934665603ull;
+  for (const cl_fault::Call& call : calls)
+    for (const char c : call.name + '\n') {
+      hash ^= static_cast<unsigned char>(c);
+      hash *= 1099511628211ull;
+    }
+  return hash;
+}
+
 struct Tally {
   int points = 0, failed_creates = 0, failed_computes = 0, absorbed = 0;
   std::set<std::string> absorbed_calls;  // failed without failing a call of the API
@@ -334,14 +348,14 @@ void sweep(const Scenario& scenario) {
   ASSERT_TRUE(mode == "sites" || mode == "all") << "BANET_FAULT_SWEEP=" << mode;
   // The calls to fail: indices of a life, and indices within the second compute.
   std::set<std::tuple<Phase, std::string, const void*>> sites;
-  std::map<Phase, std::set<std::string>> entry_points;
+  std::map<Phase, std::map<std::string, int>> entry_points;  // calls per entry point
   std::vector<long> life_calls, later_compute_calls;
   std::set<std::pair<std::string, const void*>> later_sites;
   for (std::size_t i = starts[1]; i < starts[2]; ++i)
     later_sites.emplace(calls[i].name, calls[i].site);
   for (std::size_t i = 0; i < calls.size(); ++i) {
     const Phase phase = phaseOf(i);
-    entry_points[phase].insert(calls[i].name);
+    ++entry_points[phase][calls[i].name];
     bool new_site = sites.emplace(phase, calls[i].name, calls[i].site).second;
     if (phase == kFirstCompute && later_sites.count({calls[i].name, calls[i].site}) != 0)
       new_site = false;  // failed in a later compute instead
@@ -373,14 +387,15 @@ void sweep(const Scenario& scenario) {
   }
   std::printf(
       "%s: a life (create + %d computes + destroy) makes %zu failable OpenCL calls "
-      "from %zu sites, in %.2f s (create %.2f s, computes",
-      scenario.name.c_str(), kComputes, calls.size(), sites.size(), life_seconds,
+      "(sequence %016llx) from %zu sites, in %.2f s (create %.2f s, computes",
+      scenario.name.c_str(), kComputes, calls.size(),
+      static_cast<unsigned long long>(callSequenceFingerprint(calls)), sites.size(), life_seconds,
       reference.phase_seconds.front());
   for (int i = 1; i <= kComputes; ++i) std::printf(" %.2f", reference.phase_seconds[i]);
   std::printf(" s, destroy %.2f s)\n", reference.phase_seconds.back());
   for (const auto& [phase, names] : entry_points) {
     std::printf("  %-15s", kPhaseNames[phase]);
-    for (const std::string& n : names) std::printf(" %s", n.c_str());
+    for (const auto& [name, count] : names) std::printf(" %s×%d", name.c_str(), count);
     std::printf("\n");
   }
   std::fflush(stdout);
