@@ -431,26 +431,42 @@ TEST(FaultSweep, BuffersWithoutACache) {
   sweep(Scenario{"buffers, no cache", defaults(), 5, 3});
 }
 
+// A kernel cache of this process's own, removed at the end.
+class ScratchKernelCache {
+ public:
+  explicit ScratchKernelCache(const std::string& name)
+      : path_((std::filesystem::temp_directory_path() / (name + "_" + std::to_string(getpid())))
+                  .string()) {}
+  ~ScratchKernelCache() { std::filesystem::remove_all(path_); }
+  const char* dir() const { return path_.c_str(); }
+
+ private:
+  std::string path_;
+};
+
 // The other paths: program binaries read from (and written to) the kernel cache, profiling
 // events, and image tensors with their fills, writes and reads.
 TEST(FaultSweep, ImagesWithTheKernelCacheAndProfiling) {
-  const std::filesystem::path cache =
-      std::filesystem::temp_directory_path() / ("banet_fault_cache_" + std::to_string(getpid()));
+  const ScratchKernelCache cache("banet_fault_cache");
   banet_options options = defaults();
-  const std::string cache_dir = cache.string();
-  options.cache_dir = cache_dir.c_str();
+  options.cache_dir = cache.dir();
   options.profiling = 1;
   options.storage = BANET_STORAGE_IMAGE;
   Scenario scenario{"images, kernel cache, profiling", options, 0, 0};
   scenario.crop_width = scenario.crop_height = BANET_MIN_IMAGE_SIDE;
   sweep(scenario);
-  std::filesystem::remove_all(cache);
 }
 
 // Two frames in flight per compute: the submit and wait paths (non-blocking uploads and
 // read-backs, flush, the read events), a fault in one frame with the other in flight.
+// With the kernel cache: the programs' build from source is the buffer scenario's, and
+// the cache makes a life 2.3 times shorter under ASan (create 0.45 s instead of 1.8 s;
+// the `all` sweep fails about 9 700 calls of this scenario in fresh contexts).
 TEST(FaultSweep, FramesInFlight) {
-  Scenario scenario{"frames in flight", defaults(), 5, 3};
+  const ScratchKernelCache cache("banet_fault_frames_cache");
+  banet_options options = defaults();
+  options.cache_dir = cache.dir();
+  Scenario scenario{"frames in flight, kernel cache", options, 5, 3};
   scenario.frames = true;
   sweep(scenario);
 }
