@@ -63,6 +63,13 @@
     }                                                                                            \
   }
 
+// STATEMENT for every output block o, tile t and index k < N of the work-item, unrolled:
+// the accumulators' initialisations and copies.
+#define FOR_BLOCK_TILE_INDEX(N, STATEMENT)                                                       \
+  _Pragma("unroll") for (int o = 0; o < OB; ++o)                                                 \
+      _Pragma("unroll") for (int t = 0; t < TT; ++t)                                             \
+          _Pragma("unroll") for (int k = 0; k < (N); ++k) STATEMENT
+
 // The epilogue of one output pixel: + bias, + residual (HAS_RESIDUAL), activation, store.
 inline void storeOutputPixel(ACCV y, ACCV bias_v, TENSOR_IN(residual), TENSOR_OUT(out), int ob,
                              int cout, int out_c_offset, int oy, int ox) {
@@ -205,12 +212,7 @@ __kernel void conv2d_winograd(TENSOR_IN(in), int in_c, WEIGHTS(weight), __global
 #endif
 
     ACCV acc[OB][TT][NP];
-#pragma unroll
-    for (int o = 0; o < OB; ++o)
-#pragma unroll
-      for (int t = 0; t < TT; ++t)
-#pragma unroll
-        for (int k = 0; k < NP; ++k) acc[o][t][k] = (ACCV)(0);
+    FOR_BLOCK_TILE_INDEX(NP, acc[o][t][k] = (ACCV)(0);)
 
     for (int ib = 0; ib < in_blocks; ++ib) {
       ACCV v[TT][NP];  // (Bᵀ d B)[ξ][ν] per tile and position, input channels in the lanes
@@ -247,12 +249,7 @@ __kernel void conv2d_winograd(TENSOR_IN(in), int in_c, WEIGHTS(weight), __global
         for (int k = 0; k < NP; ++k) BANET_CAT(vstore, CB)(v[t][k], t * NP + k, lanes);
       WINOGRAD_PASS_MACS(t * NP + k, group * 16 + xi * 4 + nu0 + k)
     }
-#pragma unroll
-    for (int o = 0; o < OB; ++o)
-#pragma unroll
-      for (int t = 0; t < TT; ++t)
-#pragma unroll
-        for (int k = 0; k < NP; ++k) m[o][t][pass * NP + k] = acc[o][t][k];
+    FOR_BLOCK_TILE_INDEX(NP, m[o][t][pass * NP + k] = acc[o][t][k];)
   }
 
 #else  // WM == 4: F(4×4, 3×3)
@@ -266,12 +263,7 @@ __kernel void conv2d_winograd(TENSOR_IN(in), int in_c, WEIGHTS(weight), __global
     iy[i] = clamp(y, 0, in_h - 1);
   }
 
-#pragma unroll
-  for (int o = 0; o < OB; ++o)
-#pragma unroll
-    for (int t = 0; t < TT; ++t)
-#pragma unroll
-      for (int k = 0; k < POS; ++k) m[o][t][k] = (ACCV)(0);
+  FOR_BLOCK_TILE_INDEX(POS, m[o][t][k] = (ACCV)(0);)
 
   for (int ib = 0; ib < in_blocks; ++ib) {
     ACCV s[6][COLS];  // Bᵀ d: row ξ per input column
@@ -299,19 +291,9 @@ __kernel void conv2d_winograd(TENSOR_IN(in), int in_c, WEIGHTS(weight), __global
 #pragma unroll 1
     for (int k0 = 0; k0 < POS; k0 += NP) {
       ACCV acc[OB][TT][NP];
-#pragma unroll
-      for (int o = 0; o < OB; ++o)
-#pragma unroll
-        for (int t = 0; t < TT; ++t)
-#pragma unroll
-          for (int k = 0; k < NP; ++k) acc[o][t][k] = m[o][t][k0 + k];
+      FOR_BLOCK_TILE_INDEX(NP, acc[o][t][k] = m[o][t][k0 + k];)
       WINOGRAD_PASS_MACS(t * POS + k0 + k, group * POS + k0 + k)
-#pragma unroll
-      for (int o = 0; o < OB; ++o)
-#pragma unroll
-        for (int t = 0; t < TT; ++t)
-#pragma unroll
-          for (int k = 0; k < NP; ++k) m[o][t][k0 + k] = acc[o][t][k];
+      FOR_BLOCK_TILE_INDEX(NP, m[o][t][k0 + k] = acc[o][t][k];)
     }
   }
 
