@@ -460,8 +460,9 @@ TEST(FaultSweep, ImagesWithTheKernelCacheAndProfiling) {
 // Two frames in flight per compute: the submit and wait paths (non-blocking uploads and
 // read-backs, flush, the read events), a fault in one frame with the other in flight.
 // With the kernel cache: the programs' build from source is the buffer scenario's, and
-// the cache makes a life 2.3 times shorter under ASan (create 0.45 s instead of 1.8 s;
-// the `all` sweep fails about 9 700 calls of this scenario in fresh contexts).
+// the `all` sweep fails about 9 700 calls of this scenario in fresh contexts, each after a
+// create (-O2 sanitizer build: 1.8 s from source, 0.45 s from the cache in the images
+// scenario).
 TEST(FaultSweep, FramesInFlight) {
   const ScratchKernelCache cache("banet_fault_frames_cache");
   banet_options options = defaults();
