@@ -18,7 +18,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 usage() { sed -n '/^# Usage:/,/^set -euo/p' "$0" | sed '$d' | sed 's/^# \{0,1\}//'; }
-jobs=$(nproc 2>/dev/null || echo 2)
+cores=$(nproc 2>/dev/null || echo 1)
+jobs=$cores
 filter='FaultSweep.*'
 slices=()
 while [ $# -gt 0 ]; do
@@ -65,7 +66,7 @@ status=0
 pids=()
 for ((w = 0; w < jobs && w < ${#slices[@]}; ++w)); do
   ( rc=0; for ((i = w; i < ${#slices[@]}; i += jobs)); do
-      run_slice $((w % $(nproc 2>/dev/null || echo 1))) "${slices[$i]}" || rc=1
+      run_slice $((w % cores)) "${slices[$i]}" || rc=1
     done; exit $rc ) &
   pids+=($!)
 done
