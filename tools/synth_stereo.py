@@ -17,12 +17,21 @@ is a test pair), and textureless or specular-like patches (a highlight that move
 views, so it is not a matchable surface detail). The views then get different gain, gamma,
 noise and blur.
 
+Two recipes (--recipe). v1 is the generator the shipped model was first trained with; its
+held-out split is the one docs/accuracy.md has tracked since, so v1 stays bit-for-bit
+reproducible. v2 (the default) is meant to look more like real pictures: photographs from
+several Debian packages as textures (TEXTURE_SOURCES), disparity ranges drawn log-uniformly
+(most scenes well below the maximum, as in Middlebury or KITTI), more and steeper slanted
+objects, thin occluders (sticks, stems, wires), and view-specific vignetting and colour casts.
+
 Outputs, per split: <out>/<split>/<seed>_left.png, <seed>_right.png, <seed>_disp.pfm (left
 disparity in pixels, float32 PFM) and pairs.txt ("left right gt" per line, the list format
 banet_eval reads). Deterministic by seed; the test split uses seeds from a disjoint range.
 
     tools/synth_stereo.py --out data/synth --train 2000 --test 100
     tools/synth_stereo.py --out /tmp/s --train 4 --test 0 --height 256 --width 512 --max-disp 180
+    tools/synth_stereo.py --out data/synth --recipe v1 --train 0 --test 100   # docs' held-out split
+    tools/synth_stereo.py --list-textures                                     # pictures v2 uses
 """
 
 from __future__ import annotations
@@ -32,7 +41,8 @@ import os
 import sys
 import time
 from multiprocessing import Pool
-from typing import List, Optional, Tuple
+from dataclasses import dataclass
+from typing import List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -45,6 +55,41 @@ TEST_SEED_BASE = 1_000_000  # test seeds never overlap train seeds (train < 1e6)
 NATURAL_IMAGE_DIR = '/usr/share/doc/opencv-doc/examples/data'
 # Test pairs and pictures that are themselves stereo/motion pairs are never used as textures.
 EXCLUDED_TEXTURES = ('aloe', 'left', 'right', 'basketball', 'tsukuba', 'graf', 'Megamind')
+# Recipe v2's texture pictures: (folder, names to take or None for every picture there).
+# The photographs of Debian packages (apt-get install opencv-doc lomiri-wallpapers-16.04
+# lomiri-wallpapers-20.04 mate-backgrounds ukui-wallpapers python3-skimage); a missing
+# folder is skipped. scikit-image's motorcycle_* and the opencv-doc pairs are stereo pairs.
+SKIMAGE_DATA = '/usr/lib/python3/dist-packages/skimage/data'
+TEXTURE_SOURCES: Tuple[Tuple[str, Optional[Tuple[str, ...]]], ...] = (
+    (NATURAL_IMAGE_DIR, None),
+    ('/usr/share/backgrounds', None),  # lomiri (Ubuntu contest photos) and ukui wallpapers
+    ('/usr/share/backgrounds/mate/nature', None),
+    (SKIMAGE_DATA, ('astronaut.png', 'brick.png', 'camera.png', 'chelsea.png', 'coffee.png',
+                    'coins.png', 'grass.png', 'gravel.png', 'hubble_deep_field.jpg',
+                    'ihc.png', 'moon.png', 'rocket.jpg', 'color.png', 'retina.jpg')),
+)
+# Large wallpapers are scaled so their longer side is at most this (memory per worker; the
+# patch zoom of 0.5-2 still spans fine and coarse detail). The opencv-doc pictures are smaller.
+MAX_TEXTURE_SIDE = 1600
+
+
+@dataclass(frozen=True)
+class Recipe:
+    """What a scene may contain. v1 must not change: its test split is docs' held-out split."""
+    objects: Tuple[int, int]  # object count range [lo, hi)
+    scene_max_log_uniform: bool  # scene's largest disparity: log-uniform (v2) or uniform (v1)
+    object_slope: float  # largest |dd/dx|, |dd/dy| of an object's plane
+    thin_rate: float  # share of objects that are thin occluders
+    natural_weight: int  # natural-picture share of the textured kinds, out of 3 + this
+    vignetting: bool  # view-specific vignetting and colour cast
+
+
+RECIPES = {
+    'v1': Recipe(objects=(5, 21), scene_max_log_uniform=False, object_slope=0.125,
+                 thin_rate=0.0, natural_weight=2, vignetting=False),
+    'v2': Recipe(objects=(8, 31), scene_max_log_uniform=True, object_slope=0.3,
+                 thin_rate=0.25, natural_weight=4, vignetting=True),
+}
 
 
 # ----------------------------------------------------------------------------------------
@@ -103,27 +148,44 @@ def flat(rng: np.random.Generator, h: int, w: int) -> np.ndarray:
     return c + (grad[0] * xx / w + grad[1] * yy / h)[..., None]
 
 
-class NaturalImages:
-    """Random crops of natural pictures (loaded lazily, once per worker)."""
-
-    def __init__(self, folder: str):
-        self.images: List[np.ndarray] = []
+def texture_files(sources: Sequence[Tuple[str, Optional[Tuple[str, ...]]]]) -> List[str]:
+    """The picture files of (folder, names or None) sources, stereo and test pairs left out."""
+    files: List[str] = []
+    for folder, names in sources:
         if not os.path.isdir(folder):
-            return
+            continue
         for name in sorted(os.listdir(folder)):
-            if not name.lower().endswith(('.jpg', '.png')):
+            path = os.path.join(folder, name)
+            if not os.path.isfile(path) or not name.lower().endswith(('.jpg', '.jpeg', '.png')):
+                continue
+            if names is not None and name not in names:
                 continue
             if any(name.lower().startswith(x.lower()) for x in EXCLUDED_TEXTURES):
                 continue
-            img = cv2.imread(os.path.join(folder, name), cv2.IMREAD_COLOR)
+            files.append(path)
+    return files
+
+
+class NaturalImages:
+    """Random crops of natural pictures (loaded lazily, once per worker), kept as uint8."""
+
+    def __init__(self, source: 'str | Sequence[str]'):
+        """source: one folder (every picture in it), or a list of picture files."""
+        files = texture_files([(source, None)]) if isinstance(source, str) else list(source)
+        self.images: List[np.ndarray] = []
+        for path in files:
+            img = cv2.imread(path, cv2.IMREAD_COLOR)
             if img is None or min(img.shape[:2]) < 128:
                 continue
-            self.images.append(img[..., ::-1].astype(np.float32) / 255.0)
+            scale = MAX_TEXTURE_SIDE / max(img.shape[:2])
+            if scale < 1:
+                img = cv2.resize(img, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
+            self.images.append(np.ascontiguousarray(img[..., ::-1]))
 
     def patch(self, rng: np.random.Generator, h: int, w: int) -> Optional[np.ndarray]:
         if not self.images:
             return None
-        img = self.images[rng.integers(len(self.images))]
+        img = self.images[rng.integers(len(self.images))].astype(np.float32) / 255.0
         zoom = rng.uniform(0.5, 2.0)
         src = cv2.resize(img, None, fx=zoom, fy=zoom, interpolation=cv2.INTER_LINEAR)
         if src.shape[0] < h or src.shape[1] < w:
@@ -137,11 +199,11 @@ class NaturalImages:
 
 
 def texture(rng: np.random.Generator, h: int, w: int, natural: NaturalImages,
-            textureless_rate: float) -> Tuple[np.ndarray, bool]:
+            textureless_rate: float, natural_weight: int = 2) -> Tuple[np.ndarray, bool]:
     """A texture and whether it is textureless (flat)."""
     if rng.random() < textureless_rate:
         return flat(rng, h, w), True
-    kind = rng.choice(['noise', 'stripes', 'checkers', 'natural', 'natural'])
+    kind = rng.choice(['noise', 'stripes', 'checkers'] + ['natural'] * natural_weight)
     if kind == 'natural':
         tex = natural.patch(rng, h, w)
         if tex is not None:
@@ -161,11 +223,22 @@ def texture(rng: np.random.Generator, h: int, w: int, natural: NaturalImages,
 # ----------------------------------------------------------------------------------------
 
 def shape_mask(rng: np.random.Generator, h: int, w: int, cx: float, cy: float,
-               radius: float) -> np.ndarray:
+               radius: float, thin: bool = False) -> np.ndarray:
     mask = np.zeros((h, w), np.uint8)
-    kind = rng.choice(['polygon', 'ellipse', 'blob'])
+    kind = 'thin' if thin else rng.choice(['polygon', 'ellipse', 'blob'])
     shift = 4  # sub-pixel vertex precision for cv2 drawing
-    if kind == 'ellipse':
+    if kind == 'thin':
+        # A stick, stem or wire: a bent polyline 1.5-10 px thick across the object's extent.
+        n = int(rng.integers(2, 5))
+        theta = rng.uniform(0, np.pi)
+        t = np.linspace(-1.0, 1.0, n) * radius * rng.uniform(1.0, 2.5)
+        bend = rng.normal(0, 0.15 * radius, n)
+        pts = np.stack([cx + t * np.cos(theta) - bend * np.sin(theta),
+                        cy + t * np.sin(theta) + bend * np.cos(theta)], 1)
+        thickness = max(1, int(round(rng.uniform(1.5, 10.0))))
+        cv2.polylines(mask, [np.round(pts * 16).astype(np.int32)], False, 255, thickness,
+                      cv2.LINE_AA, shift)
+    elif kind == 'ellipse':
         axes = (int(radius * rng.uniform(0.4, 1.0) * 16), int(radius * rng.uniform(0.4, 1.0) * 16))
         cv2.ellipse(mask, (int(cx * 16), int(cy * 16)), axes, rng.uniform(0, 180), 0, 360, 255,
                     -1, cv2.LINE_AA, shift)
@@ -221,9 +294,14 @@ class Layer:
 
 
 def make_scene(rng: np.random.Generator, h: int, w: int, max_disp: float,
-               natural: NaturalImages) -> Tuple[List[Layer], int]:
+               natural: NaturalImages, recipe: Recipe = RECIPES['v1']) -> Tuple[List[Layer], int]:
     """Layers back to front and the left-frame canvas width they are defined over."""
-    scene_max = rng.uniform(0.25, 1.0) * max_disp
+    if recipe.scene_max_log_uniform:
+        # Most real scenes use a fraction of the range: Middlebury Aloe at half size spans
+        # 22-105 px of 641 columns. Log-uniform from max/8 gives a median near 0.35 * max.
+        scene_max = float(np.exp(rng.uniform(np.log(max_disp / 8), np.log(max_disp))))
+    else:
+        scene_max = rng.uniform(0.25, 1.0) * max_disp
     canvas_w = w + int(np.ceil(max_disp)) + 2  # the right view looks up to max_disp further right
     layers: List[Layer] = []
 
@@ -239,20 +317,26 @@ def make_scene(rng: np.random.Generator, h: int, w: int, max_disp: float,
     probe_y, probe_x = np.mgrid[0:h, 0:canvas_w].astype(np.float32)
     offset = -float(bg.disparity(probe_x, probe_y).min())
     bg.c += max(0.0, offset)
-    tex, _ = texture(rng, h, canvas_w, natural, textureless_rate=0.1)
+    tex, _ = texture(rng, h, canvas_w, natural, textureless_rate=0.1,
+                     natural_weight=recipe.natural_weight)
     layers.append(Layer(bg, None, tex, None))
 
-    n_objects = int(rng.integers(5, 21))
-    depths = np.sort(rng.uniform(bg.c, scene_max, n_objects))  # back to front
+    n_objects = int(rng.integers(*recipe.objects))
+    nearest = scene_max
+    if recipe.scene_max_log_uniform:
+        # A small scene range under a curved background: keep some depth for the objects.
+        nearest = min(max_disp, max(scene_max, bg.c + 8.0))
+    depths = np.sort(rng.uniform(bg.c, max(nearest, bg.c), n_objects))  # back to front
     for c in depths:
         radius = rng.uniform(0.05, 0.35) * min(h, w)
         cx = rng.uniform(-0.1, 1.1) * w  # left-frame centre; may lie partly outside
         cy = rng.uniform(-0.1, 1.1) * h
-        mask = shape_mask(rng, h, canvas_w, cx, cy, radius)
+        thin = recipe.thin_rate > 0 and rng.random() < recipe.thin_rate
+        mask = shape_mask(rng, h, canvas_w, cx, cy, radius, thin)
         if mask.max() == 0:
             continue
-        max_slope = 0.25
-        a, b = rng.uniform(-max_slope, max_slope) * 0.5, rng.uniform(-max_slope, max_slope) * 0.5
+        max_slope = recipe.object_slope
+        a, b = rng.uniform(-max_slope, max_slope), rng.uniform(-max_slope, max_slope)
         surf = Surface(a, b, 0.0)
         surf.c = c - (a * cx + b * cy)  # d(cx, cy) = c
         # Clamp the plane's range to [0, max_disp] over the object's extent by flattening it.
@@ -260,7 +344,8 @@ def make_scene(rng: np.random.Generator, h: int, w: int, max_disp: float,
         d = surf.disparity(xs.astype(np.float32), ys.astype(np.float32))
         if d.min() < 0 or d.max() > max_disp:
             surf = Surface(0.0, 0.0, float(np.clip(c, 0, max_disp)))
-        tex, is_flat = texture(rng, h, canvas_w, natural, textureless_rate=0.15)
+        tex, is_flat = texture(rng, h, canvas_w, natural, textureless_rate=0.15,
+                               natural_weight=recipe.natural_weight)
         highlight = None
         if is_flat or rng.random() < 0.15:
             highlight = (cx, cy, radius * rng.uniform(0.2, 0.6), rng.uniform(-6, 6))
@@ -297,9 +382,18 @@ def render_view(layers: List[Layer], h: int, w: int, right: bool) -> Tuple[np.nd
     return image, disp
 
 
-def photometric(rng: np.random.Generator, image: np.ndarray) -> np.ndarray:
-    """Per-view camera differences: gain, colour balance, gamma, blur, noise."""
+def photometric(rng: np.random.Generator, image: np.ndarray, vignetting: bool = False) -> np.ndarray:
+    """Per-view camera differences: gain, colour balance, gamma, blur, noise (and, in v2,
+    vignetting centred off-axis and a colour cast that grows across the frame)."""
     out = np.clip(image, 0, 1)
+    if vignetting:
+        h, w = out.shape[:2]
+        yy, xx = np.mgrid[0:h, 0:w].astype(np.float32)
+        cx, cy = rng.uniform(0.3, 0.7) * w, rng.uniform(0.3, 0.7) * h
+        r2 = ((xx - cx) ** 2 + (yy - cy) ** 2) / float(w * w / 4 + h * h / 4)
+        out = out * (1 - rng.uniform(0.0, 0.4) * r2)[..., None]
+        cast = rng.uniform(-0.06, 0.06, 3).astype(np.float32)
+        out = out * (1 + cast * (xx / w - 0.5)[..., None])
     out = out * rng.uniform(0.75, 1.25) * rng.uniform(0.92, 1.08, 3).astype(np.float32)
     out = np.clip(out, 0, 1) ** rng.uniform(0.8, 1.25)
     if rng.random() < 0.5:
@@ -309,15 +403,15 @@ def photometric(rng: np.random.Generator, image: np.ndarray) -> np.ndarray:
     return np.clip(out, 0, 1)
 
 
-def generate_pair(seed: int, h: int, w: int, max_disp: float,
-                  natural: NaturalImages) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+def generate_pair(seed: int, h: int, w: int, max_disp: float, natural: NaturalImages,
+                  recipe: Recipe = RECIPES['v1']) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(left uint8 RGB, right uint8 RGB, left disparity float32)."""
     rng = np.random.default_rng(seed)
-    layers, _ = make_scene(rng, h, w, max_disp, natural)
+    layers, _ = make_scene(rng, h, w, max_disp, natural, recipe)
     left, disp = render_view(layers, h, w, right=False)
     right, _ = render_view(layers, h, w, right=True)
-    left = photometric(rng, left)
-    right = photometric(rng, right)
+    left = photometric(rng, left, recipe.vignetting)
+    right = photometric(rng, right, recipe.vignetting)
     to8 = lambda im: np.round(im * 255).astype(np.uint8)  # noqa: E731
     return to8(left), to8(right), disp.astype(np.float32)
 
@@ -352,16 +446,16 @@ def read_pfm(path: str) -> np.ndarray:
 _NATURAL: Optional[NaturalImages] = None  # per worker process, loaded once
 
 
-def _worker_init(folder: str) -> None:
+def _worker_init(files: List[str]) -> None:
     global _NATURAL
     cv2.setNumThreads(1)
-    _NATURAL = NaturalImages(folder)
+    _NATURAL = NaturalImages(files)
 
 
-def _write_one(job: Tuple[str, int, int, int, float]) -> str:
-    folder, seed, h, w, max_disp = job
+def _write_one(job: Tuple[str, int, int, int, float, str]) -> str:
+    folder, seed, h, w, max_disp, recipe = job
     assert _NATURAL is not None
-    left, right, disp = generate_pair(seed, h, w, max_disp, _NATURAL)
+    left, right, disp = generate_pair(seed, h, w, max_disp, _NATURAL, RECIPES[recipe])
     stem = os.path.join(folder, f'{seed:07d}')
     cv2.imwrite(stem + '_left.png', left[..., ::-1])
     cv2.imwrite(stem + '_right.png', right[..., ::-1])
@@ -372,7 +466,7 @@ def _write_one(job: Tuple[str, int, int, int, float]) -> str:
 def write_split(out: str, split: str, seeds: List[int], args: argparse.Namespace) -> None:
     folder = os.path.join(out, split)
     os.makedirs(folder, exist_ok=True)
-    jobs = [(folder, s, args.height, args.width, args.max_disp) for s in seeds]
+    jobs = [(folder, s, args.height, args.width, args.max_disp, args.recipe) for s in seeds]
     lines: List[str] = []
     start = time.time()
 
@@ -386,14 +480,15 @@ def write_split(out: str, split: str, seeds: List[int], args: argparse.Namespace
 
     if args.jobs == 1:
         # In-process: no fork (forking a process whose OpenMP threads have run can hang).
-        _worker_init(args.textures)
+        _worker_init(args.texture_files)
         report(map(_write_one, jobs))
     else:
-        with Pool(args.jobs, initializer=_worker_init, initargs=(args.textures,)) as pool:
+        with Pool(args.jobs, initializer=_worker_init, initargs=(args.texture_files,)) as pool:
             report(pool.imap(_write_one, jobs, chunksize=4))
     with open(os.path.join(folder, 'pairs.txt'), 'w') as f:
-        f.write(f'# synth_stereo.py {split} split: {len(seeds)} pairs, {args.height}x{args.width}, '
-                f'max disparity {args.max_disp:g}; left right gt\n')
+        f.write(f'# synth_stereo.py {split} split: recipe {args.recipe}, {len(seeds)} pairs, '
+                f'{args.height}x{args.width}, max disparity {args.max_disp:g}, '
+                f'{len(args.texture_files)} texture pictures; left right gt\n')
         f.write('\n'.join(lines) + '\n')
 
 
@@ -402,7 +497,8 @@ def main(argv: Optional[List[str]] = None) -> int:
                                  formatter_class=argparse.RawDescriptionHelpFormatter,
                                  epilog='Example: tools/synth_stereo.py --out data/synth '
                                         '--train 2000 --test 100')
-    ap.add_argument('--out', required=True, help='output folder (train/ and test/ inside)')
+    ap.add_argument('--out', help='output folder (train/ and test/ inside); required unless '
+                    '--list-textures')
     ap.add_argument('--train', type=int, default=2000, help='training pairs (seeds 0..N-1)')
     ap.add_argument('--test', type=int, default=100,
                     help=f'held-out pairs (seeds {TEST_SEED_BASE}..)')
@@ -410,8 +506,13 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap.add_argument('--height', type=int, default=256)
     ap.add_argument('--width', type=int, default=512)
     ap.add_argument('--max-disp', type=float, default=180.0, help='largest disparity, pixels')
-    ap.add_argument('--textures', default=NATURAL_IMAGE_DIR,
-                    help='folder of natural pictures for textures (default: opencv-doc samples)')
+    ap.add_argument('--recipe', choices=sorted(RECIPES), default='v2',
+                    help='scene recipe (v1: the docs\' held-out split; v2: default)')
+    ap.add_argument('--textures', action='append', metavar='FOLDER',
+                    help='folder of pictures for textures, repeatable (default: v1 opencv-doc\'s '
+                         'samples; v2 TEXTURE_SOURCES, the photographs of Debian packages)')
+    ap.add_argument('--list-textures', action='store_true',
+                    help='print the pictures the recipe would use and exit')
     ap.add_argument('--jobs', type=int, default=os.cpu_count() or 1)
     ap.add_argument('--quiet', action='store_true')
     args = ap.parse_args(argv)
@@ -425,9 +526,21 @@ def main(argv: Optional[List[str]] = None) -> int:
                  f'{TEST_SEED_BASE}')
     if args.max_disp >= args.width:
         ap.error('--max-disp must be smaller than --width')
-    if not os.path.isdir(args.textures) and not args.quiet:
-        print(f'note: {args.textures} not found; no natural-image textures '
-              '(Debian: apt-get install opencv-doc)', file=sys.stderr)
+    if args.textures:
+        args.texture_files = texture_files([(t, None) for t in args.textures])
+    elif args.recipe == 'v1':
+        args.texture_files = texture_files([(NATURAL_IMAGE_DIR, None)])
+    else:
+        args.texture_files = texture_files(TEXTURE_SOURCES)
+    if args.list_textures:
+        print('\n'.join(args.texture_files))
+        return 0
+    if not args.out:
+        ap.error('--out is required')
+    if not args.texture_files and not args.quiet:
+        print('note: no texture pictures found; procedural textures only (Debian: apt-get '
+              'install opencv-doc, and for v2 the packages named in TEXTURE_SOURCES)',
+              file=sys.stderr)
     if args.train:
         write_split(args.out, 'train', list(range(args.seed_offset,
                                                   args.seed_offset + args.train)), args)

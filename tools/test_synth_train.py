@@ -174,3 +174,56 @@ def test_export_only_ignores_steps_and_warns_on_an_unfinished_run(tmp_path, caps
     assert torch.equal(exported['fnet.conv_stem.weight'], saved['fnet.conv_stem.weight'])
     with pytest.raises(SystemExit, match='no checkpoint'):
         train.main(['--run', str(tmp_path / 'none'), '--export', model_path, '--export-only'])
+
+
+def _digest(arrays) -> str:
+    import hashlib
+    return hashlib.sha256(b''.join(np.ascontiguousarray(a).tobytes() for a in arrays)).hexdigest()[:16]
+
+
+def test_recipe_v1_is_bit_for_bit_the_first_generator():
+    """v1's held-out split is the one docs/accuracy.md tracks: its pairs must never change.
+    The digests were taken with the generator before recipes existed (commit 359aa22)."""
+    v1 = synth_stereo.RECIPES['v1']
+    assert _digest(synth_stereo.generate_pair(3, 64, 128, 40.0, NO_TEXTURES, v1)) == 'b772afa811bbcd3f'
+    assert _digest(synth_stereo.generate_pair(1_000_000, 64, 128, 40.0, NO_TEXTURES, v1)) == \
+        '2534e316c3ab6394'
+
+
+def test_recipe_v2_disparities_in_range_and_differs_from_v1():
+    v1, v2 = synth_stereo.RECIPES['v1'], synth_stereo.RECIPES['v2']
+    for seed in range(8):
+        _, _, disp = synth_stereo.generate_pair(seed, 64, 160, 120.0, NO_TEXTURES, v2)
+        assert np.isfinite(disp).all() and disp.min() >= 0.0
+        assert disp.max() <= 120.0 * 1.05  # the background's curvature margin, as above
+    a = synth_stereo.generate_pair(5, 64, 160, 120.0, NO_TEXTURES, v1)
+    b = synth_stereo.generate_pair(5, 64, 160, 120.0, NO_TEXTURES, v2)
+    assert not np.array_equal(a[2], b[2])
+
+
+def test_thin_occluder_is_thin():
+    rng = np.random.default_rng(0)
+    mask = synth_stereo.shape_mask(rng, 128, 256, 128.0, 64.0, 40.0, thin=True)
+    covered = int((mask > 0.5).sum())
+    assert 0 < covered < 0.1 * mask.size  # a stroke at most 10 px thick, not a filled shape
+
+
+def test_reseed_attention_restarts_a_collapsed_split():
+    torch.manual_seed(0)
+    model = banet_ref.BANet2D().eval()
+    with torch.no_grad():
+        model.spa_att.attn.weight.fill_(-1.0)  # a collapsed A: sigmoid(very negative) = 0
+    train.reseed_attention(model, seed=0)
+    left = torch.rand(1, 3, 64, 128) * 255
+    _, inter = model(left, left.roll(4, -1), return_intermediates=True)
+    att = inter['attn']
+    assert abs(float(att.mean()) - 0.5) < 0.01
+    differ = 0
+    for (name, a), b in zip(model.cost_agg0.state_dict().items(),
+                            model.cost_agg1.state_dict().values()):
+        if a.is_floating_point() and a.numel() > 1 and 'running' not in name:
+            differ += not torch.equal(a, b)
+            assert torch.allclose(a, b, atol=0.1 * float(b.float().std()) + 1e-6), name
+    # Not identical (a constant tensor, e.g. a fresh BatchNorm's weight, gets no noise; the
+    # convs' do), so the branches can diverge.
+    assert differ > 10

@@ -7,7 +7,8 @@ crops. Runs on a CUDA GPU when one is present and on the CPU otherwise (same scr
 
 A run lives in one folder (--run): checkpoint.pt (model, optimiser, schedule, step, RNG
 state; written atomically every --checkpoint-every steps, at the end, and on Ctrl-C /
-SIGTERM), log.csv (every step), eval.csv (held-out EPE / bad-3 every --eval-every steps)
+SIGTERM), log.csv (every step), eval.csv (held-out EPE / bad-3 and the attention map's
+shares near 0 and 1, every --eval-every steps)
 and curve.png. Starting again with the same --run resumes from checkpoint.pt, so a long run
 can be split into pieces (--stop-after-minutes ends a piece cleanly). --export writes the
 model as safetensors through tools/convert_checkpoint.py.
@@ -140,20 +141,30 @@ def error_stats(disp: torch.Tensor, gt: torch.Tensor) -> Tuple[float, float, int
 
 @torch.no_grad()
 def evaluate(model, pairs: PairCache, device: torch.device, limit: int,
-             memory_format) -> Tuple[float, float]:
-    """EPE (px) and bad-3 (%) over the first `limit` held-out pairs, full size, padded."""
+             memory_format) -> Tuple[float, float, Tuple[float, float, float]]:
+    """EPE (px) and bad-3 (%) over the first `limit` held-out pairs, full size, padded, and
+    the attention map's (mean, % below 0.1, % above 0.9): whether the bilateral split has
+    emerged (A all near 0 sends the whole cost volume through the smooth branch)."""
     model.eval()
     total_err, total_bad, total_n = 0.0, 0, 0
+    att_sum, att_lo, att_hi, att_n = 0.0, 0, 0, 0
     for i in range(min(limit, len(pairs))):
         left, right, gt = pairs[i]
         to_t = lambda a: torch.from_numpy(a).permute(2, 0, 1)[None].float().to(device)  # noqa
         lt = to_t(left).contiguous(memory_format=memory_format)
         rt = to_t(right).contiguous(memory_format=memory_format)
-        disp = banet_ref.run_padded(model, lt, rt).cpu()
-        e, b, n = error_stats(disp[0, 0], torch.from_numpy(gt))
+        disp, inter, _ = banet_ref.run_padded(model, lt, rt, return_intermediates=True)
+        e, b, n = error_stats(disp.cpu()[0, 0], torch.from_numpy(gt))
         total_err, total_bad, total_n = total_err + e, total_bad + b, total_n + n
+        att = inter['attn'].float().cpu()
+        att_sum += float(att.sum())
+        att_lo += int((att < 0.1).sum())
+        att_hi += int((att > 0.9).sum())
+        att_n += att.numel()
     model.train()
-    return total_err / max(1, total_n), 100.0 * total_bad / max(1, total_n)
+    attention = (att_sum / max(1, att_n), 100.0 * att_lo / max(1, att_n),
+                 100.0 * att_hi / max(1, att_n))
+    return total_err / max(1, total_n), 100.0 * total_bad / max(1, total_n), attention
 
 
 # ----------------------------------------------------------------------------------------
@@ -266,6 +277,33 @@ def export_checkpoint(ckpt_path: str, model: torch.nn.Module, args: argparse.Nam
     return 0
 
 
+@torch.no_grad()
+def reseed_attention(model, seed: int, noise: float = 0.01) -> None:
+    """Restart a collapsed bilateral split (A near 0 everywhere: the sigmoid saturated, so
+    its gradient vanished and training cannot bring A back).
+
+    The attention's last conv gets small random weights (A = sigmoid(~0) = 0.5, varying a
+    little over the image), and the detail branch (cost_agg0, which saw A * cv = 0 and so
+    never trained) starts as a copy of the smooth branch plus `noise` x each tensor's std, so
+    the two are not identical: identical branches with identical inputs would get identical
+    gradients and never differ. BatchNorm after each branch's first conv absorbs the halved
+    input (0.5 * cv instead of cv).
+    """
+    gen = torch.Generator().manual_seed(seed)
+    attn = model.spa_att.attn.weight
+    attn.copy_(torch.randn(attn.shape, generator=gen) * 1e-3)
+    smooth = dict(model.cost_agg1.state_dict())
+    detail = model.cost_agg0.state_dict()
+    for name, value in smooth.items():
+        if value.is_floating_point() and 'running' not in name:
+            jitter = torch.randn(value.shape, generator=gen) * noise * value.float().std()
+            detail[name].copy_(value + jitter.to(value.dtype) if value.numel() > 1 else value)
+        else:
+            detail[name].copy_(value)
+    print('attention re-seeded: A = 0.5, detail branch = smooth branch + '
+          f'{100 * noise:g} % noise', file=sys.stderr)
+
+
 def train(args: argparse.Namespace) -> int:
     device = pick_device(args.device)
     if args.threads:
@@ -302,6 +340,8 @@ def train(args: argparse.Namespace) -> int:
         init = banet_ref.load_safetensors(args.init)  # e.g. fine-tuning the shipped model
         model.load_state_dict(init.state_dict())
         print(f'initial weights from {args.init}', file=sys.stderr)
+        if args.reseed_attention:
+            reseed_attention(model, args.seed)
 
     train_pairs = PairCache(read_pair_list(os.path.join(args.data, 'train', 'pairs.txt')))
     test_list = os.path.join(args.data, 'test', 'pairs.txt')
@@ -334,14 +374,18 @@ def train(args: argparse.Namespace) -> int:
         if test_pairs is None:
             return
         t = time.time()
-        epe, bad3 = evaluate(model, test_pairs, device, args.eval_pairs, memory_format)
+        epe, bad3, (att_mean, att_lo, att_hi) = evaluate(model, test_pairs, device,
+                                                         args.eval_pairs, memory_format)
         first = not os.path.exists(eval_path)
         with open(eval_path, 'a', newline='') as f:
             w = csv.writer(f)
             if first:
-                w.writerow(['step', 'epe', 'bad3', 'pairs'])
-            w.writerow([step, f'{epe:.4f}', f'{bad3:.3f}', min(args.eval_pairs, len(test_pairs))])
-        print(f'step {step}: held-out EPE {epe:.3f} px, bad-3 {bad3:.2f} % '
+                w.writerow(['step', 'epe', 'bad3', 'pairs', 'attn_mean', 'attn_below_0.1',
+                            'attn_above_0.9'])
+            w.writerow([step, f'{epe:.4f}', f'{bad3:.3f}', min(args.eval_pairs, len(test_pairs)),
+                        f'{att_mean:.4f}', f'{att_lo:.2f}', f'{att_hi:.2f}'])
+        print(f'step {step}: held-out EPE {epe:.3f} px, bad-3 {bad3:.2f} %, attention mean '
+              f'{att_mean:.3f} ({att_lo:.1f} % < 0.1, {att_hi:.1f} % > 0.9) '
               f'({time.time() - t:.0f} s)', file=sys.stderr, flush=True)
 
     model.train()
@@ -425,6 +469,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap.add_argument('--eval-pairs', type=int, default=20, help='held-out pairs per evaluation')
     ap.add_argument('--stop-after-minutes', type=float, default=0,
                     help='end this piece cleanly after M minutes (resume later)')
+    ap.add_argument('--reseed-attention', action='store_true',
+                    help='with --init: restart a collapsed attention map (A = 0.5, detail '
+                         'branch from the smooth one; see reseed_attention)')
     ap.add_argument('--init', metavar='MODEL',
                     help='start from these weights (a safetensors model, e.g. '
                          'models/banet2d.safetensors) instead of random ones; a resumed run '

@@ -126,6 +126,17 @@ banet_eval_test(EvalOutput.SgbmErrorMapIsColour RC 0 NEEDS eval_list
 banet_eval_test(EvalOutput.DisparityMapHasLegend RC 0 NEEDS eval_list
   COMMAND ${_cli_check} color run/maps/f64_left_disp.png 96 64)
 
+# --- --attention: the histogram of the attention map over every pixel of the pair
+banet_eval_test(EvalRun.Attention RC 0 NEEDS eval_inputs GIVES eval_attention
+  COMMAND ${_tool} --left f70_left.png --right f70_right.png --gt f70_gt.pfm --no-sgbm
+          --attention --json run/attention.json
+  OUTPUT "Attention map A .*\nall +mean [0-9.]+; < 0.1: [0-9.]+ %, > 0.9: [0-9.]+ %; bins( [0-9.]+){10}\n")
+# The map is at the image's size (100x70), and the fixture's has no NaN.
+banet_eval_test(EvalOutput.AttentionCoversEveryPixel RC 0 NEEDS eval_attention
+  COMMAND ${_check} json-range run/attention.json /totals/attention/pixels 7000 7000)
+banet_eval_test(EvalOutput.AttentionHasNoNan RC 0 NEEDS eval_attention
+  COMMAND ${_check} json-range run/attention.json /pairs/0/attention/nan_pixels 0 0)
+
 # --- --no-sgbm, --scale, 8-bit ground truth with --gt-scale, --quiet
 banet_eval_test(EvalRun.NoSgbm RC 0 NEEDS eval_inputs GIVES eval_no_sgbm
   COMMAND ${_tool} --list pairs.txt --no-sgbm --json run/no_sgbm.json FORBID "SGBM")

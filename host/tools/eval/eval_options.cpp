@@ -117,6 +117,10 @@ void defineOptions(CLI::App& app, EvalOptions& o) {
 
   app.option_defaults()->group("outputs");
   app.add_flag("--per-pair", o.per_pair, "a table row per pair (default: the totals only)");
+  app.add_flag("--attention", o.attention,
+               "the histogram of the network's attention map A per pair and in all\n"
+               "(A near 1: the detail branch, near 0: the smooth one); one more\n"
+               "run a pair, untimed");
   cli::addPath(app, "--json", &o.json,
                "everything as JSON: options, model, device, per pair, totals");
   cli::addPath(app, "--error-map", &o.error_map,

@@ -31,6 +31,7 @@ struct EvalOptions {
   std::string json;          // the JSON report, if given
   std::string error_map;     // folder of the error and disparity pictures, if given
   bool per_pair = false;     // a table row per pair, not only the totals
+  bool attention = false;    // the attention map's histogram (an extra, untimed run a pair)
   bool quiet = false;        // no progress on stderr
   bool help = false;
   bool version = false;

@@ -51,6 +51,11 @@ PairScore scorePair(const EvalOptions& o, const EvalPair& p, const std::string& 
   const auto start = Clock::now();
   const stereo::StereoResult result = net.compute(images, false, false);
   score.banet = scoreOf(result.disparity, gt_eval, msSince(start));
+  if (o.attention) {
+    // A run of its own, after the timed one: asking for the map changes what runs.
+    score.attention.emplace();
+    score.attention->add(net.compute(images, false, true).attention);
+  }
 
   cv::Mat sgbm_filled;
   if (o.sgbm) {
@@ -196,6 +201,10 @@ EvalRun evaluate(const EvalOptions& options, const std::vector<EvalPair>& pairs,
   }
   progress.finish();
   run.banet = totalsOf(run.pairs, false);
+  if (options.attention) {
+    run.attention.emplace();
+    for (const PairScore& p : run.pairs) *run.attention += *p.attention;
+  }
   if (!options.sgbm) return run;
   run.sgbm = totalsOf(run.pairs, true);
   if (!run.pairs.empty()) {

@@ -8,6 +8,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "eval/attention_histogram.h"
 #include "eval/eval_options.h"
 #include "eval/eval_pairs.h"
 #include "eval/metrics.h"
@@ -39,6 +40,7 @@ struct PairScore {
   std::optional<MethodScore> sgbm;     // the chosen configuration's (sgbm_trials[sgbm_chosen])
   std::vector<SgbmTrial> sgbm_trials;  // every configuration run, in the order tried
   int sgbm_chosen = -1;
+  std::optional<AttentionHistogram> attention;  // --attention
 };
 
 // Over all pairs: pixel-weighted (the summed counts) and the mean of per-pair values.
@@ -74,6 +76,7 @@ struct EvalRun {
   std::optional<MethodTotals> sgbm;                  // over each pair's chosen configuration
   std::vector<SgbmCandidateTotals> sgbm_candidates;  // --sgbm auto only
   int sgbm_best_overall = -1;                        // lowest pixel-weighted EPE of sgbm_candidates
+  std::optional<AttentionHistogram> attention;       // --attention: over every pair's pixels
 };
 
 // The trial with the lowest EPE (the first on a tie); a NaN EPE (no known pixel) never

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <optional>
 
 #include <opencv2/core/version.hpp>
 
@@ -85,6 +86,18 @@ json candidatesJson(const EvalRun& run) {
   return candidates;
 }
 
+json attentionJson(const std::optional<AttentionHistogram>& h) {
+  if (!h) return nullptr;
+  json bins = json::array();
+  for (int b = 0; b < AttentionHistogram::kBins; ++b) bins.push_back(h->share(b));
+  return {{"pixels", h->pixels()},
+          {"nan_pixels", h->nans()},
+          {"mean", h->mean()},
+          {"percent_below_0.1", h->shareBelow(0.1)},
+          {"percent_above_0.9", h->shareAbove(0.9)},
+          {"percent_per_bin", bins}};
+}
+
 json sgbmJson(const SgbmParameters& p, SgbmChoice choice) {
   return {{"implementation", std::string("OpenCV ") + CV_VERSION + " cv::StereoSGBM"},
           {"selection",
@@ -130,6 +143,7 @@ json reportJson(const EvalRun& run, const EvalOptions& o) {
                   {"sgbm_disparities", o.sgbm_disparities},
                   {"max_disp", o.max_disparity},
                   {"per_pair", o.per_pair},
+                  {"attention", o.attention},
                   {"json", o.json},
                   {"error_map", o.error_map}};
   json pairs = json::array();
@@ -144,7 +158,8 @@ json reportJson(const EvalRun& run, const EvalOptions& o) {
               {"gt_format", gtFormatName(p.gt_format)},
               {"banet", scoreJson(p.banet, false)},
               {"sgbm", p.sgbm ? scoreJson(*p.sgbm, true) : json(nullptr)},
-              {"sgbm_trials", p.sgbm ? trialsJson(p) : json(nullptr)}};
+              {"sgbm_trials", p.sgbm ? trialsJson(p) : json(nullptr)},
+              {"attention", attentionJson(p.attention)}};
     pairs.push_back(std::move(j));
   }
   return {{"tool", "banet_eval"},
@@ -162,13 +177,17 @@ json reportJson(const EvalRun& run, const EvalOptions& o) {
             {"bad3", "% error > 3 px"},
             {"d1", "% error > 3 px and > 5 % of gt"},
             {"pixel_weighted", "over all known pixels of all pairs"},
-            {"mean_of_pairs", "mean of the per-pair values (pairs with known pixels)"}}},
+            {"mean_of_pairs", "mean of the per-pair values (pairs with known pixels)"},
+            {"attention",
+             "--attention: the attention map A over every pixel of the pair: "
+             "percent_per_bin over [0, 0.1), [0.1, 0.2), ..., [0.9, 1]"}}},
           {"sgbm_parameters", o.sgbm ? sgbmJson(run.info.sgbm, o.sgbm_choice) : json(nullptr)},
           {"pairs", pairs},
           {"totals",
            {{"pairs", run.pairs.size()},
             {"banet", totalsJson(run.banet, false)},
             {"sgbm", run.sgbm ? totalsJson(*run.sgbm, true) : json(nullptr)},
+            {"attention", attentionJson(run.attention)},
             {"sgbm_configurations",
              run.sgbm_candidates.empty() ? json(nullptr) : candidatesJson(run)}}}};
 }

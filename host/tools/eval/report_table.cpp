@@ -77,6 +77,17 @@ std::string sgbmTrialsTable(const EvalRun& run, bool per_pair, int label_width) 
   return text + "dense: % of pixels matched before filling; all: pixel-weighted.\n";
 }
 
+// --attention: A per pair (with per_pair) and over all pairs' pixels.
+std::string attentionTable(const EvalRun& run, bool per_pair, int label_width) {
+  std::string text =
+      "\nAttention map A (--attention; near 1: the detail branch, near 0: the smooth one):\n" +
+      padded("pair", label_width) + " % of pixels per tenth of [0, 1]\n";
+  if (per_pair)
+    for (const PairScore& p : run.pairs)
+      text += padded(p.stem, label_width) + " " + describe(*p.attention) + "\n";
+  return text + padded("all", label_width) + " " + describe(*run.attention) + "\n";
+}
+
 }  // namespace
 
 std::string formatTable(const EvalRun& run, bool per_pair) {
@@ -115,6 +126,7 @@ std::string formatTable(const EvalRun& run, bool per_pair) {
   if (sgbm) text += "; dense: % of pixels SGBM matched before filling";
   text += ".\n";
   if (!run.sgbm_candidates.empty()) text += sgbmTrialsTable(run, per_pair, label_width);
+  if (run.attention) text += attentionTable(run, per_pair, label_width);
   return text;
 }
 
