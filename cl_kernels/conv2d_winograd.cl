@@ -50,25 +50,24 @@
 // input and weight are 0), the NP positions' values of the TT tiles (lanes[LANE * CB + l],
 // for tile t and position k) times their weight row (ROW), into acc[OB][TT][NP], in the
 // order of pointwise_conv.cl.
-#define WINOGRAD_PASS_MACS(LANE, ROW)                                                            \
-  STORED_LANE_LOOP for (int l = 0; l < CB; ++l) {                                                \
-    _Pragma("unroll") for (int k = 0; k < NP; ++k) {                                             \
-      ACC x[TT];                                                                                 \
-      _Pragma("unroll") for (int t = 0; t < TT; ++t) x[t] = lanes[(LANE) * CB + l];              \
-      _Pragma("unroll") for (int o = 0; o < OB; ++o) {                                           \
-        const ACCV wv = LOAD_WEIGHT(weight, row_blocks, (ROW), (ib * CB + l) * OB + o);          \
-        _Pragma("unroll") for (int t = 0; t < TT; ++t) acc[o][t][k] =                            \
-            MADV((ACCV)(x[t]), wv, acc[o][t][k]);                                                \
-      }                                                                                          \
-    }                                                                                            \
+#define WINOGRAD_PASS_MACS(LANE, ROW)                                                   \
+  STORED_LANE_LOOP for (int l = 0; l < CB; ++l) {                                       \
+    _Pragma("unroll") for (int k = 0; k < NP; ++k) {                                    \
+      ACC x[TT];                                                                        \
+      _Pragma("unroll") for (int t = 0; t < TT; ++t) x[t] = lanes[CB * (LANE) + l];     \
+      _Pragma("unroll") for (int o = 0; o < OB; ++o) {                                  \
+        const ACCV wv = LOAD_WEIGHT(weight, row_blocks, (ROW), (ib * CB + l) * OB + o); \
+        _Pragma("unroll") for (int t = 0; t < TT; ++t) acc[o][t][k] =                   \
+            MADV((ACCV)(x[t]), wv, acc[o][t][k]);                                       \
+      }                                                                                 \
+    }                                                                                   \
   }
 
 // STATEMENT for every output block o, tile t and index k < N of the work-item, unrolled:
 // the accumulators' initialisations and copies.
-#define FOR_BLOCK_TILE_INDEX(N, STATEMENT)                                                       \
-  _Pragma("unroll") for (int o = 0; o < OB; ++o)                                                 \
-      _Pragma("unroll") for (int t = 0; t < TT; ++t)                                             \
-          _Pragma("unroll") for (int k = 0; k < (N); ++k) STATEMENT
+#define FOR_BLOCK_TILE_INDEX(N, STATEMENT)                                                      \
+  _Pragma("unroll") for (int o = 0; o < OB; ++o) _Pragma("unroll") for (int t = 0; t < TT; ++t) \
+      _Pragma("unroll") for (int k = 0; k < (N); ++k) STATEMENT
 
 // The epilogue of one output pixel: + bias, + residual (HAS_RESIDUAL), activation, store.
 inline void storeOutputPixel(ACCV y, ACCV bias_v, TENSOR_IN(residual), TENSOR_OUT(out), int ob,
@@ -122,6 +121,8 @@ inline void winogradOutput(const ACCV* mt, ACCV y[2][2]) {
 #define POS 36
 
 // Row (or column) k of Bᵀ applied to six values.
+// One matrix row a line, as the transform is written down.
+// clang-format off
 inline ACCV winogradB4(int k, ACCV d0, ACCV d1, ACCV d2, ACCV d3, ACCV d4, ACCV d5) {
   switch (k) {
     case 0: return 4 * (d0 - d2) + (d4 - d2);
@@ -132,8 +133,11 @@ inline ACCV winogradB4(int k, ACCV d0, ACCV d1, ACCV d2, ACCV d3, ACCV d4, ACCV 
     default: return 4 * (d1 - d3) + (d5 - d3);
   }
 }
+// clang-format on
 
 // Row k of Aᵀ applied to six values.
+// One matrix row a line, as the transform is written down.
+// clang-format off
 inline ACCV winogradA4(int k, ACCV m0, ACCV m1, ACCV m2, ACCV m3, ACCV m4, ACCV m5) {
   switch (k) {
     case 0: return m0 + m1 + m2 + m3 + m4;
@@ -142,6 +146,7 @@ inline ACCV winogradA4(int k, ACCV m0, ACCV m1, ACCV m2, ACCV m3, ACCV m4, ACCV 
     default: return (m1 - m2) + 8 * (m3 - m4) + m5;
   }
 }
+// clang-format on
 
 // Aᵀ M A of one tile: the columns of M first (r = Aᵀ M, 4×6), then the rows of r.
 inline void winogradOutput(const ACCV* mt, ACCV y[4][4]) {
@@ -150,8 +155,8 @@ inline void winogradOutput(const ACCV* mt, ACCV y[4][4]) {
   for (int nu = 0; nu < 6; ++nu)
 #pragma unroll
     for (int i = 0; i < 4; ++i)
-      r[i][nu] = winogradA4(i, mt[nu], mt[6 + nu], mt[12 + nu], mt[18 + nu], mt[24 + nu],
-                            mt[30 + nu]);
+      r[i][nu] =
+          winogradA4(i, mt[nu], mt[6 + nu], mt[12 + nu], mt[18 + nu], mt[24 + nu], mt[30 + nu]);
 #pragma unroll
   for (int i = 0; i < 4; ++i)
 #pragma unroll

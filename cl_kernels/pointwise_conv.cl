@@ -21,20 +21,20 @@
 #endif
 
 // The tile's multiply-adds over all input blocks; FETCH is pixel p's block reference.
-#define POINTWISE_MACS(FETCH)                                                         \
-  for (int ib = 0; ib < in_blocks; ++ib) {                                            \
-    BLOCK_REF v[TW];                                                                  \
-    _Pragma("unroll") for (int p = 0; p < TW; ++p) v[p] = FETCH;                      \
-    /* all lanes: padding lanes of input and weight are zero */                       \
-    _Pragma("unroll") for (int l = 0; l < CB; ++l) {                                  \
-      ACC lane[TW];                                                                   \
-      _Pragma("unroll") for (int p = 0; p < TW; ++p) lane[p] = FETCHED_LANE(v[p], l); \
-      _Pragma("unroll") for (int o = 0; o < OB; ++o) {                                \
+#define POINTWISE_MACS(FETCH)                                                           \
+  for (int ib = 0; ib < in_blocks; ++ib) {                                              \
+    BLOCK_REF v[TW];                                                                    \
+    _Pragma("unroll") for (int p = 0; p < TW; ++p) v[p] = FETCH;                        \
+    /* all lanes: padding lanes of input and weight are zero */                         \
+    _Pragma("unroll") for (int l = 0; l < CB; ++l) {                                    \
+      ACC lane[TW];                                                                     \
+      _Pragma("unroll") for (int p = 0; p < TW; ++p) lane[p] = FETCHED_LANE(v[p], l);   \
+      _Pragma("unroll") for (int o = 0; o < OB; ++o) {                                  \
         const ACCV wv = LOAD_WEIGHT(weight, row_blocks, group, (ib * CB + l) * OB + o); \
-        _Pragma("unroll") for (int p = 0; p < TW; ++p) acc[o][p] =                    \
-            MADV((ACCV)(lane[p]), wv, acc[o][p]);                                     \
-      }                                                                               \
-    }                                                                                 \
+        _Pragma("unroll") for (int p = 0; p < TW; ++p) acc[o][p] =                      \
+            MADV((ACCV)(lane[p]), wv, acc[o][p]);                                       \
+      }                                                                                 \
+    }                                                                                   \
   }
 
 // weight: [groups][cin_pad][OB][CB], groups = ceil(ceil(cout / CB) / OB), cin_pad = cin rounded

@@ -15,6 +15,7 @@ packages=(
   libopencv-dev                                             # banet_stereo: image files
   opencv-doc                                                # the demo's Aloe stereo pair
   clang libclang-rt-14-dev                                  # fuzz targets (libFuzzer)
+  clang-format                                              # the style test (label style)
 )
 
 missing=()

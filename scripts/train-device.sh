@@ -6,14 +6,16 @@
 # shipped model with bf16 autocast at batch 16 on 256x512 crops, and leaves in $OUT the
 # exported float32 weights, the step log, the held-out evaluations and the learning curve.
 #
-# Here, before the call: copy the natural textures into the tree so they travel (the GPU
-# image has no opencv-doc; data/ is ignored by git, so name it in the call's carry):
-#   mkdir -p data/textures && cp /usr/share/doc/opencv-doc/examples/data/*.{jpg,png} data/textures/
+# Here, before the call: copy recipe v2's texture pictures (tools/synth_stereo.py's
+# TEXTURE_SOURCES, photographs of Debian packages) into the tree so they travel (the GPU
+# image has none of those packages; data/ is ignored by git, so name it in the call's carry):
+#   .venv/bin/python tools/synth_stereo.py --copy-textures data/textures
 # The call (device tool, run): command "bash scripts/train-device.sh", carry ["data/textures"],
 # timeout_s 600. Its image has PyTorch, timm, NumPy and OpenCV (opencv-python-headless).
 # Environment: OUT (default out/train-device), TRAIN_MINUTES (default 6), PAIRS (training
 # pairs, default 2000), TEST_PAIRS (100), BATCH (16), CROP ("256 512"), INIT
-# (models/banet2d.safetensors), DEVICE (cuda), AMP (bf16), PROBE_STEPS (30). A smoke run on a
+# (models/banet2d.safetensors), DEVICE (cuda), AMP (bf16), PROBE_STEPS (30), TRAIN_ARGS (more
+# tools/train.py options for the run, e.g. "--reseed-attention --lr 4e-4"). A smoke run on a
 # CPU: DEVICE=cpu AMP=off PAIRS=8 TEST_PAIRS=2 BATCH=1 CROP="64 128" TRAIN_MINUTES=0.2.
 # Back here: banet_eval with the exported model (docs/accuracy.md, scripts/accuracy.sh).
 set -euo pipefail
@@ -29,6 +31,7 @@ TEST_PAIRS="${TEST_PAIRS:-100}"
 DEVICE="${DEVICE:-cuda}"
 AMP="${AMP:-bf16}"
 PROBE_STEPS="${PROBE_STEPS:-30}"
+TRAIN_ARGS="${TRAIN_ARGS:-}"
 mkdir -p "$OUT"
 log() { echo "== $(date -u +%H:%M:%S) $*" | tee -a "$OUT/summary.txt"; }
 
@@ -36,8 +39,8 @@ command -v nvidia-smi >/dev/null && nvidia-smi -L | tee -a "$OUT/summary.txt"
 textures=/usr/share/doc/opencv-doc/examples/data
 [ -d data/textures ] && textures=data/textures
 log "data: $PAIRS training and $TEST_PAIRS held-out pairs, textures from $textures"
-"$PY" tools/synth_stereo.py --out data/synth --train "$PAIRS" --test "$TEST_PAIRS" --jobs "$(nproc)" \
-  --textures "$textures" > "$OUT/synth.log" 2>&1 || { tail -20 "$OUT/synth.log"; exit 3; }
+"$PY" tools/synth_stereo.py --out data/synth --recipe v2 --train "$PAIRS" --test "$TEST_PAIRS" \
+  --jobs "$(nproc)" --textures "$textures" > "$OUT/synth.log" 2>&1 || { tail -20 "$OUT/synth.log"; exit 3; }
 tail -2 "$OUT/synth.log" | tee -a "$OUT/summary.txt"
 
 # A short run of the same shape measures the step; its checkpoint is thrown away.
@@ -61,7 +64,7 @@ log "train"
 rm -rf runs/device
 # shellcheck disable=SC2086
 "$PY" tools/train.py --data data/synth --run runs/device --steps "$steps" --batch "$BATCH" \
-  --crop $CROP --device "$DEVICE" --amp "$AMP" --init "$INIT" --eval-every $((steps / 5 + 1)) \
+  --crop $CROP --device "$DEVICE" --amp "$AMP" --init "$INIT" --eval-every $((steps / 5 + 1)) $TRAIN_ARGS \
   --eval-pairs "$TEST_PAIRS" --checkpoint-every 200 --print-every 100 \
   --stop-after-minutes "$("$PY" -c "print(${TRAIN_MINUTES} + 1)")" \
   --export "$OUT/banet2d_device_f32.safetensors" > "$OUT/train.log" 2>&1 || {

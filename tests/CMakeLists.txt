@@ -108,8 +108,8 @@ set_tests_properties(banet_devices.lists_a_device PROPERTIES
 # The C API tests (tests/api/), the command-line tool tests (tests/cli/), banet_eval's
 # (tests/eval/), the offline fp16 kernel checks (tests/kernels/, label fp16_offline) and the
 # runs on other OpenCL implementations (tests/oclgrind/, label oclgrind; tests/rusticl/,
-# label rusticl) have their own lists.
-foreach(dir api cli docs eval fault kernels oclgrind opencl_loader rusticl)
+# label rusticl) and the clang-format check (tests/style/, label style) have their own lists.
+foreach(dir api cli docs eval fault kernels oclgrind opencl_loader rusticl style)
   # Oclgrind and rusticl are the host's: they cannot run a cross-compiled program.
   if(CMAKE_CROSSCOMPILING AND dir MATCHES "^(oclgrind|rusticl)$")
     message(STATUS "cross-compiling: the ${dir} tests (label ${dir}) are not registered")

@@ -443,6 +443,28 @@ def read_pfm(path: str) -> np.ndarray:
     return np.ascontiguousarray(data[::-1]).astype(np.float32)
 
 
+def copy_textures(files: List[str], folder: str) -> int:
+    """The pictures, scaled to MAX_TEXTURE_SIDE, as <source folder>_<name>.jpg in `folder`."""
+    os.makedirs(folder, exist_ok=True)
+    total = 0
+    for path in files:
+        img = cv2.imread(path, cv2.IMREAD_COLOR)
+        if img is None or min(img.shape[:2]) < 128:
+            continue
+        scale = MAX_TEXTURE_SIDE / max(img.shape[:2])
+        if scale < 1:
+            img = cv2.resize(img, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
+        source = os.path.basename(os.path.dirname(path))
+        name = f'{source}_{os.path.splitext(os.path.basename(path))[0]}.jpg'
+        out = os.path.join(folder, name)
+        if not cv2.imwrite(out, img, [cv2.IMWRITE_JPEG_QUALITY, 95]):
+            print(f'error: cannot write {out}', file=sys.stderr)
+            return 3
+        total += os.path.getsize(out)
+    print(f'{len(os.listdir(folder))} pictures, {total / 2**20:.1f} MiB in {folder}')
+    return 0
+
+
 _NATURAL: Optional[NaturalImages] = None  # per worker process, loaded once
 
 
@@ -513,6 +535,10 @@ def main(argv: Optional[List[str]] = None) -> int:
                          'samples; v2 TEXTURE_SOURCES, the photographs of Debian packages)')
     ap.add_argument('--list-textures', action='store_true',
                     help='print the pictures the recipe would use and exit')
+    ap.add_argument('--copy-textures', metavar='DIR',
+                    help='write the pictures the recipe would use into DIR, scaled as the '
+                         'generator scales them (JPEG, quality 95), and exit: a small folder '
+                         'to carry to a machine without the Debian packages')
     ap.add_argument('--jobs', type=int, default=os.cpu_count() or 1)
     ap.add_argument('--quiet', action='store_true')
     args = ap.parse_args(argv)
@@ -535,6 +561,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     if args.list_textures:
         print('\n'.join(args.texture_files))
         return 0
+    if args.copy_textures:
+        return copy_textures(args.texture_files, args.copy_textures)
     if not args.out:
         ap.error('--out is required')
     if not args.texture_files and not args.quiet:
