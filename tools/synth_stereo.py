@@ -166,6 +166,18 @@ def texture_files(sources: Sequence[Tuple[str, Optional[Tuple[str, ...]]]]) -> L
     return files
 
 
+def read_texture_picture(path: str) -> Optional[np.ndarray]:
+    """The picture (BGR uint8) scaled to at most MAX_TEXTURE_SIDE; None if unreadable or
+    under 128 px on a side (too small to crop a texture from)."""
+    img = cv2.imread(path, cv2.IMREAD_COLOR)
+    if img is None or min(img.shape[:2]) < 128:
+        return None
+    scale = MAX_TEXTURE_SIDE / max(img.shape[:2])
+    if scale < 1:
+        img = cv2.resize(img, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
+    return img
+
+
 class NaturalImages:
     """Random crops of natural pictures (loaded lazily, once per worker), kept as uint8."""
 
@@ -174,13 +186,9 @@ class NaturalImages:
         files = texture_files([(source, None)]) if isinstance(source, str) else list(source)
         self.images: List[np.ndarray] = []
         for path in files:
-            img = cv2.imread(path, cv2.IMREAD_COLOR)
-            if img is None or min(img.shape[:2]) < 128:
-                continue
-            scale = MAX_TEXTURE_SIDE / max(img.shape[:2])
-            if scale < 1:
-                img = cv2.resize(img, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
-            self.images.append(np.ascontiguousarray(img[..., ::-1]))
+            img = read_texture_picture(path)
+            if img is not None:
+                self.images.append(np.ascontiguousarray(img[..., ::-1]))
 
     def patch(self, rng: np.random.Generator, h: int, w: int) -> Optional[np.ndarray]:
         if not self.images:
@@ -448,12 +456,9 @@ def copy_textures(files: List[str], folder: str) -> int:
     os.makedirs(folder, exist_ok=True)
     total = 0
     for path in files:
-        img = cv2.imread(path, cv2.IMREAD_COLOR)
-        if img is None or min(img.shape[:2]) < 128:
+        img = read_texture_picture(path)
+        if img is None:
             continue
-        scale = MAX_TEXTURE_SIDE / max(img.shape[:2])
-        if scale < 1:
-            img = cv2.resize(img, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
         source = os.path.basename(os.path.dirname(path))
         name = f'{source}_{os.path.splitext(os.path.basename(path))[0]}.jpg'
         out = os.path.join(folder, name)
