@@ -487,6 +487,8 @@ def main(argv: Optional[List[str]] = None) -> int:
         ap.error('--steps and --batch must be positive')
     if args.export_only and not args.export:
         ap.error('--export-only needs --export PATH')
+    if args.reseed_attention and not args.init:
+        ap.error('--reseed-attention needs --init MODEL (it restarts a trained model\'s split)')
     return train(args)
 
 
