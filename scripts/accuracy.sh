@@ -9,8 +9,9 @@
 #   3. Middlebury Aloe at half size (Debian's opencv-doc: aloeL.jpg, aloeR.jpg, aloeGT.png,
 #      GT in full-size pixels, 0 = unknown; banet_eval halves images and GT values), with the
 #      attention map's histogram (--attention).
-# Writes out/accuracy/{synth_test,synth_v2_test,aloe_half}.json, the tables (*.txt) and error
-# maps, and the CPU they ran on (cpu.txt).
+# Writes out/accuracy/{synth_test,synth_v2_test,aloe_half}.json, banet_eval's tables (*.txt),
+# the Markdown tables of docs/accuracy.md (tables.md, tools/accuracy_tables.py), error maps,
+# and the CPU they ran on (cpu.txt).
 # Usage: scripts/accuracy.sh [extra banet_eval options, e.g. --device gpu]
 #   BANET_EVAL=other/bin/banet_eval scripts/accuracy.sh   uses another build of the tool
 set -euo pipefail
@@ -44,3 +45,9 @@ echo "accuracy: Middlebury Aloe at half size"
 "$eval_tool" --left "$data/aloeL.jpg" --right "$data/aloeR.jpg" --gt "$data/aloeGT.png" \
   --scale 0.5 --sgbm auto --attention --json "$out/aloe_half.json" --error-map "$out/maps" \
   "$@" | tee "$out/aloe_half.txt"
+
+python3 tools/accuracy_tables.py \
+  "Held-out synthetic split, recipe v1" "$out/synth_test.json" \
+  "Held-out synthetic split, recipe v2" "$out/synth_v2_test.json" \
+  "Middlebury Aloe, half size" "$out/aloe_half.json" > "$out/tables.md"
+echo "accuracy: $out/tables.md"

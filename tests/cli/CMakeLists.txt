@@ -128,7 +128,7 @@ banet_cli_test(CliRun.FixturePairAllOutputs RC 0 NEEDS cli_inputs GIVES cli_outp
           --output run/disp.pfm --color run/color.png --attention run/attention.png
           --confidence run/confidence.png --focal 100 --baseline 0.25 --depth run/depth.pfm
           --timings
-  OUTPUT "model [^ ]*banet2d_fixture_weights\\.safetensors on [^\n]*\nbanet_stereo: config: fp32, (buffer|image) storage, cb (4|8|16), (fma|mad), (cpu|gpu) tiles\nbanet_stereo: network: BANet-2D \\(D = 48, max disparity 192 px, 5\\.[0-9] M weights\\)\n.*96x64, disparity.*timings: total [0-9.]+ ms; features [0-9.]+ ms,.* \\(stage times: (device timestamps|host clock)"
+  OUTPUT "model [^ ]*banet2d_fixture_weights\\.safetensors on [^\n]*\nbanet_stereo: config: fp32, (buffer|image) storage, cb (4|8|16), (fma|mad), (cpu|gpu) tiles\nbanet_stereo: network: BANet-2D \\(D = 48, max disparity 192 px, 5\\.[0-9] M weights\\)\n.*96x64, disparity.*timings: total [0-9.]+ ms. features [0-9.]+ ms,.* \\(stage times: (device timestamps|host clock)"
   FORBID "UNTRAINED")
 # --cache-dir: an empty cache is filled, the next run loads every program from it and
 # compiles none; a cache that cannot be created warns and the run still succeeds. FORBID

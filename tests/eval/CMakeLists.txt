@@ -130,12 +130,28 @@ banet_eval_test(EvalOutput.DisparityMapHasLegend RC 0 NEEDS eval_list
 banet_eval_test(EvalRun.Attention RC 0 NEEDS eval_inputs GIVES eval_attention
   COMMAND ${_tool} --left f70_left.png --right f70_right.png --gt f70_gt.pfm --no-sgbm
           --attention --json run/attention.json
-  OUTPUT "Attention map A .*\nall +mean [0-9.]+; < 0.1: [0-9.]+ %, > 0.9: [0-9.]+ %; bins( [0-9.]+){10}\n")
-# The map is at the image's size (100x70), and the fixture's has no NaN.
+  OUTPUT "Attention map A .*\nall +mean [0-9.]+. < 0.1: [0-9.]+ %, > 0.9: [0-9.]+ %. bins [0-9.]+ [0-9.]+ [0-9.]+ [0-9.]+ [0-9.]+ [0-9.]+ [0-9.]+ [0-9.]+ [0-9.]+ [0-9.]+\n")
+# (No ';' in an OUTPUT regex: CMake would split the argument there and check the first part
+# only.) The map is at the image's size (100x70), and the fixture's has no NaN.
 banet_eval_test(EvalOutput.AttentionCoversEveryPixel RC 0 NEEDS eval_attention
   COMMAND ${_check} json-range run/attention.json /totals/attention/pixels 7000 7000)
 banet_eval_test(EvalOutput.AttentionHasNoNan RC 0 NEEDS eval_attention
   COMMAND ${_check} json-range run/attention.json /pairs/0/attention/nan_pixels 0 0)
+
+# tools/accuracy_tables.py renders docs/accuracy.md's tables from these reports (standard
+# library only): a change of the JSON that breaks it fails here, not in a later session.
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  set(_tables ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/accuracy_tables.py)
+  banet_eval_test(EvalOutput.AccuracyTablesOfAListWithSgbm RC 0 NEEDS eval_list
+    COMMAND ${_tables} "two pairs" run/list.json
+    OUTPUT "### two pairs.*\\| BANet-2D, `banet2d_fixture_weights.safetensors` \\| [0-9.*]+ .*\\| StereoSGBM, `--sgbm auto` \\([0-9.]+ % dense, filled\\) \\|.*2 pair\\(s\\), 13 144 known pixels.*\\| block 7, HH \\|")
+  banet_eval_test(EvalOutput.AccuracyTablesOfTheAttention RC 0 NEEDS eval_attention
+    COMMAND ${_tables} "attention" run/attention.json
+    OUTPUT "\\| A \\| 0.0–0.1 \\|.*\\| % of pixels \\| [0-9.]+ \\| [0-9.]+ \\| [0-9.]+ \\| [0-9.]+ \\| [0-9.]+ \\| [0-9.]+ \\| [0-9.]+ \\| [0-9.]+ \\| [0-9.]+ \\| [0-9.]+ \\|.*\\(7 000 pixels\\)")
+else()
+  message(STATUS "tests/eval: no Python 3, the accuracy tables are not checked")
+endif()
 
 # --- --no-sgbm, --scale, 8-bit ground truth with --gt-scale, --quiet
 banet_eval_test(EvalRun.NoSgbm RC 0 NEEDS eval_inputs GIVES eval_no_sgbm
