@@ -51,11 +51,12 @@ TEST(ShippedModel, DisparityMatchesPyTorch) {
 }
 
 // Against the pair's ground truth (pixels with 0 < gt < 192, as in training): the shipped
-// model scores 6.1 px on this pair (make_model_golden.py prints it), the untrained fixture
-// weights 28.2 px, the first shipped model (2 400 steps) 11.8 px. The limit sits between
-// the shipped and the first: it fails for random or broken weights and for a regression to
-// the shorter schedule, and leaves room for the run-to-run spread of a retrained model.
-constexpr double kShippedEpeLimitPx = 10.0;
+// model scores 3.7 px on this pair (make_model_golden.py prints it), the untrained fixture
+// weights 28.2 px, the earlier shipped models 11.8 px (2 400 steps) and 6.1 px (5 700 steps).
+// The limit sits between the shipped model and the one before it: it fails for random or
+// broken weights and for a regression to a shorter schedule, and leaves 1.3 px for the
+// run-to-run spread of a retrained model.
+constexpr double kShippedEpeLimitPx = 5.0;
 
 TEST(ShippedModel, IsTrained) {
   const Pair& p = goldenPair();
@@ -79,10 +80,11 @@ TEST(ShippedModel, IsTrained) {
 // pair, on it with a flat grey band over the left 40% (textureless: the cost volume is flat
 // and the softmax spreads) and on a pair that is flat everywhere. Every disparity must be
 // finite, and close to the fp32 run of the same input. Measured (PoCL, f16e cb 8 against
-// f32 cb 8, 2026-12-18): max abs 0.12 / 0.35 / 0.11 px, mean abs 0.014 / 0.015 / 0.024 px
-// (golden / flat band / all flat): the trained weights lose less to half's rounding than
-// the untrained fixture weights (Banet2dGoldenF16: up to 2.4 px), and flat input adds no
-// outliers. The limits are about 3x the worst of the three.
+// f32 cb 8, 2026-12-25, the model of run 3 in docs/training.md): max abs 0.19 / 0.39 /
+// 0.12 px, mean abs 0.017 / 0.011 / 0.026 px (golden / flat band / all flat): the trained
+// weights lose less to half's rounding than the untrained fixture weights
+// (Banet2dGoldenF16: up to 2.4 px), and flat input adds no outliers. The limits are about
+// 2.6x (max) and 2.8x (mean) the worst of the three.
 constexpr double kF16ShippedMaxPx = 1.0;
 constexpr double kF16ShippedMeanPx = 0.075;
 
