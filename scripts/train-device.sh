@@ -36,11 +36,12 @@ mkdir -p "$OUT"
 log() { echo "== $(date -u +%H:%M:%S) $*" | tee -a "$OUT/summary.txt"; }
 
 command -v nvidia-smi >/dev/null && nvidia-smi -L | tee -a "$OUT/summary.txt"
-textures=/usr/share/doc/opencv-doc/examples/data
-[ -d data/textures ] && textures=data/textures
-log "data: $PAIRS training and $TEST_PAIRS held-out pairs, textures from $textures"
+# The carried copy, else the recipe's own sources (whichever of its packages are installed).
+texture_args=()
+[ -d data/textures ] && texture_args=(--textures data/textures)
+log "data: $PAIRS training and $TEST_PAIRS held-out pairs, textures from ${texture_args[1]:-the sources of recipe v2}"
 "$PY" tools/synth_stereo.py --out data/synth --recipe v2 --train "$PAIRS" --test "$TEST_PAIRS" \
-  --jobs "$(nproc)" --textures "$textures" > "$OUT/synth.log" 2>&1 || { tail -20 "$OUT/synth.log"; exit 3; }
+  --jobs "$(nproc)" "${texture_args[@]}" > "$OUT/synth.log" 2>&1 || { tail -20 "$OUT/synth.log"; exit 3; }
 tail -2 "$OUT/synth.log" | tee -a "$OUT/summary.txt"
 
 # A short run of the same shape measures the step; its checkpoint is thrown away.

@@ -292,7 +292,7 @@ def reseed_attention(model, seed: int, noise: float = 0.01) -> None:
     gen = torch.Generator().manual_seed(seed)
     attn = model.spa_att.attn.weight
     attn.copy_(torch.randn(attn.shape, generator=gen) * 1e-3)
-    smooth = dict(model.cost_agg1.state_dict())
+    smooth = model.cost_agg1.state_dict()
     detail = model.cost_agg0.state_dict()
     for name, value in smooth.items():
         if value.is_floating_point() and 'running' not in name:
