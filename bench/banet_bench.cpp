@@ -7,11 +7,13 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <iostream>
 #include <memory>
 #include <stdexcept>
 
 #include "bench/banet_bench/measure.h"
 #include "bench/banet_bench/options.h"
+#include "bench/banet_bench/pass_server.h"
 #include "bench/banet_bench/peak.h"
 #include "bench/banet_bench/plot.h"
 #include "bench/banet_bench/report.h"
@@ -159,6 +161,7 @@ int main(int argc, char** argv) {
     }
     if (options.peak_only) return peakOnly(options);
     if (options.stream > 0) return runStream(options);
+    if (options.pass_per_line) return servePasses(options, std::cin, stdout);
     return options.startup_probe ? startupProbe(options) : runBench(options);
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "banet_bench: %s (try --help)\n", e.what());

@@ -37,13 +37,15 @@ std::string precisionText(const KernelConfig& c) {
   return c.fp16_emulated ? std::string("fp16-emulated") : std::string(precisionName(c.precision));
 }
 
-void computeOnce(Session& s, const StereoPair& pair, std::vector<float>& disparity) {
+}  // namespace
+
+double timedPass(Session& s, const StereoPair& pair, std::vector<float>& disparity) {
   disparity.resize(static_cast<std::size_t>(pair.width()) * pair.height());
+  const auto t0 = Clock::now();
   s.net->compute(pair.left(), pair.right(), disparity.data(),
                  static_cast<std::ptrdiff_t>(pair.width() * sizeof(float)));
+  return msSince(t0);
 }
-
-}  // namespace
 
 StereoPair::StereoPair(int width, int height) : width_(width), height_(height) {
   const std::size_t row = static_cast<std::size_t>(width) * 3;
@@ -95,9 +97,7 @@ Session startSession(const BenchOptions& options, std::pair<int, int> first_size
   const StereoPair pair(first_size.first, first_size.second);
   std::vector<float> disparity;
   const std::uint64_t before_tensors = s.rt->allocatedBytes();
-  t0 = Clock::now();
-  computeOnce(s, pair, disparity);
-  s.startup.first_compute_ms = msSince(t0);
+  s.startup.first_compute_ms = timedPass(s, pair, disparity);
   s.size = first_size;
   s.size_bytes = s.rt->allocatedBytes() - before_tensors;
   s.startup.program_builds = s.rt->programBuilds();
@@ -117,8 +117,8 @@ SizeResult measureSize(Session& s, int width, int height, int warmup, int runs) 
   const StereoPair pair(width, height);
   std::vector<float> disparity;
   const std::uint64_t before = s.rt->allocatedBytes();
-  for (int i = 0; i < warmup; ++i) computeOnce(s, pair, disparity);
-  if (warmup == 0 && s.size != std::make_pair(width, height)) computeOnce(s, pair, disparity);
+  for (int i = 0; i < warmup; ++i) timedPass(s, pair, disparity);
+  if (warmup == 0 && s.size != std::make_pair(width, height)) timedPass(s, pair, disparity);
   if (s.size != std::make_pair(width, height)) {
     s.size = {width, height};
     s.size_bytes = s.rt->allocatedBytes() - before;
@@ -134,9 +134,7 @@ SizeResult measureSize(Session& s, int width, int height, int warmup, int runs) 
   std::map<std::string, std::string> sources;
   std::map<std::string, runtime::LaunchRecord> first;
   for (int run = 0; run < runs; ++run) {
-    const auto t0 = Clock::now();
-    computeOnce(s, pair, disparity);
-    r.wall_ms.push_back(msSince(t0));
+    r.wall_ms.push_back(timedPass(s, pair, disparity));
     std::map<std::string, int> seen;
     for (const auto& rec : s.rt->takeLaunchRecords()) {
       const std::string base = rec.label + "|" + rec.kernel;

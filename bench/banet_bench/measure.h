@@ -45,4 +45,8 @@ Session startSession(const BenchOptions& options, std::pair<int, int> first_size
 // timed ones; per launch the median event time over the runs.
 SizeResult measureSize(Session& session, int width, int height, int warmup, int runs);
 
+// One compute() of `pair` into `disparity`: its wall time in ms (upload, every launch, one
+// wait, read-back). The launch records stay in the runtime for the caller to take.
+double timedPass(Session& session, const StereoPair& pair, std::vector<float>& disparity);
+
 }  // namespace banet::bench

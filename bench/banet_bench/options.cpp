@@ -19,7 +19,7 @@ constexpr const char* kDescription =
     "usage: banet_bench [--model PATH] [--size WxH]... [--warmup N] [--runs N]\n"
     "                   [--json OUT.json] [--plot OUT.png] [--device SPEC] [--config SPEC]\n"
     "                   [--fusion none|auto|strided|all] [--no-project-fusion]\n"
-    "                   [--no-startup] [--peak-only]\n"
+    "                   [--no-startup] [--peak-only] [--pass-per-line]\n"
     "                   [--stream N [--in-flight K]]\n\n"
     "Profiles one forward pass per size of the model file's network (BANet-2D or\n"
     "BANet-3D): whole-network wall time of compute()\n"
@@ -35,7 +35,7 @@ constexpr const char* kDescription =
     "flight, every asynchronous result checked bit for bit against the synchronous one.";
 constexpr const char* kFooter =
     "POCL_CACHE_DIR is set to a fresh temporary directory (PoCL only), except with\n"
-    "--no-startup.\n"
+    "--no-startup, --pass-per-line, --stream and --peak-only.\n"
     "exit codes: 0 ok, 2 usage, 1 failure";
 
 // An integer >= `minimum` into `field`.
@@ -120,6 +120,11 @@ void defineOptions(CLI::App& app, BenchOptions& o) {
                "skip the cold start-up: keep POCL_CACHE_DIR as it is, no probe\n"
                "processes (start-up in the JSON is null)");
   app.add_flag("--peak-only", o.peak_only, "print the measured peaks and stop");
+  app.add_flag("--pass-per-line", o.pass_per_line,
+               "no profile: warm up each --size, print 'ready', then per stdin\n"
+               "line WxH (a --size) one pass, answered 'WxH MS' (its wall ms);\n"
+               "for peer benches that take their peers' passes in turn\n"
+               "(bench/peers/run_peers.py). Keeps POCL_CACHE_DIR as it is");
   cli::addValue(app, "--stream", "N", atLeast(1, &o.stream),
                 "frames/s synchronous vs asynchronous over N frames per size\n"
                 "(no profile; --json gets the numbers)");

@@ -25,6 +25,7 @@ struct BenchOptions {
   bool fresh_pocl_cache = false;   // internal (probe): start on an empty POCL_CACHE_DIR
   bool peak_only = false;          // measure and print the device peaks, nothing else
   bool no_startup = false;         // keep the caches as found, no cold start-up probes
+  bool pass_per_line = false;      // one timed pass per stdin line (pass_server.h)
   int stream = 0;                  // > 0: frames/s sync vs async over this many frames only
   int stream_in_flight = 2;        // the asynchronous run's banet_options.max_frames_in_flight
   bool help = false;

@@ -12,11 +12,15 @@ to 1e-3 px by its golden tests).
 
     bench/peers/run_peers.py [--install] [--bench build/bin/banet_bench]
         [--model tests/data/banet2d_fixture_weights.safetensors] [--size WxH ...]
-        [--warmup 1] [--runs 3] [--rounds 1] [--json out.json]
+        [--warmup 1] [--runs 3] [--rounds 1] [--gap-ms 100] [--json out.json]
 
-With --rounds N, BANet-CL, ONNX Runtime and OpenVINO are timed in turn N times per size (a
-shared machine's speed drifts over minutes; timed one after the other, a slow minute falls
-on one peer only), and each round's ratio is printed beside the medians over the rounds.
+BANet-CL, ONNX Runtime and OpenVINO are timed pass by pass in turn (BANet-CL through
+`banet_bench --pass-per-line`, a process that stays loaded and warm): a shared machine's speed
+drifts over seconds, and passes taken in turn see the same drift where blocks of passes, one
+peer after the other, do not. Each pass follows --gap-ms of idle time, so the thread pool of
+the peer before has gone to sleep. With --rounds N that is repeated N times per size, and
+each round's ratio is printed beside the medians over the rounds. PyTorch and OpenCV are
+timed once, in blocks.
 
 Run it with the tools/ venv (.venv/bin/python: torch, timm, safetensors). --install adds
 onnx, onnxruntime and openvino to that interpreter from PyPI and python3-opencv from Debian (OpenCV
@@ -71,16 +75,51 @@ def install() -> None:
     subprocess.run(['apt-get', 'install', '-y', 'python3-opencv'], check=False)
 
 
-def banet_cl(bench: str, model: str, sizes, warmup: int, runs: int):
-    with tempfile.TemporaryDirectory() as d:
-        out = os.path.join(d, 'bench.json')
-        cmd = [bench, '--model', model, '--warmup', str(warmup), '--runs', str(runs), '--no-startup',
-               '--json', out]
-        for s in sizes:
-            cmd += ['--size', s]
-        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-        j = json.load(open(out))
-    return {s: {k: j['network'][s][k] for k in ('median_ms', 'min_ms', 'max_ms')} for s in sizes}
+class BanetPasses:
+    """banet_bench --pass-per-line at one size: a process that has loaded the model and warmed
+    up, and times one pass (its own wall clock around compute(), as banet_bench --runs) each
+    time it is asked, so its passes can be taken in turn with the other peers'."""
+
+    def __init__(self, bench: str, model: str, size: str, warmup: int):
+        self.size = size
+        self.proc = subprocess.Popen(
+            [bench, '--model', model, '--size', size, '--warmup', str(warmup), '--no-startup',
+             '--pass-per-line'], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+        line = self.proc.stdout.readline().strip()
+        if line != 'ready':
+            self.close()
+            raise RuntimeError(f'banet_bench --pass-per-line did not start (said {line!r})')
+
+    def one_pass(self) -> float:
+        self.proc.stdin.write(self.size + '\n')
+        self.proc.stdin.flush()
+        answer = self.proc.stdout.readline().split()
+        if len(answer) != 2 or answer[0] != self.size:
+            raise RuntimeError(f'banet_bench --pass-per-line answered {answer!r}')
+        return float(answer[1])
+
+    def close(self) -> None:
+        self.proc.stdin.close()
+        self.proc.wait()
+
+
+def timed_pass(fn) -> float:
+    t0 = time.perf_counter()
+    fn()
+    return (time.perf_counter() - t0) * 1e3
+
+
+def interleaved(passes, runs: int, gap_s: float):
+    """`runs` timed passes of every peer, taken in turn (A B C A B C ...), each after `gap_s`
+    of idle time so that the thread pool of the peer before has gone to sleep (ONNX
+    Runtime's and OpenVINO's spin a while after a run). name -> timings of its passes."""
+    ms = {name: [] for name in passes}
+    for _ in range(runs):
+        for name, one_pass in passes.items():
+            time.sleep(gap_s)
+            ms[name].append(one_pass())
+    return {name: {'median_ms': statistics.median(v), 'min_ms': min(v), 'max_ms': max(v),
+                   'passes_ms': v} for name, v in ms.items()}
 
 
 def network_of(model_path: str) -> str:
@@ -173,7 +212,8 @@ def merge_rounds(samples):
     return {'median_ms': statistics.median(t['median_ms'] for t in samples),
             'min_ms': min(t['min_ms'] for t in samples),
             'max_ms': max(t['max_ms'] for t in samples),
-            'round_medians_ms': [t['median_ms'] for t in samples]}
+            'round_medians_ms': [t['median_ms'] for t in samples],
+            'passes_ms': [ms for t in samples for ms in t['passes_ms']]}
 
 
 def main() -> int:
@@ -185,9 +225,12 @@ def main() -> int:
     ap.add_argument('--warmup', type=int, default=1)
     ap.add_argument('--runs', type=int, default=3)
     ap.add_argument('--rounds', type=int, default=1,
-                    help='time BANet-CL, ONNX Runtime and OpenVINO in turn this many times per '
-                         'size, so a machine whose speed drifts slows each alike; prints each '
-                         "round's ratios (PyTorch and OpenCV: once)")
+                    help='repeat the interleaved passes of BANet-CL, ONNX Runtime and OpenVINO '
+                         "this many times per size; prints each round's ratios (PyTorch and "
+                         'OpenCV: once)')
+    ap.add_argument('--gap-ms', type=float, default=100.0,
+                    help='idle time before each interleaved pass, so the thread pool of the '
+                         'peer before has gone to sleep (default 100: ONNX Runtime spins ~40 ms)')
     ap.add_argument('--json')
     ap.add_argument('--onnx-dir', help='keep the ONNX exports here (default: a temporary dir)')
     args = ap.parse_args()
@@ -218,9 +261,11 @@ def main() -> int:
             except Exception as e:  # noqa: BLE001 - report any exporter failure
                 notes[f'onnx_export_{s}'] = f'export failed: {e}'
                 onnx_path = None
-            # The peers timed in turn, round after round: name -> (what it says, a timing).
-            runners = {'banet_cl': ('BANet-CL (banet_bench)', lambda: banet_cl(
-                args.bench, args.model, [s], args.warmup, args.runs)[s])}
+            # The peers whose passes are taken in turn: name -> one timed pass (ms).
+            print(f'{s}: BANet-CL (banet_bench --pass-per-line) warming up...', file=sys.stderr)
+            banet = BanetPasses(args.bench, args.model, s, args.warmup)
+            passes = {'banet_cl': banet.one_pass}
+            labels = {'banet_cl': 'BANet-CL'}
             diffs = {}
             if onnx_path:
                 try:
@@ -230,8 +275,8 @@ def main() -> int:
                     sess = ort.InferenceSession(onnx_path, so, providers=['CPUExecutionProvider'])
                     feed = {'left': l.numpy(), 'right': r.numpy()}
                     diffs['onnxruntime_cpu'] = max_abs(sess.run(None, feed)[0], reference)
-                    runners['onnxruntime_cpu'] = ('ONNX Runtime', lambda: timed(
-                        lambda: sess.run(None, feed), args.warmup, args.runs))
+                    passes['onnxruntime_cpu'] = lambda: timed_pass(lambda: sess.run(None, feed))
+                    labels['onnxruntime_cpu'] = 'ONNX Runtime'
                 except ImportError:
                     notes['onnxruntime_cpu'] = 'onnxruntime not installed (run with --install)'
                 except Exception as e:  # noqa: BLE001
@@ -240,14 +285,21 @@ def main() -> int:
                 for precision, (request, output) in openvino_requests(onnx_path, notes, s).items():
                     name = f'openvino_cpu_{precision}'
                     diffs[name] = max_abs(request.infer(ov_feed)[output], reference)
-                    runners[name] = (f'OpenVINO {precision}', lambda request=request: timed(
-                        lambda: request.infer(ov_feed), args.warmup, args.runs))
-            samples = {name: [] for name in runners}
+                    passes[name] = lambda request=request: timed_pass(
+                        lambda: request.infer(ov_feed))
+                    labels[name] = f'OpenVINO {precision}'
+            # Warm-up: BANet-CL's process has warmed up; the others (one run each above).
+            for name, one_pass in passes.items():
+                for _ in range(max(0, args.warmup - 1) if name != 'banet_cl' else 0):
+                    one_pass()
+            samples = {name: [] for name in passes}
             for k in range(rounds):
-                for name, (label, run) in runners.items():
-                    print(f'{s}: {label}' + (f', round {k + 1} of {rounds}' if rounds > 1 else '')
-                          + '...', file=sys.stderr)
-                    samples[name].append(run())
+                print(f'{s}: ' + ', '.join(labels.values()) + f': {args.runs} passes each in turn'
+                      + (f', round {k + 1} of {rounds}' if rounds > 1 else '') + '...',
+                      file=sys.stderr)
+                for name, timing in interleaved(passes, args.runs, args.gap_ms / 1e3).items():
+                    samples[name].append(timing)
+            banet.close()
             for name, timings in samples.items():
                 results[s][name] = merge_rounds(timings)
                 if name in diffs:

@@ -42,6 +42,16 @@ add_test(NAME BenchSmoke.config_json_has_every_field
   COMMAND bench_json_check ${_bench_config_json} --config-prefix f32_cb8_mad_cpu --no-startup)
 set_tests_properties(BenchSmoke.config_json_has_every_field PROPERTIES
   LABELS bench FIXTURES_REQUIRED bench_config_json)
+# --pass-per-line (bench/peers/run_peers.py takes its passes in turn with the other peers'):
+# "ready" after the warm-up, one answer per request line, an error line for a size it was
+# not started with (and it goes on), blank lines skipped, exit at end of input.
+add_test(NAME BenchSmoke.pass_per_line_answers_each_line
+  COMMAND sh -c "printf '64x48\\n32x32\\n\\n64x48\\n' | \"$1\" --model \"$2\" --size 64x48 --warmup 0 --no-startup --pass-per-line && echo exit-0"
+          sh $<TARGET_FILE:banet_bench> ${CMAKE_SOURCE_DIR}/tests/data/banet2d_fixture_weights.safetensors)
+set_tests_properties(BenchSmoke.pass_per_line_answers_each_line PROPERTIES
+  ENVIRONMENT "${BANET_TEST_ENV}" LABELS bench TIMEOUT 300
+  FIXTURES_REQUIRED ${BANET_DEFAULT_PROGRAMS}  # tests/CMakeLists.txt
+  PASS_REGULAR_EXPRESSION "ready\n64x48 [0-9]+[.][0-9][0-9][0-9]\nerror '32x32' is not a size of this run's --size\n64x48 [0-9]+[.][0-9][0-9][0-9]\nexit-0")
 add_test(NAME BenchSmoke.rejects_a_bad_config COMMAND banet_bench --size 64x64 --config cb=5)
 set_tests_properties(BenchSmoke.rejects_a_bad_config PROPERTIES
   LABELS bench PASS_REGULAR_EXPRESSION "--config: config 'cb=5'")
@@ -54,7 +64,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/../cli/tool_test.cmake)
 set(_work ${CMAKE_CURRENT_BINARY_DIR})
 set(_bench $<TARGET_FILE:banet_bench>)
 banet_tool_test(BenchOptions.HelpListsEveryOption LABEL bench RC 0 COMMAND ${_bench} --help
-  OUTPUT "--model PATH.*--size WxH.*--warmup N.*--runs N.*--json OUT.json.*--plot OUT.png.*--device SPEC.*--config SPEC.*--fusion none.auto.strided.all.*--no-startup.*--peak-only.*exit codes: 0 ok, 2 usage")
+  OUTPUT "--model PATH.*--size WxH.*--warmup N.*--runs N.*--json OUT.json.*--plot OUT.png.*--device SPEC.*--config SPEC.*--fusion none.auto.strided.all.*--no-startup.*--peak-only.*--pass-per-line.*exit codes: 0 ok, 2 usage")
 banet_tool_test(BenchOptions.UnknownOptionIsUsage LABEL bench RC 2
   COMMAND ${_bench} --frobnicate OUTPUT "banet_bench: unknown argument '--frobnicate' \\(try --help\\)")
 banet_tool_test(BenchOptions.MissingValueIsUsage LABEL bench RC 2 COMMAND ${_bench} --runs
