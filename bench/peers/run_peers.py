@@ -18,7 +18,9 @@ BANet-CL, ONNX Runtime and OpenVINO are timed pass by pass in turn (BANet-CL thr
 `banet_bench --pass-per-line`, a process that stays loaded and warm): a shared machine's speed
 drifts over seconds, and passes taken in turn see the same drift where blocks of passes, one
 peer after the other, do not. Each pass follows --gap-ms of idle time, so the thread pool of
-the peer before has gone to sleep. With --rounds N that is repeated N times per size, and
+the peer before has gone to sleep. Beside the ratio of the medians it prints the paired
+ratio: the median over passes of a peer's pass over the BANet-CL pass just before it, in
+which a drift cancels. With --rounds N that is repeated N times per size, and
 each round's ratio is printed beside the medians over the rounds. PyTorch and OpenCV are
 timed once, in blocks.
 
@@ -80,11 +82,12 @@ class BanetPasses:
     up, and times one pass (its own wall clock around compute(), as banet_bench --runs) each
     time it is asked, so its passes can be taken in turn with the other peers'."""
 
-    def __init__(self, bench: str, model: str, size: str, warmup: int):
+    def __init__(self, bench: str, model: str, size: str, warmup: int, options=(), env=None):
         self.size = size
         self.proc = subprocess.Popen(
             [bench, '--model', model, '--size', size, '--warmup', str(warmup), '--no-startup',
-             '--pass-per-line'], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+             '--pass-per-line', *options], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+            text=True, env=env)
         line = self.proc.stdout.readline().strip()
         if line != 'ready':
             self.close()
@@ -99,7 +102,8 @@ class BanetPasses:
         return float(answer[1])
 
     def close(self) -> None:
-        self.proc.stdin.close()
+        if self.proc.stdin:
+            self.proc.stdin.close()
         self.proc.wait()
 
 
@@ -204,6 +208,16 @@ def export_onnx(net, l, r, path: str) -> None:
         torch.onnx.export(net, (l, r), path, dynamo=False, **kwargs)
     except TypeError:  # older torch without the dynamo switch
         torch.onnx.export(net, (l, r), path, **kwargs)
+
+
+def paired_quartiles(theirs, ours):
+    """Quartiles of the pass-by-pass ratios theirs[i] / ours[i]: each pair was taken seconds
+    apart, so a drift of the machine's speed cancels in it."""
+    ratios = sorted(t / b for t, b in zip(theirs, ours))
+    if len(ratios) < 2:
+        return ratios * 3
+    q = statistics.quantiles(ratios, n=4, method='inclusive')
+    return q[0], statistics.median(ratios), q[2]
 
 
 def merge_rounds(samples):
@@ -329,6 +343,16 @@ def main() -> int:
             diff_text = f'{diff:22.2e}' if diff is not None else f'{"":22s}'
             print(f'{s:10s} {peer:22s} {r["median_ms"]:10.1f} {r["min_ms"]:10.1f} '
                   f'{r["median_ms"] / base:11.2f}x {diff_text}')
+    print('paired, pass by pass: peer pass / the BANet-CL pass taken just before it (median, and '
+          'the middle half of the passes):')
+    for s in sizes:
+        ours = results[s]['banet_cl']['passes_ms']
+        for peer, r in results[s].items():
+            if peer != 'banet_cl' and 'passes_ms' in r:
+                q = paired_quartiles(r['passes_ms'], ours)
+                r['paired_ratio'] = {'median': q[1], 'q1': q[0], 'q3': q[2]}
+                print(f'{s:10s} {peer:22s} {q[1]:5.2f}x   ({q[0]:.2f}-{q[2]:.2f}, '
+                      f'{len(ours)} pairs)')
     if rounds > 1:
         print(f'per round, peer median / BANet-CL median ({rounds} rounds, in turn):')
         for s in sizes:

@@ -52,6 +52,18 @@ set_tests_properties(BenchSmoke.pass_per_line_answers_each_line PROPERTIES
   ENVIRONMENT "${BANET_TEST_ENV}" LABELS bench TIMEOUT 300
   FIXTURES_REQUIRED ${BANET_DEFAULT_PROGRAMS}  # tests/CMakeLists.txt
   PASS_REGULAR_EXPRESSION "ready\n64x48 [0-9]+[.][0-9][0-9][0-9]\nerror '32x32' is not a size of this run's --size\n64x48 [0-9]+[.][0-9][0-9][0-9]\nexit-0")
+# bench/ab_passes.py (A/B of banet_bench set-ups, pass by pass over --pass-per-line), with
+# the standard library only: two set-ups at a tiny size, an environment word among them.
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME BenchSmoke.ab_passes_compares_two_setups
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/ab_passes.py --size 64x48 --runs 2
+            --gap-ms 0 "$<TARGET_FILE:banet_bench>" "POCL_AFFINITY=1 $<TARGET_FILE:banet_bench> --fusion none")
+  set_tests_properties(BenchSmoke.ab_passes_compares_two_setups PROPERTIES
+    ENVIRONMENT "${BANET_TEST_ENV}" LABELS bench TIMEOUT 300
+    FIXTURES_REQUIRED ${BANET_DEFAULT_PROGRAMS}  # tests/CMakeLists.txt
+    PASS_REGULAR_EXPRESSION "64x48, 2 rounds, passes in turn\n[^\n]*banet_bench +median +[0-9.]+ ms +min +[0-9.]+ ms +vs first 1[.]000\nPOCL_AFFINITY=1 [^\n]*--fusion none +median")
+endif()
 add_test(NAME BenchSmoke.rejects_a_bad_config COMMAND banet_bench --size 64x64 --config cb=5)
 set_tests_properties(BenchSmoke.rejects_a_bad_config PROPERTIES
   LABELS bench PASS_REGULAR_EXPRESSION "--config: config 'cb=5'")
