@@ -116,7 +116,8 @@ def timed_pass(fn) -> float:
 def interleaved(passes, runs: int, gap_s: float):
     """`runs` timed passes of every peer, taken in turn (A B C A B C ...), each after `gap_s`
     of idle time so that the thread pool of the peer before has gone to sleep (ONNX
-    Runtime's and OpenVINO's spin a while after a run). name -> timings of its passes."""
+    Runtime's spins ~40 ms after a run; OpenVINO's and PoCL's sleep at once). name -> the
+    timings of its passes."""
     ms = {name: [] for name in passes}
     for _ in range(runs):
         for name, one_pass in passes.items():
