@@ -49,6 +49,12 @@ foreach(family IN LISTS _ops)
   list(APPEND _groups "ops.${family}|banet_tests|${filter}")
 endforeach()
 list(APPEND _groups
+  # CPU tiles by a second compiler: the pointwise tiles the library picks on AVX-512 CPUs (6x2, 8x1; cb 8,
+  # and 6x2 at cb 16, the default block) and Winograd F(4x4) with one output block x six
+  # positions (cb 16) and two x two x one (cb 8), all five shapes each: 13 of the 130 tile
+  # cases, which all run on PoCL (label unit). 70 s with a cold shader cache (2-core AMD EPYC,
+  # 2026-12-25).
+  "ops.cpu_tiles|banet_tests|Ops/PointwiseConvTest.MatchesEigenReference/tile6x2_f32_cb8_cpu:Ops/PointwiseConvTest.MatchesEigenReference/tile8x1_f32_cb8_cpu:Ops/PointwiseConvTest.MatchesEigenReference/tile6x2_f32_cb16_cpu:Ops/Conv2dWinogradTileTest.MatchesDirectReference/*_ob1_tt1_np6_f4_f32_cb16_cpu:Ops/Conv2dWinogradTileTest.MatchesDirectReference/*_ob2_tt2_np1_f4_f32_cb8_cpu"
   # RuntimeBinaryCache.ABinaryTheDriverRefusesIsRebuilt is left out: rusticl (Mesa 22.3)
   # panics on a binary it did not write ("unknown version", core/program.rs) instead of
   # returning CL_INVALID_BINARY, and the panic aborts the process.
@@ -86,7 +92,7 @@ foreach(entry IN LISTS _groups)
   # The model and API groups take 30-70 s each, the operator groups mostly a few: a cost
   # starts the long ones first, so a fresh build's parallel run ends sooner.
   set(cost 1)
-  if(group MATCHES "^(model|api)[.]")
+  if(group MATCHES "^(model|api)[.]" OR group STREQUAL "ops.cpu_tiles")
     set(cost 60)
   endif()
   set_tests_properties(Rusticl.${group} PROPERTIES
