@@ -76,4 +76,8 @@ def main() -> int:
 
 
 if __name__ == '__main__':
-    sys.exit(main())
+    try:
+        sys.exit(main())
+    except RuntimeError as e:  # a peer that cannot run: its reason, no traceback
+        print(f'ab_passes.py: {e}', file=sys.stderr)
+        sys.exit(1)

@@ -84,6 +84,8 @@ class BanetPasses:
 
     def __init__(self, bench: str, model: str, size: str, warmup: int, options=(), env=None):
         self.size = size
+        if not os.access(bench, os.X_OK):
+            raise RuntimeError(f'no banet_bench at {bench} (build it: scripts/build.sh)')
         self.proc = subprocess.Popen(
             [bench, '--model', model, '--size', size, '--warmup', str(warmup), '--no-startup',
              '--pass-per-line', *options], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
@@ -91,7 +93,8 @@ class BanetPasses:
         line = self.proc.stdout.readline().strip()
         if line != 'ready':
             self.close()
-            raise RuntimeError(f'banet_bench --pass-per-line did not start (said {line!r})')
+            raise RuntimeError(f'banet_bench --pass-per-line did not start (said {line!r}; its '
+                               'error is above)')
 
     def one_pass(self) -> float:
         self.proc.stdin.write(self.size + '\n')
@@ -250,6 +253,15 @@ def main() -> int:
     ap.add_argument('--onnx-dir', help='keep the ONNX exports here (default: a temporary dir)')
     args = ap.parse_args()
     sizes = args.size or DEFAULT_SIZES
+    for s in sizes:
+        try:
+            w, h = parse_size(s)
+        except ValueError:
+            ap.error(f'--size {s}: needs WxH')
+        if w <= 0 or h <= 0 or w % 32 or h % 32:
+            # tools/banet_ref.py (and so the ONNX export) takes multiples of 32 only; BANet-CL
+            # pads any size, but the peers must see the same input.
+            ap.error(f'--size {s}: the PyTorch and ONNX peers need multiples of 32')
     rounds = max(1, args.rounds)
     if args.install:
         install()
@@ -372,4 +384,8 @@ def main() -> int:
 
 
 if __name__ == '__main__':
-    sys.exit(main())
+    try:
+        sys.exit(main())
+    except RuntimeError as e:  # a peer that cannot run: its reason, no traceback
+        print(f'run_peers.py: {e}', file=sys.stderr)
+        sys.exit(1)

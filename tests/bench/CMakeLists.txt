@@ -75,6 +75,12 @@ set_tests_properties(BenchSmoke.rejects_a_bad_size PROPERTIES
 include(${CMAKE_CURRENT_SOURCE_DIR}/../cli/tool_test.cmake)
 set(_work ${CMAKE_CURRENT_BINARY_DIR})
 set(_bench $<TARGET_FILE:banet_bench>)
+if(Python3_Interpreter_FOUND)
+  banet_tool_test(BenchSmoke.ab_passes_names_a_missing_bench LABEL bench RC 1
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/ab_passes.py --runs 1
+            ${_work}/no-such-dir/banet_bench
+    OUTPUT "ab_passes.py: no banet_bench at .*no-such-dir/banet_bench \\(build it")
+endif()
 banet_tool_test(BenchOptions.HelpListsEveryOption LABEL bench RC 0 COMMAND ${_bench} --help
   OUTPUT "--model PATH.*--size WxH.*--warmup N.*--runs N.*--json OUT.json.*--plot OUT.png.*--device SPEC.*--config SPEC.*--fusion none.auto.strided.all.*--no-startup.*--peak-only.*--pass-per-line.*exit codes: 0 ok, 2 usage")
 banet_tool_test(BenchOptions.UnknownOptionIsUsage LABEL bench RC 2
