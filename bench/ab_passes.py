@@ -20,13 +20,11 @@ from __future__ import annotations
 import argparse
 import os
 import shlex
-import statistics
 import sys
-import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent / 'peers'))
-from run_peers import ROOT, BanetPasses  # noqa: E402
+from run_peers import ROOT, BanetPasses, interleaved, paired_quartiles, run_tool  # noqa: E402
 
 
 def parse_setup(text: str):
@@ -59,25 +57,20 @@ def main() -> int:
             print(f'starting {text!r}...', file=sys.stderr)
             runners.append(BanetPasses(bench, args.model, args.size, 1, options,
                                        dict(os.environ, **env)))
-        ms = [[] for _ in runners]
-        for r in range(args.runs):
-            for i, runner in enumerate(runners):
-                time.sleep(args.gap_ms / 1e3)
-                ms[i].append(runner.one_pass())
+        timings = interleaved({i: r.one_pass for i, r in enumerate(runners)}, args.runs,
+                              args.gap_ms / 1e3)
     finally:
         for runner in runners:
             runner.close()
     print(f'{args.size}, {args.runs} rounds, passes in turn')
-    for text, passes in zip(args.setups, ms):
-        ratio = statistics.median(a / b for a, b in zip(passes, ms[0]))
-        print(f'{text or "(defaults)":50s} median {statistics.median(passes):7.1f} ms  '
-              f'min {min(passes):7.1f} ms  vs first {ratio:5.3f}')
+    first = timings[0]['passes_ms']
+    for i, text in enumerate(args.setups):
+        t = timings[i]
+        ratio = paired_quartiles(t['passes_ms'], first)[1]
+        print(f'{text or "(defaults)":50s} median {t["median_ms"]:7.1f} ms  '
+              f'min {t["min_ms"]:7.1f} ms  vs first {ratio:5.3f}')
     return 0
 
 
 if __name__ == '__main__':
-    try:
-        sys.exit(main())
-    except RuntimeError as e:  # a peer that cannot run: its reason, no traceback
-        print(f'ab_passes.py: {e}', file=sys.stderr)
-        sys.exit(1)
+    run_tool(main)

@@ -315,10 +315,11 @@ def main() -> int:
                     passes[name] = lambda request=request: timed_pass(
                         lambda: request.infer(ov_feed))
                     labels[name] = f'OpenVINO {precision}'
-            # Warm-up: BANet-CL's process has warmed up; the others (one run each above).
+            # Warm-up: BANet-CL's process has warmed up, the others ran once above.
             for name, one_pass in passes.items():
-                for _ in range(max(0, args.warmup - 1) if name != 'banet_cl' else 0):
-                    one_pass()
+                if name != 'banet_cl':
+                    for _ in range(args.warmup - 1):
+                        one_pass()
             samples = {name: [] for name in passes}
             for k in range(rounds):
                 print(f'{s}: ' + ', '.join(labels.values()) + f': {args.runs} passes each in turn'
@@ -383,9 +384,15 @@ def main() -> int:
     return 0
 
 
-if __name__ == '__main__':
+def run_tool(main) -> None:
+    """Exits with main()'s code; a RuntimeError (a peer or banet_bench that cannot run) is one
+    line naming the tool, not a traceback. Shared with bench/ab_passes.py."""
     try:
         sys.exit(main())
-    except RuntimeError as e:  # a peer that cannot run: its reason, no traceback
-        print(f'run_peers.py: {e}', file=sys.stderr)
+    except RuntimeError as e:
+        print(f'{Path(sys.argv[0]).name}: {e}', file=sys.stderr)
         sys.exit(1)
+
+
+if __name__ == '__main__':
+    run_tool(main)

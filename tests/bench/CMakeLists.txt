@@ -81,6 +81,15 @@ if(Python3_Interpreter_FOUND)
             ${_work}/no-such-dir/banet_bench
     OUTPUT "ab_passes.py: no banet_bench at .*no-such-dir/banet_bench \\(build it")
 endif()
+# bench_core_speed (are the cores equal now?): two threads, every window for both, a summary
+# line each; a bad count is a usage error.
+add_test(NAME BenchSmoke.core_speed_reports_each_thread
+  COMMAND bench_core_speed --threads 2 --seconds 0.3 --window-ms 100)
+set_tests_properties(BenchSmoke.core_speed_reports_each_thread PROPERTIES LABELS bench
+  PASS_REGULAR_EXPRESSION "window  G multiply-adds/s per thread\n +0 +[0-9.]+ +[0-9.]+\n.*thread 0: median [0-9.]+, lowest [0-9.]+ G multiply-adds/s\nthread 1: median")
+banet_tool_test(BenchSmoke.core_speed_rejects_zero_threads LABEL bench RC 2
+  COMMAND $<TARGET_FILE:bench_core_speed> --threads 0
+  OUTPUT "bench_core_speed: bad option --threads 0 \\(try --help\\)")
 banet_tool_test(BenchOptions.HelpListsEveryOption LABEL bench RC 0 COMMAND ${_bench} --help
   OUTPUT "--model PATH.*--size WxH.*--warmup N.*--runs N.*--json OUT.json.*--plot OUT.png.*--device SPEC.*--config SPEC.*--fusion none.auto.strided.all.*--no-startup.*--peak-only.*--pass-per-line.*exit codes: 0 ok, 2 usage")
 banet_tool_test(BenchOptions.UnknownOptionIsUsage LABEL bench RC 2
