@@ -70,8 +70,8 @@
       _Pragma("unroll") for (int k = 0; k < (N); ++k) STATEMENT
 
 // The epilogue of one output pixel: + bias, + residual (HAS_RESIDUAL), activation, store.
-inline void storeOutputPixel(ACCV y, ACCV bias_v, TENSOR_IN(residual), TENSOR_OUT(out), int ob,
-                             int cout, int out_c_offset, int oy, int ox) {
+BANET_INLINE void storeOutputPixel(ACCV y, ACCV bias_v, TENSOR_IN(residual), TENSOR_OUT(out),
+                                   int ob, int cout, int out_c_offset, int oy, int ox) {
   ACCV val = y + bias_v;
 #if HAS_RESIDUAL
   val = val + READ_BLOCK(residual, ob, oy, ox);

@@ -23,7 +23,7 @@
 // into d: the 9 taps row by row, each one block read and one multiply-add. Tiles whose
 // windows lie inside the row skip the x checks. Shared by both kernels, so the fused one adds
 // in the same order.
-inline void depthwiseTile(TENSOR_IN(in), WEIGHTS(weight), int b, int oy, int x0, ACCV* d) {
+BANET_INLINE void depthwiseTile(TENSOR_IN(in), WEIGHTS(weight), int b, int oy, int x0, ACCV* d) {
   const int ix0 = x0 * STRIDE - 1;  // leftmost input column of the tile's windows
   const bool interior = ix0 >= 0 && (x0 + TW - 1) * STRIDE + 1 < in_w;
 #pragma unroll
