@@ -7,6 +7,8 @@ Usage: bench/ab_passes.py [--size 512x512] [--runs 12] [--gap-ms 50] [--model PA
 Each SETUP is one string: optional ENV=VALUE words, an optional banet_bench path (default
 build/bin/banet_bench), then banet_bench options, e.g.
     bench/ab_passes.py "" "--fusion none" "--config cb=8" "build-exp/bin/banet_bench"
+Put `--` before the set-ups when one is a lone option such as "--no-project-fusion":
+without a space in it, argparse takes it for an option of this script.
 Each set-up runs as its own `banet_bench --pass-per-line` process, loaded and warmed up once;
 then every round times one pass of each set-up in turn (A B C A B C ...). Printed per
 set-up: the median and minimum pass, and the median over rounds of its pass over the first
