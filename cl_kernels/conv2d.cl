@@ -55,7 +55,7 @@
 
 // Tap column kx of TW output pixels from x0: per pixel a source column clamped into the row
 // and a 0/1 factor for the zero padding, so the reductions have no branch.
-inline void tapPixels(int x0, int kx, int w, int ix[TW], ACC inside[TW]) {
+BANET_INLINE void tapPixels(int x0, int kx, int w, int ix[TW], ACC inside[TW]) {
 #pragma unroll
   for (int p = 0; p < TW; ++p) {
     const int x = (x0 + p) * STRIDE - PAD + kx;

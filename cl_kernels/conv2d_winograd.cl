@@ -82,19 +82,19 @@ BANET_INLINE void storeOutputPixel(ACCV y, ACCV bias_v, TENSOR_IN(residual), TEN
 #if WM == 2
 
 // Row (or column) k of Bᵀ d is d[tapA(k)] + tapSign(k)·d[tapB(k)].
-inline int tapA(int k) {
+BANET_INLINE int tapA(int k) {
   return k == 0 ? 0 : k == 2 ? 2 : 1;
 }
-inline int tapB(int k) {
+BANET_INLINE int tapB(int k) {
   return k == 0 ? 2 : k == 1 ? 2 : k == 2 ? 1 : 3;
 }
-inline ACC tapSign(int k) {
+BANET_INLINE ACC tapSign(int k) {
   return k == 1 ? 1 : -1;
 }
 
 // Aᵀ M A of one tile: rows first (r0 = M0 + M1 + M2, r1 = M1 − M2 − M3), then the columns
 // alike.
-inline void winogradOutput(const ACCV* mt, ACCV y[2][2]) {
+BANET_INLINE void winogradOutput(const ACCV* mt, ACCV y[2][2]) {
   ACCV r[2][4];
 #pragma unroll
   for (int k = 0; k < 4; ++k) {
@@ -123,7 +123,7 @@ inline void winogradOutput(const ACCV* mt, ACCV y[2][2]) {
 // Row (or column) k of Bᵀ applied to six values.
 // One matrix row a line, as the transform is written down.
 // clang-format off
-inline ACCV winogradB4(int k, ACCV d0, ACCV d1, ACCV d2, ACCV d3, ACCV d4, ACCV d5) {
+BANET_INLINE ACCV winogradB4(int k, ACCV d0, ACCV d1, ACCV d2, ACCV d3, ACCV d4, ACCV d5) {
   switch (k) {
     case 0: return 4 * (d0 - d2) + (d4 - d2);
     case 1: return (d3 + d4) - 4 * (d1 + d2);
@@ -138,7 +138,7 @@ inline ACCV winogradB4(int k, ACCV d0, ACCV d1, ACCV d2, ACCV d3, ACCV d4, ACCV 
 // Row k of Aᵀ applied to six values.
 // One matrix row a line, as the transform is written down.
 // clang-format off
-inline ACCV winogradA4(int k, ACCV m0, ACCV m1, ACCV m2, ACCV m3, ACCV m4, ACCV m5) {
+BANET_INLINE ACCV winogradA4(int k, ACCV m0, ACCV m1, ACCV m2, ACCV m3, ACCV m4, ACCV m5) {
   switch (k) {
     case 0: return m0 + m1 + m2 + m3 + m4;
     case 1: return (m1 - m2) + 2 * (m3 - m4);
@@ -149,7 +149,7 @@ inline ACCV winogradA4(int k, ACCV m0, ACCV m1, ACCV m2, ACCV m3, ACCV m4, ACCV 
 // clang-format on
 
 // Aᵀ M A of one tile: the columns of M first (r = Aᵀ M, 4×6), then the rows of r.
-inline void winogradOutput(const ACCV* mt, ACCV y[4][4]) {
+BANET_INLINE void winogradOutput(const ACCV* mt, ACCV y[4][4]) {
   ACCV r[4][6];
 #pragma unroll
   for (int nu = 0; nu < 6; ++nu)

@@ -54,7 +54,7 @@
 
 // Per pixel p < TW: the input column first + p clamped into the row, and a 0/1 factor for
 // the columns past its ends, so the reductions have no branch.
-inline void tapColumns(int first, int w, int ix[TW], ACC inside[TW]) {
+BANET_INLINE void tapColumns(int first, int w, int ix[TW], ACC inside[TW]) {
 #pragma unroll
   for (int p = 0; p < TW; ++p) {
     const int x = first + p;

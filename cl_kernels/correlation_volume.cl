@@ -29,11 +29,11 @@
 // holding v[l]'s sum. The tree is walked like a binary counter (pending[k] waits for its
 // partner at level k), so few partial vectors are live at once; the trip counts are
 // constant, so it unrolls fully and stays in registers.
-inline ACCV pairSum(ACCV a, ACCV b) {
+BANET_INLINE ACCV pairSum(ACCV a, ACCV b) {
   return (ACCV)(a.even + a.odd, b.even + b.odd);
 }
 
-inline ACCV sumEachVector(const ACCV v[CB]) {
+BANET_INLINE ACCV sumEachVector(const ACCV v[CB]) {
   ACCV pending[LOG2_CB];
   ACCV sum = (ACCV)(0);
 #pragma unroll

@@ -27,14 +27,14 @@
 // The largest finite half: fp16 costs are at most this, fp32 ones of a sane net far less.
 #define COST_CAP 65504.0f
 
-inline float horizontalMax(F32V v) {
+BANET_INLINE float horizontalMax(F32V v) {
   float m = v.s0;
 #pragma unroll
   for (int l = 1; l < CB; ++l) m = fmax(m, laneOfF32(v, l));
   return m;
 }
 
-inline float horizontalSum(F32V v) {
+BANET_INLINE float horizontalSum(F32V v) {
   float s = 0;
 #pragma unroll
   for (int l = 0; l < CB; ++l) s += laneOfF32(v, l);
@@ -42,7 +42,7 @@ inline float horizontalSum(F32V v) {
 }
 
 // The disparity level of each lane of block b: (b*CB, b*CB + 1, ..., b*CB + CB − 1).
-inline F32V blockLevels(int b) {
+BANET_INLINE F32V blockLevels(int b) {
   return (F32V)(b * CB) + BANET_CAT(convert_float, CB)(LANE_IDS);
 }
 
